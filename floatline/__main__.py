@@ -1,0 +1,5 @@
+"""``python -m floatline`` runs the command line."""
+
+from floatline.cli import app
+
+app()

@@ -1,0 +1,227 @@
+"""What every cross section provides, and the preparation of poses shared by all shapes.
+
+Conventions (seed §1.2, §3, §4, §6.3; ``docs/sections.md``)
+----------------------------------------------------------
+Section coordinates ``(y, z)`` run along the local axes i2 and i3 from the section centre.
+A pose is given by ``Z_rel`` (height of the section centre above the local wave surface,
+negative below) and the global-Z components of the local axes, ``T23 = i2·I3`` and
+``T33 = i3·I3``. Their norm ``c = sqrt(T23² + T33²)`` is the cosine of the pitch of the
+element. The water line in the section plane is
+
+    T23·y + T33·z = −Z_rel,
+
+and the immersed part is the open half-plane ``T23·y + T33·z < −Z_rel``. Dividing by ``c``
+gives the unit "up" direction of the section plane, ``n = (T23, T33)/c``, and the signed
+distance of the water line from the section centre, ``d = −Z_rel/c``: the immersed part is
+``n·p < d``. The horizontal coordinate along the water line is ``v = n_z·y − n_y·z``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Immersion:
+    """Geometry of the part of a cross section below the local water line.
+
+    Every field is an array of the broadcast shape of ``(z_rel, t23, t33)``.
+
+    Attributes
+    ----------
+    area : ndarray
+        Immersed area A_S [m^2] (seed §1.2, §3.2).
+    wetted_perimeter : ndarray
+        Wetted part of the outline L_W [m] (seed §3.1): the part of the outline strictly
+        below the water line.
+    y_b, z_b : ndarray
+        Centroid of the immersed part (the buoyancy centre r_B of seed §4) from the section
+        centre, in section coordinates [m]; 0 when the section is dry.
+    waterline : ndarray
+        b_w, total length of the water line inside the section [m]. Where A_S(d) has a kink
+        (a flat face lying exactly on the water line) this is the one-sided value for the
+        section rising out of the water, i.e. the length of the water line inside the
+        closure of the immersed part: 0 when just dry, the face length when just submerged.
+    darea_dzrel : ndarray
+        dA_S/dZ_rel = −b_w / sqrt(T23² + T33²) [m] (<= 0), the buoyancy-spring term of
+        seed §6.3 per unit rho·g.
+    roll_stiffness : ndarray
+        K = −dM_x/dθ_x / (rho·g) [m^4], the torsional hydrostatic stiffness of seed §6.3.
+        M_x = rho·g·(T33·∫y dA − T23·∫z dA) is the moment about the local x-axis (through the
+        section centre) of the buoyancy rho·g·A_S acting vertically through r_B, and θ_x a
+        right-handed rotation of the section about its local x-axis at fixed Z_rel (which
+        turns (T23, T33) into (T23 cosθ + T33 sinθ, T33 cosθ − T23 sinθ)). The closed form
+        is K = c·(I_w + ∫u dA) with I_w = ∫ v² dl over the water-line chord(s) and u = n·p
+        the height above the section centre. **K > 0 means restoring** (stable: the
+        metacentre lies above the section centre); it enters the tangent stiffness matrix
+        with this sign. For an upright circle it is zero.
+    """
+
+    area: FloatArray
+    wetted_perimeter: FloatArray
+    y_b: FloatArray
+    z_b: FloatArray
+    waterline: FloatArray
+    darea_dzrel: FloatArray
+    roll_stiffness: FloatArray
+
+
+@runtime_checkable
+class Section(Protocol):
+    """A cross section of a slender member, symmetric about its local x–z plane.
+
+    Implementations: :class:`~floatline.sections.Circle`,
+    :class:`~floatline.sections.Rectangle`, :class:`~floatline.sections.SymmetricPolygon`.
+
+    Attributes
+    ----------
+    area : float
+        Full cross-section area A [m^2].
+    breadth : float
+        Characteristic breadth b along local y [m] (seed §3.2).
+    height : float
+        Characteristic height h along local z [m] (seed §3.2).
+    perimeter : float
+        Length of the whole outline [m].
+    """
+
+    area: float
+    breadth: float
+    height: float
+    perimeter: float
+
+    def immersion(
+        self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
+    ) -> Immersion:
+        """Immersed geometry for poses ``(z_rel [m], t23 [-], t33 [-])`` (broadcast)."""
+        ...
+
+    def half_outline(self) -> FloatArray:
+        """(n, 2) points (y >= 0, z) [m] from the keel round the starboard side to the top."""
+        ...
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Poses reduced to the unit up-direction and the water-line distance (flat arrays).
+
+    Attributes
+    ----------
+    shape : tuple of int
+        Broadcast shape of the inputs, for reshaping the results.
+    c : ndarray
+        sqrt(T23² + T33²), the cosine of the pitch [-].
+    n_y, n_z : ndarray
+        Unit up-direction in the section plane [-] (arbitrary (0, 1) where c = 0).
+    d : ndarray
+        Distance of the water line from the section centre along n [m], clipped to
+        [−2·extent, 2·extent] (beyond that the section is wholly dry or wet anyway).
+    """
+
+    shape: tuple[int, ...]
+    c: FloatArray
+    n_y: FloatArray
+    n_z: FloatArray
+    d: FloatArray
+
+
+def _first_bad(name: str, arr: FloatArray, bad: NDArray[np.bool_], expected: str) -> ValueError:
+    idx = np.unravel_index(int(np.argmax(bad)), arr.shape) if arr.ndim else ()
+    return ValueError(
+        f"{name}{list(idx) if idx else ''} = {arr[idx]!r} ({int(bad.sum())} such value(s)): "
+        f"expected {expected}"
+    )
+
+
+def prepare_pose(z_rel: ArrayLike, t23: ArrayLike, t33: ArrayLike, extent: float) -> Pose:
+    """Broadcast, check and normalise poses.
+
+    Parameters
+    ----------
+    z_rel : array_like
+        Height of the section centre above the local wave surface [m]; ±inf allowed
+        (wholly dry / wholly submerged), NaN rejected.
+    t23, t33 : array_like
+        Global-Z components of the local axes i2 and i3 [-]; must be finite.
+    extent : float
+        Largest distance of any point of the section from its centre [m].
+
+    Notes
+    -----
+    A vertical element (T23 = T33 = 0) has its section plane horizontal: the section is
+    wholly submerged when Z_rel < 0 and wholly dry when Z_rel >= 0 (the immersed part
+    ``0 < −Z_rel`` is then all or nothing). Its derivatives with respect to Z_rel are
+    returned as zero (the true derivative is a Dirac pulse at Z_rel = 0).
+    """
+    try:
+        z, ty, tz = np.broadcast_arrays(
+            np.asarray(z_rel, dtype=np.float64),
+            np.asarray(t23, dtype=np.float64),
+            np.asarray(t33, dtype=np.float64),
+        )
+    except ValueError as exc:
+        raise ValueError(
+            f"z_rel, t23, t33 have shapes {np.shape(z_rel)}, {np.shape(t23)}, "
+            f"{np.shape(t33)}: expected shapes that broadcast together"
+        ) from exc
+    shape = z.shape
+    z = z.ravel()
+    ty = ty.ravel()
+    tz = tz.ravel()
+    nan_z = np.isnan(z)
+    if nan_z.any():
+        raise _first_bad("z_rel", z.reshape(shape), nan_z.reshape(shape), "a number [m], not NaN")
+    for name, arr in (("t23", ty), ("t33", tz)):
+        bad = ~np.isfinite(arr)
+        if bad.any():
+            raise _first_bad(name, arr.reshape(shape), bad.reshape(shape), "a finite number")
+    c = np.sqrt(ty * ty + tz * tz)
+    lim = 2.0 * extent
+    vertical = c == 0.0
+    if vertical.any():
+        safe = np.where(vertical, 1.0, c)
+        n_y = np.where(vertical, 0.0, ty / safe)
+        n_z = np.where(vertical, 1.0, tz / safe)
+        d = np.where(vertical, np.where(z < 0.0, lim, -lim), -z / safe)
+    else:
+        inv = 1.0 / c
+        n_y = ty * inv
+        n_z = tz * inv
+        d = -z * inv
+    np.clip(d, -lim, lim, out=d)
+    return Pose(shape, c, n_y, n_z, d)
+
+
+def darea_from_waterline(waterline: FloatArray, c: FloatArray) -> FloatArray:
+    """dA_S/dZ_rel = −b_w/c [m]; zero for a vertical element (c = 0, where b_w = 0)."""
+    return -waterline / np.maximum(c, np.finfo(np.float64).tiny)
+
+
+def buoyancy_moment(
+    immersion: Immersion, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
+) -> FloatArray:
+    """Moment about the local x-axis of the buoyancy, per unit rho·g [m^3].
+
+    M_x / (rho g) = A_S·(y_B·T33 − z_B·T23): the local-x component of r_B × (A_S·I3)
+    restricted to the section plane, as in seed §4 with f_n^Buoy = rho g A_S (T23 i2 + T33 i3).
+
+    Parameters
+    ----------
+    immersion : Immersion
+        Result of ``section.immersion(z_rel, t23, t33)`` for the same pose.
+    t23, t33 : array_like
+        The pose's global-Z components of i2 and i3 [-].
+    """
+    a = immersion.area
+    return np.asarray(a * (immersion.y_b * np.asarray(t33) - immersion.z_b * np.asarray(t23)))
+
+
+def reshape_immersion(shape: tuple[int, ...], **fields: FloatArray) -> Immersion:
+    """Build an :class:`Immersion` with every flat field reshaped to ``shape``."""
+    return Immersion(**{k: np.reshape(v, shape) for k, v in fields.items()})

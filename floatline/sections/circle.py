@@ -1,0 +1,141 @@
+"""Circular cross section: closed-form circular segment.
+
+With R the radius, d the distance of the water line from the centre along the up-direction
+(``floatline.sections.base``) and s = clip(d/R, −1, 1), the immersed part is a circular
+segment of half-angle α = arccos(−s) ∈ [0, π], measured at the centre from the lowest point:
+
+    A_S   = R² (α − sin α cos α)          L_W = 2 R α          b_w = 2 R sin α
+    ∫u dA = −(2/3) R³ sin³α               (u: height above the centre along n)
+
+so the centroid lies on the up-direction at u_B = −(2/3) R³ sin³α / A_S, and
+r_B = u_B·(n_y, n_z). The roll stiffness K = c (b_w³/12 + ∫u dA) vanishes identically: the
+buoyancy of a circle always acts through its centre.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from floatline.sections.base import (
+    FloatArray,
+    Immersion,
+    darea_from_waterline,
+    prepare_pose,
+    reshape_immersion,
+)
+
+#: Below this half-angle [rad] α − sinα cosα is summed as a series (avoids cancellation).
+_SERIES_ALPHA = 0.1
+
+
+def _segment_area_factor(alpha: FloatArray, s: FloatArray, sin_a: FloatArray) -> FloatArray:
+    """α − sin α cos α = α + s·sin α, by its Taylor series in x = 2α for small α."""
+    direct = alpha + s * sin_a
+    small = alpha < _SERIES_ALPHA
+    if small.any():
+        x = 2.0 * alpha[small]
+        x2 = x * x
+        # (x − sin x)/2 = x³/12 − x⁵/240 + x⁷/10080 − x⁹/725760 + x¹¹/79833600 − ...
+        series = x2 * x * (
+            1.0 / 12.0
+            - x2 * (1.0 / 240.0 - x2 * (1.0 / 10080.0 - x2 * (1.0 / 725760.0 - x2 / 79833600.0)))
+        )
+        direct[small] = series
+    return direct
+
+
+class Circle:
+    """Circular cross section (hollow pipes included: hydrodynamically only the outside counts).
+
+    Parameters
+    ----------
+    diameter : float
+        Outer diameter D [m], > 0.
+
+    Attributes
+    ----------
+    area : float
+        π D²/4 [m^2].
+    breadth, height : float
+        Both D [m] (seed §3.2).
+    perimeter : float
+        π D [m].
+    radius : float
+        D/2 [m].
+    centroid : tuple of float
+        (0, 0): the centre is the geometric centre.
+    """
+
+    def __init__(self, diameter: float) -> None:
+        d = float(diameter)
+        if not (math.isfinite(d) and d > 0.0):
+            raise ValueError(f"Circle diameter = {diameter!r}: expected a finite number > 0 [m]")
+        self.diameter = d
+        self.radius = 0.5 * d
+        self.area = math.pi * self.radius**2
+        self.breadth = d
+        self.height = d
+        self.perimeter = math.pi * d
+        self.centroid = (0.0, 0.0)
+
+    def __repr__(self) -> str:
+        return f"Circle(diameter={self.diameter!r})"
+
+    def half_outline(self, n: int = 65) -> FloatArray:
+        """(n, 2) points (y >= 0, z) [m] on the circle from the keel to the top.
+
+        Parameters
+        ----------
+        n : int
+            Number of points, >= 3; they are equally spaced in angle, so the inscribed
+            polygon (mirrored) has 2n − 2 vertices. The default 65 gives 128 vertices, whose
+            area is short of the circle's by 1 − sin(2π/128)/(2π/128) ≈ 4·10⁻⁴.
+        """
+        if n < 3:
+            raise ValueError(f"n = {n!r}: expected at least 3 points on the half outline")
+        theta = np.linspace(-0.5 * np.pi, 0.5 * np.pi, n)
+        pts = np.column_stack([self.radius * np.cos(theta), self.radius * np.sin(theta)])
+        pts[0, 0] = 0.0
+        pts[-1, 0] = 0.0
+        return pts
+
+    def immersion(
+        self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
+    ) -> Immersion:
+        """Immersed segment for poses (broadcast arrays).
+
+        Parameters
+        ----------
+        z_rel : array_like
+            Height of the centre above the local wave surface Z_rel [m].
+        t23, t33 : array_like
+            Global-Z components of the local axes i2, i3 [-] (norm = cos pitch).
+
+        Returns
+        -------
+        Immersion
+            See :class:`floatline.sections.Immersion`; ``roll_stiffness`` is exactly 0.
+        """
+        r = self.radius
+        pose = prepare_pose(z_rel, t23, t33, r)
+        s = np.clip(pose.d * (1.0 / r), -1.0, 1.0)
+        sin_a = np.sqrt((1.0 - s) * (1.0 + s))
+        alpha = np.arccos(-s)
+        area = (r * r) * _segment_area_factor(alpha, s, sin_a)
+        q_u = (-2.0 / 3.0 * r**3) * (sin_a * sin_a * sin_a)
+        # u_B = q_u/A_S; where A_S = 0 the first moment is 0 too and r_B is set to 0.
+        u_b = np.divide(q_u, area, out=np.zeros_like(area), where=area > 0.0)
+        waterline = (2.0 * r) * sin_a
+        return reshape_immersion(
+            pose.shape,
+            area=area,
+            wetted_perimeter=(2.0 * r) * alpha,
+            y_b=u_b * pose.n_y,
+            z_b=u_b * pose.n_z,
+            waterline=waterline,
+            darea_dzrel=darea_from_waterline(waterline, pose.c),
+            roll_stiffness=np.zeros_like(area),
+        )

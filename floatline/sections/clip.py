@@ -1,0 +1,162 @@
+"""Exact clip of a fixed polygon by many half-planes at once (Green's theorem on edges).
+
+For a simple polygon P_0 … P_{N−1} listed counter-clockwise, and for each pose a half-plane
+n·p < d, the boundary of the immersed part consists of the wet pieces of the polygon's
+edges and of the water-line chords between them. With the origin at the section centre,
+the shoelace/Green sums over that boundary give the area and first moments:
+
+    2 A_S   = Σ_edges cross(A, B)                   + Σ_chords cross(X1, X2)
+    6 ∫y dA = Σ_edges (y_A + y_B) cross(A, B)       + Σ_chords (…)
+
+For edge i the wet piece runs from A = P_i + t0 Δ_i to B = P_i + t1 Δ_i, Δ_i = P_{i+1} − P_i,
+and cross(A, B) = (t1 − t0)·c_i with c_i = cross(P_i, P_{i+1}); so with f = t1 − t0 and
+h = t1² − t0²,
+
+    cross(A, B) = f c_i,     (y_A + y_B) cross(A, B) = c_i (2 Y_i f + ΔY_i h).
+
+An edge lying wholly below the water line has f = h = 1. The chords lie on the water line,
+whose points are X = d n + v e_v with e_v = (n_z, −n_y); a chord from X1 to X2 has
+cross(X1, X2) = d (v1 − v2). Traversed counter-clockwise, every chord runs from the point
+where the outline leaves the water ("exit", wet → dry) to the point where it re-enters
+("entry", dry → wet), so sums over chords reduce to signed sums over crossing points,
+no pairing needed. With J_k = Σ_exits v^k − Σ_entries v^k:
+
+    b_w = J_1,   I_w = ∫ v² dl = J_3/3,   2 A_S = Σ f c_i + d J_1,
+    6 ∫y dA = Σ c_i (2 Y_i f + ΔY_i h) + d (2 d n_y J_1 + n_z J_2),
+    6 ∫z dA = Σ c_i (2 Z_i f + ΔZ_i h) + d (2 d n_z J_1 − n_y J_2),
+    L_W = Σ f |Δ_i|.
+
+A vertex is wet when n·P < d strictly (the immersed part is the open half-plane), so an
+edge changes state only between a wet and a dry vertex, where s = n·P − d changes sign,
+and the crossing parameter s_i/(s_i − s_{i+1}) is well defined and in [0, 1].
+
+Implementation: the vertex heights u = n·P for all (pose, vertex) pairs come from one
+matrix product, the wet flags from one comparison; wholly wet edges are summed by a
+second matrix product with per-edge constants, and only the few partly wet edges (two per
+pose for a convex section) are gathered and accumulated with ``bincount``. There is no
+Python loop over poses or vertices.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from floatline.sections.base import FloatArray
+
+
+@dataclass(frozen=True)
+class HalfPlaneClip:
+    """Integrals of the part of each pose's half-plane inside the polygon (flat arrays).
+
+    Attributes
+    ----------
+    area : ndarray
+        A_S [m^2].
+    q_y, q_z : ndarray
+        First moments ∫y dA, ∫z dA about the section centre [m^3].
+    wetted : ndarray
+        Length of the outline strictly inside the half-plane L_W [m].
+    waterline : ndarray
+        Total chord length b_w [m].
+    i_w : ndarray
+        ∫ v² dl over the chords [m^3], v measured along the water line from the foot of
+        the perpendicular from the section centre.
+    """
+
+    area: FloatArray
+    q_y: FloatArray
+    q_z: FloatArray
+    wetted: FloatArray
+    waterline: FloatArray
+    i_w: FloatArray
+
+
+class PolygonClipper:
+    """Pre-computed edge data of one counter-clockwise simple polygon.
+
+    Parameters
+    ----------
+    vertices : ndarray
+        (N, 2) vertices (y, z) [m], counter-clockwise, not repeated at the end.
+    """
+
+    def __init__(self, vertices: FloatArray) -> None:
+        v = np.asarray(vertices, dtype=np.float64)
+        closed = np.vstack([v, v[:1]])
+        y, z = closed[:, 0], closed[:, 1]
+        dy, dz = np.diff(y), np.diff(z)
+        c = y[:-1] * z[1:] - y[1:] * z[:-1]
+        self.n_vertices = v.shape[0]
+        #: (2, N + 1) vertex coordinates with the first vertex repeated at the end.
+        self.yz = np.ascontiguousarray(closed.T)
+        self.y0 = y[:-1].copy()
+        self.z0 = z[:-1].copy()
+        self.dy = dy
+        self.dz = dz
+        #: (N, 6) per-edge weights: c, 2cY, 2cZ, |Δ|, cΔY, cΔZ (columns 0–3 go with f,
+        #: columns 4–5 with h).
+        self.weights = np.column_stack(
+            [c, 2.0 * c * y[:-1], 2.0 * c * z[:-1], np.hypot(dy, dz), c * dy, c * dz]
+        )
+
+    def clip(self, n_y: FloatArray, n_z: FloatArray, d: FloatArray) -> HalfPlaneClip:
+        """Clip by the half-planes n·p < d, one per pose.
+
+        Parameters
+        ----------
+        n_y, n_z : ndarray
+            (P,) unit up-direction in the section plane [-].
+        d : ndarray
+            (P,) distance of the water line from the section centre along n [m].
+        """
+        n_poses = n_y.shape[0]
+        u = np.column_stack([n_y, n_z]) @ self.yz  # (P, N+1) heights above the centre
+        wet = u < d[:, None]
+        w0 = wet[:, :-1]
+        w1 = wet[:, 1:]
+        full = (w0 & w1).astype(np.float64)
+        sums = full @ self.weights  # (P, 6)
+        rows, cols = np.nonzero(w0 != w1)
+        # Partly wet edges: one crossing each.
+        d_r = d[rows]
+        s_i = u[rows, cols] - d_r
+        s_j = u[rows, cols + 1] - d_r
+        exits = w0[rows, cols]
+        t_x = s_i / (s_i - s_j)
+        t0 = np.where(exits, 0.0, t_x)
+        t1 = np.where(exits, t_x, 1.0)
+        f = t1 - t0
+        h = f * (t1 + t0)
+        w = self.weights[cols]
+        ny_r = n_y[rows]
+        nz_r = n_z[rows]
+        v_x = nz_r * (self.y0[cols] + t_x * self.dy[cols]) - ny_r * (
+            self.z0[cols] + t_x * self.dz[cols]
+        )
+        sign = np.where(exits, 1.0, -1.0)
+        sv = sign * v_x
+        sv2 = sv * v_x
+
+        def acc(weights: FloatArray) -> FloatArray:
+            return np.bincount(rows, weights=weights, minlength=n_poses)
+
+        p_area = acc(f * w[:, 0])
+        p_y = acc(f * w[:, 1] + h * w[:, 4])
+        p_z = acc(f * w[:, 2] + h * w[:, 5])
+        p_len = acc(f * w[:, 3])
+        j1 = acc(sv)
+        j2 = acc(sv2)
+        j3 = acc(sv2 * v_x)
+        area = 0.5 * (sums[:, 0] + p_area + d * j1)
+        q_y = (sums[:, 1] + sums[:, 4] + p_y + d * (2.0 * d * n_y * j1 + n_z * j2)) / 6.0
+        q_z = (sums[:, 2] + sums[:, 5] + p_z + d * (2.0 * d * n_z * j1 - n_y * j2)) / 6.0
+        return HalfPlaneClip(
+            area=area,
+            q_y=q_y,
+            q_z=q_z,
+            wetted=sums[:, 3] + p_len,
+            waterline=j1,
+            i_w=j3 / 3.0,
+        )

@@ -1,0 +1,39 @@
+"""The strip-theory load model for partly submerged slender elements (seed §1–§4).
+
+Pure functions from arrays of sub-element states to loads per unit length in the local
+frame, each term kept apart; nothing here knows about finite elements or assembly.
+"""
+
+from floatline.loads.end_pressure import EndPressure, element_axial_end_force, end_pressure
+from floatline.loads.limits import (
+    ValidityMonitor,
+    ValidityWarning,
+    check_long_wave,
+    inclination_to_surface,
+)
+from floatline.loads.properties import (
+    ConstantAddedMass,
+    FrankRadiation,
+    HydroProperties,
+    RadiationCoefficients,
+    RadiationModel,
+)
+from floatline.loads.strip import SubElementLoads, relative_immersion, sub_element_loads
+
+__all__ = [
+    "ConstantAddedMass",
+    "EndPressure",
+    "FrankRadiation",
+    "HydroProperties",
+    "RadiationCoefficients",
+    "RadiationModel",
+    "SubElementLoads",
+    "ValidityMonitor",
+    "ValidityWarning",
+    "check_long_wave",
+    "element_axial_end_force",
+    "end_pressure",
+    "inclination_to_surface",
+    "relative_immersion",
+    "sub_element_loads",
+]

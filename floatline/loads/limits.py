@@ -1,0 +1,128 @@
+"""The validity limits of the load model (seed §5), checked and reported once.
+
+* Frank close-fit coefficients are computed for a horizontal member; the seed keeps the
+  instantaneous pitch and roll relative to the surface within ±30°.
+* The long-wave approximation normally needs wave length / breadth > 5.
+
+:class:`ValidityMonitor` warns once per run and element (not per step), with the numbers.
+"""
+
+from __future__ import annotations
+
+import logging
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from floatline.loads.strip import SeaState
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int_]
+
+logger = logging.getLogger(__name__)
+
+#: The seed's practical limit on pitch and roll relative to the surface [deg].
+MAX_INCLINATION_DEG = 30.0
+#: The long-wave approximation: wave length over section breadth at least this [-].
+MIN_WAVELENGTH_RATIO = 5.0
+
+
+class ValidityWarning(UserWarning):
+    """A sub-element or a sea state is outside the load model's validity (seed §5)."""
+
+
+def surface_normal(sea: SeaState, x: FloatArray, y: FloatArray, t: float, step: float = 0.05
+                   ) -> FloatArray:
+    """Unit normal of the wave surface at (x, y), by central differences of η [-], (n, 3)."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    deta_dx = (sea.elevation(x + step, y, t) - sea.elevation(x - step, y, t)) / (2 * step)
+    deta_dy = (sea.elevation(x, y + step, t) - sea.elevation(x, y - step, t)) / (2 * step)
+    normal = np.stack([-deta_dx, -deta_dy, np.ones_like(x)], axis=-1)
+    return normal / np.linalg.norm(normal, axis=-1, keepdims=True)
+
+
+def inclination_to_surface(frame: FloatArray, normal: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Pitch and roll of local frames relative to the surface with unit normals ``normal``.
+
+    pitch = asin(i1 · n), roll = atan2(i2 · n, i3 · n) [rad]: zero for a member lying in the
+    surface with its i3 axis along the surface normal.
+    """
+    n1 = np.einsum("ni,ni->n", frame[:, 0, :], normal)
+    n2 = np.einsum("ni,ni->n", frame[:, 1, :], normal)
+    n3 = np.einsum("ni,ni->n", frame[:, 2, :], normal)
+    return np.arcsin(np.clip(n1, -1.0, 1.0)), np.arctan2(n2, n3)
+
+
+@dataclass
+class ValidityMonitor:
+    """Reports each element outside the ±30° limit once per run, with its angles.
+
+    Call :meth:`check_inclination` at output steps (it evaluates the surface slope).
+    """
+
+    max_inclination_deg: float = MAX_INCLINATION_DEG
+    warned_elements: set[int] = field(default_factory=set)
+
+    def check_inclination(
+        self,
+        element: IntArray,
+        frame: FloatArray,
+        centre: FloatArray,
+        wet: NDArray[np.bool_],
+        sea: SeaState,
+        t: float,
+    ) -> list[int]:
+        """Warn for wet sub-elements inclined more than the limit; returns newly warned ids."""
+        if not np.any(wet):
+            return []
+        normal = surface_normal(sea, centre[:, 0], centre[:, 1], t)
+        pitch, roll = inclination_to_surface(frame, normal)
+        limit = np.deg2rad(self.max_inclination_deg)
+        # A roll of 180° is a section upside down: fold roll to the nearest of 0 and ±180° only
+        # for symmetric use would hide it, so the plain angle is kept.
+        bad = wet & ((np.abs(pitch) > limit) | (np.abs(roll) > limit))
+        new: list[int] = []
+        for idx in np.flatnonzero(bad):
+            el = int(element[idx])
+            if el in self.warned_elements:
+                continue
+            self.warned_elements.add(el)
+            new.append(el)
+            message = (
+                f"element {el} at t = {t:.3f} s: pitch {np.rad2deg(pitch[idx]):.1f} deg, "
+                f"roll {np.rad2deg(roll[idx]):.1f} deg relative to the wave surface, beyond the "
+                f"±{self.max_inclination_deg:g} deg limit of the Frank coefficients (seed §5)"
+            )
+            warnings.warn(message, ValidityWarning, stacklevel=2)
+            logger.warning(message)
+        return new
+
+
+def check_long_wave(
+    breadth: float, wave_numbers: FloatArray, amplitudes: FloatArray, name: str = "section",
+    significant: float = 0.05,
+) -> float:
+    """Warn when waves shorter than 5 × breadth carry significant amplitude (seed §5).
+
+    Returns the shortest wave length among components whose amplitude is at least
+    ``significant`` times the largest one [m] (inf when there are no waves).
+    """
+    k = np.asarray(wave_numbers, dtype=float)
+    a = np.asarray(amplitudes, dtype=float)
+    if k.size == 0 or not np.any(a > 0):
+        return float("inf")
+    keep = a >= significant * a.max()
+    shortest = float(np.min(2.0 * np.pi / k[keep]))
+    ratio = shortest / breadth
+    if ratio < MIN_WAVELENGTH_RATIO:
+        message = (
+            f"{name}: shortest significant wave length {shortest:.2f} m is {ratio:.2f} times the "
+            f"breadth {breadth:.3g} m; the long-wave approximation needs at least "
+            f"{MIN_WAVELENGTH_RATIO:g} (seed §5)"
+        )
+        warnings.warn(message, ValidityWarning, stacklevel=2)
+        logger.warning(message)
+    return shortest

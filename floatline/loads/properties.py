@@ -1,0 +1,188 @@
+"""Hydrodynamic properties of a section type, and its two radiation models (seed §1.3–§2).
+
+A section type carries its geometry (:mod:`floatline.sections`), its drag coefficients and one
+of two ways of giving the 2D added mass and potential damping per unit length:
+
+* :class:`FrankRadiation` — the full model of seed §1.3/§1.4: A_ij(Z_rel), B_ij(Z_rel) from a
+  Frank close-fit :class:`~floatline.hydro2d.ImmersionTable` at the wave frequency;
+* :class:`ConstantAddedMass` — the simplified approach of seed §2: A_22 = ρ A_S C_my,
+  A_33 = ρ A_S C_mz, no roll terms and no potential damping.
+
+Both return the same :class:`RadiationCoefficients`, so the load model has one code path and
+a fully submerged element is simply the limit A_S = A of the same formulas.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from floatline.constants import DEFAULTS
+from floatline.sections import Immersion, Section
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class RadiationCoefficients:
+    """2D added mass and potential damping per unit length at the instantaneous immersion.
+
+    Indices follow the seed: 2 local sway (y), 3 local heave (z), 4 roll about local x through
+    the section centre. The coupling terms are symmetric (A42 = A24, B42 = B24).
+
+    Attributes
+    ----------
+    a22, a33 : ndarray
+        Added mass in sway and heave [kg/m].
+    a44 : ndarray
+        Roll added moment of inertia [kg m].
+    a24 : ndarray
+        Sway–roll coupling added mass [kg].
+    b22, b33, b44, b24 : ndarray
+        Potential damping, same indices [kg/(m s)], [kg m/s], [kg/s].
+    """
+
+    a22: FloatArray
+    a33: FloatArray
+    a44: FloatArray
+    a24: FloatArray
+    b22: FloatArray
+    b33: FloatArray
+    b44: FloatArray
+    b24: FloatArray
+
+    def mass_matrix(self) -> FloatArray:
+        """Added-mass matrices over (v_y, v_z, θ_x), shape ``(..., 3, 3)`` (seed eq. §1.4)."""
+        return _matrix(self.a22, self.a33, self.a44, self.a24)
+
+    def damping_matrix(self) -> FloatArray:
+        """Potential-damping matrices over (v_y, v_z, θ_x), shape ``(..., 3, 3)``."""
+        return _matrix(self.b22, self.b33, self.b44, self.b24)
+
+
+def _matrix(c22: FloatArray, c33: FloatArray, c44: FloatArray, c24: FloatArray) -> FloatArray:
+    shape = np.broadcast(c22, c33, c44, c24).shape
+    out = np.zeros((*shape, 3, 3))
+    out[..., 0, 0] = c22
+    out[..., 1, 1] = c33
+    out[..., 2, 2] = c44
+    out[..., 0, 2] = c24
+    out[..., 2, 0] = c24
+    return out
+
+
+class RadiationModel(Protocol):
+    """Gives the 2D radiation coefficients of a section at its instantaneous immersion."""
+
+    def coefficients(self, z_rel: FloatArray, immersion: Immersion) -> RadiationCoefficients:
+        """Coefficients for sections at relative immersion ``z_rel`` [m]."""
+        ...
+
+
+class _ImmersionTableLike(Protocol):
+    def __call__(self, z_rel: ArrayLike) -> object: ...
+
+
+@dataclass(frozen=True)
+class FrankRadiation:
+    """The full model (seed §1.3, §1.4): coefficients interpolated from a Frank table.
+
+    Parameters
+    ----------
+    table : floatline.hydro2d.ImmersionTable
+        A_ij and B_ij versus Z_rel for the section at the wave frequency.
+    """
+
+    table: _ImmersionTableLike
+
+    def coefficients(self, z_rel: FloatArray, immersion: Immersion) -> RadiationCoefficients:
+        c = self.table(z_rel)
+        names = ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24")
+        return RadiationCoefficients(
+            *(np.asarray(getattr(c, name), dtype=float) for name in names)
+        )
+
+
+@dataclass(frozen=True)
+class ConstantAddedMass:
+    """The simplified approach (seed §2): added mass proportional to the immersed area.
+
+    A_22 = ρ A_S C_my and A_33 = ρ A_S C_mz, with C_my, C_mz referred to the completely
+    submerged section; no roll added inertia, no coupling and no potential damping.
+
+    Parameters
+    ----------
+    cm_y, cm_z : float
+        Added-mass coefficients in local y and z [-] (1.0 for a circle).
+    rho : float
+        Water density [kg/m^3].
+    """
+
+    cm_y: float = 1.0
+    cm_z: float = 1.0
+    rho: float = DEFAULTS.water_density
+
+    def __post_init__(self) -> None:
+        for name in ("cm_y", "cm_z"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0.0:
+                raise ValueError(f"{name} = {value!r}: expected a finite number >= 0")
+        if not self.rho > 0.0:
+            raise ValueError(f"rho = {self.rho!r}: expected a positive density [kg/m^3]")
+
+    def coefficients(self, z_rel: FloatArray, immersion: Immersion) -> RadiationCoefficients:
+        area = np.asarray(immersion.area, dtype=float)
+        zero = np.zeros_like(area)
+        return RadiationCoefficients(
+            a22=self.rho * area * self.cm_y,
+            a33=self.rho * area * self.cm_z,
+            a44=zero,
+            a24=zero,
+            b22=zero,
+            b33=zero,
+            b44=zero,
+            b24=zero,
+        )
+
+
+@dataclass(frozen=True)
+class HydroProperties:
+    """Everything the load model needs to know about one section type.
+
+    Parameters
+    ----------
+    section : Section
+        Geometry of the cross section (:mod:`floatline.sections`).
+    radiation : RadiationModel
+        :class:`FrankRadiation` (full model) or :class:`ConstantAddedMass` (simplified).
+    cd_y, cd_z : float
+        Cross-flow drag coefficients in local y and z, referred to the submerged section
+        (seed §3.2) [-].
+    cd_x : float
+        Axial skin-friction coefficient on the wetted perimeter (seed §3.1) [-].
+    rho : float
+        Water density [kg/m^3].
+    gravity : float
+        Acceleration due to gravity [m/s^2].
+    """
+
+    section: Section
+    radiation: RadiationModel
+    cd_y: float = 1.0
+    cd_z: float = 1.0
+    cd_x: float = 0.0
+    rho: float = DEFAULTS.water_density
+    gravity: float = DEFAULTS.gravity
+
+    def __post_init__(self) -> None:
+        for name in ("cd_y", "cd_z", "cd_x"):
+            value = getattr(self, name)
+            if not np.isfinite(value) or value < 0.0:
+                raise ValueError(f"{name} = {value!r}: expected a finite drag coefficient >= 0")
+        for name in ("rho", "gravity"):
+            value = getattr(self, name)
+            if not (np.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} = {value!r}: expected a positive number")

@@ -1,0 +1,40 @@
+"""Results of time-domain runs: crash-safe netCDF4 writing, reading, statistics and plots.
+
+Public API
+----------
+- :class:`ResultsWriter`, :class:`VariableSpec` -- write a run step by step (``writer``).
+- :func:`open_results`, :func:`recover` -- read finished, running or interrupted runs
+  (``reader``).
+- :func:`statistics` -- min / max / mean / std over time and the times of the extremes.
+- :func:`plot_time_series`, :func:`plot_envelopes`, :func:`plot_snapshot`,
+  :func:`plot_command` -- PNG figures (``plots``, imported lazily: matplotlib is heavy).
+
+The file layout that the solver writes is documented in ``docs/results.md``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from floatline.results.reader import open_results, recover
+from floatline.results.statistics import statistics
+from floatline.results.writer import ResultsWriter, VariableSpec
+
+_PLOTS = ("plot_time_series", "plot_envelopes", "plot_snapshot", "plot_command")
+
+__all__ = [
+    "ResultsWriter",
+    "VariableSpec",
+    "open_results",
+    "recover",
+    "statistics",
+    *_PLOTS,
+]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _PLOTS:
+        from floatline.results import plots
+
+        return getattr(plots, name)
+    raise AttributeError(f"module 'floatline.results' has no attribute {name!r}")

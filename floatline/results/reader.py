@@ -1,0 +1,109 @@
+"""Open results files of finished, running and interrupted runs."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import xarray as xr
+
+from floatline.results.writer import STEPS_WRITTEN, TIME
+
+#: Values of the ``file_state`` attribute that :func:`open_results` sets.
+COMPLETE = "complete"
+OPEN_OR_INTERRUPTED = "open_or_interrupted"
+
+
+def _is_swmr_locked(exc: OSError) -> bool:
+    text = str(exc)
+    return "already open for write" in text or "consistency flags" in text
+
+
+def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
+    """Open a results file as an :class:`xarray.Dataset` holding exactly the complete steps.
+
+    Works for a file that was closed normally, for one whose writer is still running, and for
+    one whose writer was killed. The variables are read lazily; close the dataset (or use it as
+    a context manager) when done.
+
+    Parameters
+    ----------
+    path : str or Path
+        The results file.
+
+    Returns
+    -------
+    xarray.Dataset
+        Every variable trimmed along ``time`` to the ``steps_written`` count of the file. The
+        count moves to the attribute ``steps_written``; the attribute ``file_state`` is
+        ``"complete"`` for a normally closed file and ``"open_or_interrupted"`` for a file whose
+        writer is still running or was killed.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"results file {path} does not exist")
+    try:
+        ds = xr.open_dataset(path, engine="h5netcdf")
+        state = COMPLETE
+    except OSError as exc:
+        if not _is_swmr_locked(exc):
+            raise
+        # Still open for SWMR writing, or the writer died: HDF5 lets a SWMR reader in.
+        import h5netcdf
+
+        nc = h5netcdf.File(str(path), "r", swmr=True)
+        try:
+            ds = xr.open_dataset(xr.backends.H5NetCDFStore(nc))
+        except BaseException:
+            nc.close()
+            raise
+        state = OPEN_OR_INTERRUPTED
+    if STEPS_WRITTEN in ds.variables:
+        n = int(ds[STEPS_WRITTEN].values)
+        ds = ds.drop_vars(STEPS_WRITTEN)
+        if TIME in ds.dims and ds.sizes[TIME] != n:
+            ds = ds.isel({TIME: slice(0, n)})
+        ds.attrs[STEPS_WRITTEN] = n
+    ds.attrs["file_state"] = state
+    return ds
+
+
+def recover(
+    path: str | os.PathLike[str], out: str | os.PathLike[str] | None = None
+) -> Path:
+    """Rewrite a (possibly interrupted) results file as a plain, trimmed netCDF4 file.
+
+    The complete steps are copied to a temporary file that then replaces ``out`` atomically,
+    so a kill during ``recover`` loses nothing.
+
+    Parameters
+    ----------
+    path : str or Path
+        The results file to read.
+    out : str or Path, optional
+        Where to write; default: replace ``path`` itself.
+
+    Returns
+    -------
+    Path
+        The written file, readable by ``xarray.open_dataset(out, engine="h5netcdf")``.
+    """
+    src = Path(path)
+    dst = Path(out) if out is not None else src
+    tmp = dst.with_name(f".{dst.name}.recover-{os.getpid()}")
+    with open_results(src) as ds:
+        ds = ds.copy()
+        ds.attrs.pop("file_state", None)
+        n = int(ds.attrs.pop(STEPS_WRITTEN, ds.sizes.get(TIME, 0)))
+        ds.attrs["recovered_steps"] = n
+        for var in ds.variables.values():
+            # Chunk sizes larger than the trimmed length are invalid for a fixed dimension.
+            var.encoding.pop("chunksizes", None)
+            var.encoding.pop("unlimited_dims", None)
+        try:
+            ds.to_netcdf(tmp, engine="h5netcdf", unlimited_dims=[TIME])
+            os.replace(tmp, dst)
+        except BaseException:
+            tmp.unlink(missing_ok=True)
+            raise
+    return dst

@@ -1,0 +1,114 @@
+"""Summary statistics of a run over time."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import xarray as xr
+
+from floatline.results.writer import TIME
+
+STATISTIC = "statistic"
+STATISTICS = ("min", "max", "mean", "std")
+
+
+def statistics(
+    ds: xr.Dataset,
+    variables: Sequence[str] | None = None,
+    *,
+    time_range: tuple[float, float] | None = None,
+) -> xr.Dataset:
+    """Minimum, maximum, mean and standard deviation over time, with the times of the extremes.
+
+    For every time-dependent numeric variable ``v`` of ``ds`` with dimensions ``(time, *rest)``
+    the result holds
+
+    - ``v`` with dimensions ``(statistic, *rest)``, ``statistic = ["min", "max", "mean", "std"]``
+      and the units of ``v``; ``std`` is the population standard deviation
+      ``sqrt(mean((v - mean(v))^2))`` over the ``N`` samples (divisor ``N``);
+    - ``v_time_of_min`` and ``v_time_of_max`` with dimensions ``rest``: the time [s] of the
+      first sample that reaches the extreme.
+
+    NaN samples (e.g. of a diverged step) are skipped. Variables are processed one at a time, so
+    memory is bounded by the largest variable. A sweep concatenates these datasets along a
+    ``case`` dimension.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A run, e.g. from :func:`floatline.results.open_results`.
+    variables : sequence of str, optional
+        Variables to summarise (default: every numeric variable with a ``time`` dimension).
+    time_range : (float, float), optional
+        Only samples with ``t0 <= time <= t1`` [s] (e.g. to skip the start-up transient).
+    """
+    if TIME not in ds.dims:
+        raise ValueError(f"ds has dimensions {tuple(ds.dims)}; expected a 'time' dimension")
+    if variables is None:
+        names = [
+            str(n)
+            for n, v in ds.data_vars.items()
+            if TIME in v.dims and v.dtype.kind in "iuf"
+        ]
+    else:
+        names = list(variables)
+        for n in names:
+            if n not in ds.data_vars:
+                raise ValueError(f"variables: {n!r} is not a data variable of ds")
+            if TIME not in ds[n].dims or ds[n].dtype.kind not in "iuf":
+                raise ValueError(
+                    f"variables: {n!r} has dims {ds[n].dims} and dtype {ds[n].dtype}; "
+                    "expected a numeric variable with a 'time' dimension"
+                )
+    if time_range is not None:
+        t0, t1 = time_range
+        if not t0 <= t1:
+            raise ValueError(f"time_range={time_range!r}: expected t0 <= t1")
+        ds = ds.sel({TIME: slice(t0, t1)})
+    if ds.sizes[TIME] == 0:
+        raise ValueError("statistics: no samples in the selected time range")
+
+    times = np.asarray(ds[TIME].values)
+    out = xr.Dataset(coords={STATISTIC: list(STATISTICS)})
+    for name in names:
+        var = ds[name].load()
+        data = np.asarray(var.values, dtype="f8")
+        axis = var.dims.index(TIME)
+        data = np.moveaxis(data, axis, 0)
+        rest = tuple(d for d in var.dims if d != TIME)
+        valid = ~np.isnan(data)
+        any_valid = valid.any(axis=0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            vmin = np.where(any_valid, np.nanmin(np.where(valid, data, np.inf), axis=0), np.nan)
+            vmax = np.where(any_valid, np.nanmax(np.where(valid, data, -np.inf), axis=0), np.nan)
+            count = valid.sum(axis=0)
+            total = np.where(valid, data, 0.0).sum(axis=0)
+            mean = np.where(count > 0, total / np.maximum(count, 1), np.nan)
+            dev = np.where(valid, data - mean, 0.0)
+            std = np.where(count > 0, np.sqrt((dev**2).sum(axis=0) / np.maximum(count, 1)), np.nan)
+        imin = np.argmin(np.where(valid, data, np.inf), axis=0)
+        imax = np.argmax(np.where(valid, data, -np.inf), axis=0)
+        tmin = np.where(any_valid, times[imin], np.nan)
+        tmax = np.where(any_valid, times[imax], np.nan)
+        attrs = dict(var.attrs)
+        coords = {d: var.coords[d] for d in rest if d in var.coords}
+        out[name] = xr.DataArray(
+            np.stack([vmin, vmax, mean, std]), dims=(STATISTIC, *rest), coords=coords,
+            attrs=attrs,
+        )
+        tunits = ds[TIME].attrs.get("units", "s")
+        label = attrs.get("long_name", name)
+        out[f"{name}_time_of_min"] = xr.DataArray(
+            tmin, dims=rest, coords=coords,
+            attrs={"units": tunits, "long_name": f"time of the minimum of {label}"},
+        )
+        out[f"{name}_time_of_max"] = xr.DataArray(
+            tmax, dims=rest, coords=coords,
+            attrs={"units": tunits, "long_name": f"time of the maximum of {label}"},
+        )
+    out.attrs.update({k: v for k, v in ds.attrs.items() if k in ("model_name", "model_sha256")})
+    out.attrs["time_start"] = float(times[0])
+    out.attrs["time_end"] = float(times[-1])
+    out.attrs["n_samples"] = int(times.size)
+    return out

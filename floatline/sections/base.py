@@ -18,6 +18,7 @@ distance of the water line from the section centre, ``d = −Z_rel/c``: the imme
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
@@ -107,40 +108,54 @@ class Section(Protocol):
         ...
 
 
+#: Poses are evaluated in blocks of about this many values per temporary array: numpy
+#: temporaries that fit in the CPU cache are several times faster than 10^5-long ones
+#: (measured on the project machine: 0.5 against 3 ns per element and operation).
+BLOCK_VALUES = 4096
+
+Kernel = Callable[
+    [FloatArray, FloatArray, FloatArray, FloatArray],
+    tuple[FloatArray | float, ...],
+]
+
+
 @dataclass(frozen=True)
-class Pose:
-    """Poses reduced to the unit up-direction and the water-line distance (flat arrays).
+class Poses:
+    """Checked poses, flattened; an input that was a scalar is kept as a 0-d array.
 
     Attributes
     ----------
     shape : tuple of int
-        Broadcast shape of the inputs, for reshaping the results.
-    c : ndarray
-        sqrt(T23² + T33²), the cosine of the pitch [-].
-    n_y, n_z : ndarray
-        Unit up-direction in the section plane [-] (arbitrary (0, 1) where c = 0).
-    d : ndarray
-        Distance of the water line from the section centre along n [m], clipped to
-        [−2·extent, 2·extent] (beyond that the section is wholly dry or wet anyway).
+        Broadcast shape of ``(z_rel, t23, t33)``, the shape of every result.
+    size : int
+        Number of poses.
+    z_rel, t23, t33 : ndarray
+        Each of length ``size`` or 0-d [m], [-], [-].
     """
 
     shape: tuple[int, ...]
-    c: FloatArray
-    n_y: FloatArray
-    n_z: FloatArray
-    d: FloatArray
+    size: int
+    z_rel: FloatArray
+    t23: FloatArray
+    t33: FloatArray
+
+    def block(self, start: int, stop: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The poses ``start:stop`` (0-d inputs are passed through)."""
+        return tuple(  # type: ignore[return-value]
+            a if a.ndim == 0 else a[start:stop] for a in (self.z_rel, self.t23, self.t33)
+        )
 
 
 def _first_bad(name: str, arr: FloatArray, bad: NDArray[np.bool_], expected: str) -> ValueError:
     idx = np.unravel_index(int(np.argmax(bad)), arr.shape) if arr.ndim else ()
+    where = f"[{', '.join(str(int(i)) for i in idx)}]" if idx else ""
     return ValueError(
-        f"{name}{list(idx) if idx else ''} = {arr[idx]!r} ({int(bad.sum())} such value(s)): "
-        f"expected {expected}"
+        f"{name}{where} = {arr[idx]!r} ({int(bad.sum())} such value(s)): expected {expected}"
     )
 
 
-def prepare_pose(z_rel: ArrayLike, t23: ArrayLike, t33: ArrayLike, extent: float) -> Pose:
-    """Broadcast, check and normalise poses.
+def broadcast_poses(z_rel: ArrayLike, t23: ArrayLike, t33: ArrayLike) -> Poses:
+    """Broadcast and check poses.
 
     Parameters
     ----------
@@ -149,8 +164,57 @@ def prepare_pose(z_rel: ArrayLike, t23: ArrayLike, t33: ArrayLike, extent: float
         (wholly dry / wholly submerged), NaN rejected.
     t23, t33 : array_like
         Global-Z components of the local axes i2 and i3 [-]; must be finite.
+    """
+    arrays = [np.asarray(a, dtype=np.float64) for a in (z_rel, t23, t33)]
+    try:
+        shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    except ValueError as exc:
+        raise ValueError(
+            f"z_rel, t23, t33 have shapes {arrays[0].shape}, {arrays[1].shape}, "
+            f"{arrays[2].shape}: expected shapes that broadcast together"
+        ) from exc
+    size = int(np.prod(shape, dtype=np.int64))
+    flat: list[FloatArray] = []
+    for a, name in zip(arrays, ("z_rel", "t23", "t33"), strict=True):
+        # One pass over the data in the usual case: a sum is finite iff no value is NaN/inf
+        # (barring overflow, which the exact test below then sorts out).
+        if not np.isfinite(a.sum()):
+            if name == "z_rel":
+                bad, expected = np.isnan(a), "a number [m], not NaN"
+            else:
+                bad, expected = ~np.isfinite(a), "a finite number"
+            if bad.any():
+                raise _first_bad(name, a, bad, expected)
+        if a.size == 1:
+            flat.append(a.reshape(()))
+        elif a.shape == shape:
+            flat.append(a.ravel())
+        else:
+            flat.append(np.broadcast_to(a, shape).ravel())
+    return Poses(shape, size, flat[0], flat[1], flat[2])
+
+
+def normalise(
+    z_rel: FloatArray, t23: FloatArray, t33: FloatArray, extent: float
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """Reduce poses to ``(c, n_y, n_z, d)``.
+
+    Parameters
+    ----------
+    z_rel, t23, t33 : ndarray
+        Poses (broadcastable) [m], [-], [-].
     extent : float
         Largest distance of any point of the section from its centre [m].
+
+    Returns
+    -------
+    c : ndarray
+        sqrt(T23² + T33²), the cosine of the pitch [-].
+    n_y, n_z : ndarray
+        Unit up-direction in the section plane [-] ((0, 1) where c = 0).
+    d : ndarray
+        Distance of the water line from the section centre along n [m], clipped to
+        [−2·extent, 2·extent] (beyond that the section is wholly dry or wet anyway).
 
     Notes
     -----
@@ -159,43 +223,42 @@ def prepare_pose(z_rel: ArrayLike, t23: ArrayLike, t33: ArrayLike, extent: float
     ``0 < −Z_rel`` is then all or nothing). Its derivatives with respect to Z_rel are
     returned as zero (the true derivative is a Dirac pulse at Z_rel = 0).
     """
-    try:
-        z, ty, tz = np.broadcast_arrays(
-            np.asarray(z_rel, dtype=np.float64),
-            np.asarray(t23, dtype=np.float64),
-            np.asarray(t33, dtype=np.float64),
-        )
-    except ValueError as exc:
-        raise ValueError(
-            f"z_rel, t23, t33 have shapes {np.shape(z_rel)}, {np.shape(t23)}, "
-            f"{np.shape(t33)}: expected shapes that broadcast together"
-        ) from exc
-    shape = z.shape
-    z = z.ravel()
-    ty = ty.ravel()
-    tz = tz.ravel()
-    nan_z = np.isnan(z)
-    if nan_z.any():
-        raise _first_bad("z_rel", z.reshape(shape), nan_z.reshape(shape), "a number [m], not NaN")
-    for name, arr in (("t23", ty), ("t33", tz)):
-        bad = ~np.isfinite(arr)
-        if bad.any():
-            raise _first_bad(name, arr.reshape(shape), bad.reshape(shape), "a finite number")
-    c = np.sqrt(ty * ty + tz * tz)
+    z_rel, t23, t33 = np.broadcast_arrays(z_rel, t23, t33)
+    c = np.sqrt(t23 * t23 + t33 * t33)
     lim = 2.0 * extent
     vertical = c == 0.0
     if vertical.any():
         safe = np.where(vertical, 1.0, c)
-        n_y = np.where(vertical, 0.0, ty / safe)
-        n_z = np.where(vertical, 1.0, tz / safe)
-        d = np.where(vertical, np.where(z < 0.0, lim, -lim), -z / safe)
+        n_y = np.where(vertical, 0.0, t23 / safe)
+        n_z = np.where(vertical, 1.0, t33 / safe)
+        d = np.where(vertical, np.where(z_rel < 0.0, lim, -lim), -z_rel / safe)
     else:
         inv = 1.0 / c
-        n_y = ty * inv
-        n_z = tz * inv
-        d = -z * inv
-    np.clip(d, -lim, lim, out=d)
-    return Pose(shape, c, n_y, n_z, d)
+        n_y = t23 * inv
+        n_z = t33 * inv
+        d = -z_rel * inv
+    d = np.clip(d, -lim, lim)
+    return c, n_y, n_z, d
+
+
+def evaluate(
+    kernel: Kernel, poses: Poses, extent: float, block: int = BLOCK_VALUES
+) -> Immersion:
+    """Run ``kernel(c, n_y, n_z, d)`` over the poses block by block.
+
+    The kernel returns the seven :class:`Immersion` fields in declaration order, each of
+    the block's length or a scalar. The loop is over blocks of ``block`` poses, not over
+    poses: every block is one set of vectorised numpy operations.
+    """
+    out = np.empty((7, poses.size))
+    step = max(1, int(block))
+    for start in range(0, poses.size, step):
+        stop = min(start + step, poses.size)
+        z, ty, tz = poses.block(start, stop)
+        values = kernel(*normalise(z, ty, tz, extent))
+        for k, v in enumerate(values):
+            out[k, start:stop] = v
+    return Immersion(*(row.reshape(poses.shape) for row in out))
 
 
 def darea_from_waterline(waterline: FloatArray, c: FloatArray) -> FloatArray:
@@ -221,7 +284,3 @@ def buoyancy_moment(
     a = immersion.area
     return np.asarray(a * (immersion.y_b * np.asarray(t33) - immersion.z_b * np.asarray(t23)))
 
-
-def reshape_immersion(shape: tuple[int, ...], **fields: FloatArray) -> Immersion:
-    """Build an :class:`Immersion` with every flat field reshaped to ``shape``."""
-    return Immersion(**{k: np.reshape(v, shape) for k, v in fields.items()})

@@ -22,9 +22,9 @@ from numpy.typing import ArrayLike
 from floatline.sections.base import (
     FloatArray,
     Immersion,
+    broadcast_poses,
     darea_from_waterline,
-    prepare_pose,
-    reshape_immersion,
+    evaluate,
 )
 
 #: Below this half-angle [rad] α − sinα cosα is summed as a series (avoids cancellation).
@@ -119,23 +119,30 @@ class Circle:
         Immersion
             See :class:`floatline.sections.Immersion`; ``roll_stiffness`` is exactly 0.
         """
+        return evaluate(self._kernel, broadcast_poses(z_rel, t23, t33), self.radius)
+
+    def _kernel(
+        self, c: FloatArray, n_y: FloatArray, n_z: FloatArray, d: FloatArray
+    ) -> tuple[FloatArray | float, ...]:
         r = self.radius
-        pose = prepare_pose(z_rel, t23, t33, r)
-        s = np.clip(pose.d * (1.0 / r), -1.0, 1.0)
+        s = np.clip(d * (1.0 / r), -1.0, 1.0)
         sin_a = np.sqrt((1.0 - s) * (1.0 + s))
         alpha = np.arccos(-s)
-        area = (r * r) * _segment_area_factor(alpha, s, sin_a)
-        q_u = (-2.0 / 3.0 * r**3) * (sin_a * sin_a * sin_a)
-        # u_B = q_u/A_S; where A_S = 0 the first moment is 0 too and r_B is set to 0.
-        u_b = np.divide(q_u, area, out=np.zeros_like(area), where=area > 0.0)
+        area = _segment_area_factor(alpha, s, sin_a)
+        area *= r * r
+        # u_B = ∫u dA / A_S; where A_S = 0 the first moment is 0 too, and so is r_B.
+        u_b = sin_a * sin_a
+        u_b *= sin_a
+        u_b *= -2.0 / 3.0 * r**3
+        u_b /= np.maximum(area, np.finfo(np.float64).tiny)
         waterline = (2.0 * r) * sin_a
-        return reshape_immersion(
-            pose.shape,
-            area=area,
-            wetted_perimeter=(2.0 * r) * alpha,
-            y_b=u_b * pose.n_y,
-            z_b=u_b * pose.n_z,
-            waterline=waterline,
-            darea_dzrel=darea_from_waterline(waterline, pose.c),
-            roll_stiffness=np.zeros_like(area),
+        alpha *= 2.0 * r
+        return (
+            area,
+            alpha,
+            u_b * n_y,
+            u_b * n_z,
+            waterline,
+            darea_from_waterline(waterline, c),
+            0.0,
         )

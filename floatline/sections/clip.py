@@ -100,6 +100,7 @@ class PolygonClipper:
         self.weights = np.column_stack(
             [c, 2.0 * c * y[:-1], 2.0 * c * z[:-1], np.hypot(dy, dz), c * dy, c * dz]
         )
+        self.weights_t = np.ascontiguousarray(self.weights.T)
 
     def clip(self, n_y: FloatArray, n_z: FloatArray, d: FloatArray) -> HalfPlaneClip:
         """Clip by the half-planes n·p < d, one per pose.
@@ -112,40 +113,39 @@ class PolygonClipper:
             (P,) distance of the water line from the section centre along n [m].
         """
         n_poses = n_y.shape[0]
+        n_edges = self.n_vertices
         u = np.column_stack([n_y, n_z]) @ self.yz  # (P, N+1) heights above the centre
         wet = u < d[:, None]
         w0 = wet[:, :-1]
         w1 = wet[:, 1:]
-        full = (w0 & w1).astype(np.float64)
-        sums = full @ self.weights  # (P, 6)
-        rows, cols = np.nonzero(w0 != w1)
-        # Partly wet edges: one crossing each.
+        sums = (w0 & w1).astype(np.float64) @ self.weights  # wholly wet edges, (P, 6)
+        # Partly wet edges, one crossing each: flat index k = row·N + edge in (P, N), and
+        # k + row in the (P, N+1) vertex arrays.
+        k = np.flatnonzero(w0 != w1)
+        rows = k // n_edges
+        cols = k - rows * n_edges
+        kv = k + rows
         d_r = d[rows]
-        s_i = u[rows, cols] - d_r
-        s_j = u[rows, cols + 1] - d_r
-        exits = w0[rows, cols]
+        s_i = u.ravel().take(kv) - d_r
+        s_j = u.ravel().take(kv + 1) - d_r
+        exits = wet.ravel().take(kv)
         t_x = s_i / (s_i - s_j)
-        t0 = np.where(exits, 0.0, t_x)
-        t1 = np.where(exits, t_x, 1.0)
-        f = t1 - t0
-        h = f * (t1 + t0)
-        w = self.weights[cols]
-        ny_r = n_y[rows]
-        nz_r = n_z[rows]
-        v_x = nz_r * (self.y0[cols] + t_x * self.dy[cols]) - ny_r * (
-            self.z0[cols] + t_x * self.dz[cols]
-        )
-        sign = np.where(exits, 1.0, -1.0)
-        sv = sign * v_x
+        f = np.where(exits, t_x, 1.0 - t_x)
+        h = np.where(exits, t_x * t_x, 1.0 - t_x * t_x)
+        w = self.weights_t
+        v_x = n_z.take(rows) * (self.y0.take(cols) + t_x * self.dy.take(cols)) - n_y.take(
+            rows
+        ) * (self.z0.take(cols) + t_x * self.dz.take(cols))
+        sv = np.where(exits, v_x, -v_x)
         sv2 = sv * v_x
 
         def acc(weights: FloatArray) -> FloatArray:
-            return np.bincount(rows, weights=weights, minlength=n_poses)
+            return np.asarray(np.bincount(rows, weights=weights, minlength=n_poses), np.float64)
 
-        p_area = acc(f * w[:, 0])
-        p_y = acc(f * w[:, 1] + h * w[:, 4])
-        p_z = acc(f * w[:, 2] + h * w[:, 5])
-        p_len = acc(f * w[:, 3])
+        p_area = acc(f * w[0].take(cols))
+        p_y = acc(f * w[1].take(cols) + h * w[4].take(cols))
+        p_z = acc(f * w[2].take(cols) + h * w[5].take(cols))
+        p_len = acc(f * w[3].take(cols))
         j1 = acc(sv)
         j2 = acc(sv2)
         j3 = acc(sv2 * v_x)

@@ -17,11 +17,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from floatline.sections.base import (
+    BLOCK_VALUES,
     FloatArray,
     Immersion,
+    broadcast_poses,
     darea_from_waterline,
-    prepare_pose,
-    reshape_immersion,
+    evaluate,
 )
 from floatline.sections.clip import PolygonClipper
 
@@ -97,7 +98,9 @@ def _validate_half_offsets(half_offsets: ArrayLike) -> FloatArray:
         )
     size = float(np.max(np.abs(pts)))
     if size == 0.0:
-        raise ValueError("SymmetricPolygon half_offsets are all zero: expected a section of size > 0")
+        raise ValueError(
+            "SymmetricPolygon half_offsets are all zero: expected a section of size > 0"
+        )
     for k in (0, -1):
         if abs(pts[k, 0]) <= _AXIS_SNAP * size:
             pts[k, 0] = 0.0
@@ -175,6 +178,8 @@ class SymmetricPolygon:
         self.perimeter = float(2.0 * np.hypot(*np.diff(half, axis=0).T).sum())
         self._extent = float(np.max(np.hypot(verts[:, 0], verts[:, 1])))
         self._clipper = PolygonClipper(verts)
+        # Keep each (poses, vertices) temporary of a block near BLOCK_VALUES values.
+        self._block = max(512, 16 * BLOCK_VALUES // (verts.shape[0] + 1))
 
     def __repr__(self) -> str:
         return f"SymmetricPolygon(half_offsets=<{self._half.shape[0]} points>)"
@@ -195,22 +200,24 @@ class SymmetricPolygon:
         t23, t33 : array_like
             Global-Z components of the local axes i2, i3 [-] (norm = cos pitch).
         """
-        pose = prepare_pose(z_rel, t23, t33, self._extent)
-        cl = self._clipper.clip(pose.n_y, pose.n_z, pose.d)
-        # Round-off can leave a sliver of −1e−16 A or A (1 + 1e−16); keep 0 <= A_S <= A.
-        area = np.clip(cl.area, 0.0, self.area)
-        pos = area > 0.0
-        y_b = np.divide(cl.q_y, area, out=np.zeros_like(area), where=pos)
-        z_b = np.divide(cl.q_z, area, out=np.zeros_like(area), where=pos)
-        roll = pose.c * (cl.i_w + pose.n_y * cl.q_y + pose.n_z * cl.q_z)
-        return reshape_immersion(
-            pose.shape,
-            area=area,
-            wetted_perimeter=cl.wetted,
-            y_b=y_b,
-            z_b=z_b,
-            waterline=cl.waterline,
-            darea_dzrel=darea_from_waterline(cl.waterline, pose.c),
-            roll_stiffness=roll,
+        return evaluate(
+            self._kernel, broadcast_poses(z_rel, t23, t33), self._extent, self._block
         )
 
+    def _kernel(
+        self, c: FloatArray, n_y: FloatArray, n_z: FloatArray, d: FloatArray
+    ) -> tuple[FloatArray | float, ...]:
+        cl = self._clipper.clip(n_y, n_z, d)
+        # Round-off can leave a sliver of −1e−16 A or A (1 + 1e−16); keep 0 <= A_S <= A.
+        area = np.clip(cl.area, 0.0, self.area)
+        inv_area = 1.0 / np.maximum(area, np.finfo(np.float64).tiny)
+        roll = c * (cl.i_w + n_y * cl.q_y + n_z * cl.q_z)
+        return (
+            area,
+            cl.wetted,
+            cl.q_y * inv_area,
+            cl.q_z * inv_area,
+            cl.waterline,
+            darea_from_waterline(cl.waterline, c),
+            roll,
+        )

@@ -36,9 +36,9 @@ from numpy.typing import ArrayLike
 from floatline.sections.base import (
     FloatArray,
     Immersion,
+    broadcast_poses,
     darea_from_waterline,
-    prepare_pose,
-    reshape_immersion,
+    evaluate,
 )
 
 
@@ -97,11 +97,15 @@ class Rectangle:
         t23, t33 : array_like
             Global-Z components of the local axes i2, i3 [-] (norm = cos pitch).
         """
+        extent = 0.5 * math.hypot(self.breadth, self.height)
+        return evaluate(self._kernel, broadcast_poses(z_rel, t23, t33), extent)
+
+    def _kernel(
+        self, c: FloatArray, n_y: FloatArray, n_z: FloatArray, d: FloatArray
+    ) -> tuple[FloatArray | float, ...]:
         a0, e0 = 0.5 * self.breadth, 0.5 * self.height
-        pose = prepare_pose(z_rel, t23, t33, math.hypot(a0, e0))
-        d = pose.d
-        ay = np.abs(pose.n_y)
-        az = np.abs(pose.n_z)
+        ay = np.abs(n_y)
+        az = np.abs(n_z)
         swap = ay > az
         p = np.where(swap, az, ay)
         q = np.where(swap, ay, az)
@@ -133,19 +137,18 @@ class Rectangle:
         v1 = (y1 - p * d) * inv_q
         v2 = (y2 - p * d) * inv_q
         i_w = (v2 * v2 * v2 - v1 * v1 * v1) / 3.0
-        roll = pose.c * (i_w + p * qy + q * qz)
-        qy_out = np.where(swap, qz, qy) * np.where(pose.n_y < 0.0, -1.0, 1.0)
-        qz_out = np.where(swap, qy, qz) * np.where(pose.n_z < 0.0, -1.0, 1.0)
-        pos = area > 0.0
-        y_b = np.divide(qy_out, area, out=np.zeros_like(area), where=pos)
-        z_b = np.divide(qz_out, area, out=np.zeros_like(area), where=pos)
-        return reshape_immersion(
-            pose.shape,
-            area=area,
-            wetted_perimeter=wetted,
-            y_b=y_b,
-            z_b=z_b,
-            waterline=waterline,
-            darea_dzrel=darea_from_waterline(waterline, pose.c),
-            roll_stiffness=roll,
+        roll = c * (i_w + p * qy + q * qz)
+        qy_out = np.where(swap, qz, qy)
+        qz_out = np.where(swap, qy, qz)
+        np.copysign(qy_out, qy_out * n_y, out=qy_out)
+        np.copysign(qz_out, qz_out * n_z, out=qz_out)
+        inv_area = 1.0 / np.maximum(area, np.finfo(np.float64).tiny)
+        return (
+            area,
+            wetted,
+            qy_out * inv_area,
+            qz_out * inv_area,
+            waterline,
+            darea_from_waterline(waterline, c),
+            roll,
         )

@@ -245,13 +245,10 @@ class ResultsWriter:
                 sizes[dim] = int(value)
                 continue
             cattrs: dict[str, Any] = {}
-            if (
-                isinstance(value, tuple)
-                and len(value) == 2
-                and isinstance(value[1], Mapping)
-            ):
-                value, cattrs = value[0], dict(value[1])
-            arr = np.asarray(value)
+            raw: Any = value
+            if isinstance(raw, tuple) and len(raw) == 2 and isinstance(raw[1], Mapping):
+                raw, cattrs = raw[0], dict(raw[1])
+            arr = np.asarray(raw)
             if arr.ndim != 1 or arr.size < 1:
                 raise ValueError(
                     f"coords[{dim!r}] has shape {arr.shape}: expected a 1-D array of labels "

@@ -1,0 +1,393 @@
+"""The sea: Airy components on a given depth, with wave-zone treatment, ramp and current.
+
+For component j with phase θ_j = ω_j t − k_j (X cos β_j + Y sin β_j) + φ_j and depth h the
+linear (Airy) potential is
+
+    Φ_j = −(g a_j / ω_j) cosh(k_j (Z + h)) / cosh(k_j h) sin θ_j,
+
+so that η = −(1/g) ∂Φ/∂t at Z = 0 gives η_j = a_j cos θ_j, and
+
+    u_h = a ω cosh(k(Z+h))/sinh(kh) cos θ (cos β, sin β),   u_z = −a ω sinh(k(Z+h))/sinh(kh) sin θ,
+    ∂u_h/∂t = −a ω² cosh(k(Z+h))/sinh(kh) sin θ (cos β, sin β),
+    ∂u_z/∂t = −a ω² sinh(k(Z+h))/sinh(kh) cos θ,
+    p_dyn = −ρ ∂Φ/∂t = ρ g a cosh(k(Z+h))/cosh(kh) cos θ        (positive under a crest).
+
+The depth ratios are evaluated as exponentials, cosh(k(Z+h))/sinh(kh) =
+e^{kZ} (1 + e^{−2k(Z+h)}) / (1 − e^{−2kh}), which cannot overflow for any kh; deep water
+(h = ∞) uses e^{kZ}. Seed: "an adequate description of the wave kinematics in the wave zone"
+(kinematics at the buoyancy centre of each sub-element, introduction and §1.3).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import StrEnum
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from floatline.constants import SEA_WATER_DENSITY, STANDARD_GRAVITY
+from floatline.waves._trig import sincos
+from floatline.waves.components import WaveComponents, regular_wave
+from floatline.waves.current import Current
+from floatline.waves.discretise import Discretisation, discretise
+from floatline.waves.dispersion import _check_depth, wave_number
+from floatline.waves.spectra import Spectrum
+from floatline.waves.spreading import CosineSpreading
+
+_TWO_PI = 2.0 * math.pi
+#: Elements of the phase matrix per block of points (keeps the work arrays in cache).
+_BLOCK_ELEMENTS = 32768
+#: Floor of e^{2kZ} in the finite-depth ratio (far below any value that matters).
+_TINY = 1e-300
+
+
+class WaveZone(StrEnum):
+    """Treatment of the kinematics near and above Z = 0.
+
+    WHEELER: evaluate at the stretched height Z' = (Z − η) h/(h + η) (deep water Z − η), so the
+    surface values equal Airy's at Z = 0 and the seabed stays at −h.
+    VERTICAL: for 0 < Z <= η use the values at Z = 0.
+    EXTRAPOLATED: for 0 < Z <= η extend the values at Z = 0 linearly with their vertical
+    gradient there.
+    AIRY: the linear formulas at Z as they are (exponential growth above Z = 0).
+
+    In every mode a point above the instantaneous surface (Z > η) gets zero wave kinematics
+    and zero dynamic pressure.
+    """
+
+    WHEELER = "wheeler"
+    VERTICAL = "vertical"
+    EXTRAPOLATED = "extrapolated"
+    AIRY = "airy"
+
+
+@dataclass(frozen=True, eq=False)
+class Kinematics:
+    """Wave kinematics at n points (current not included).
+
+    Attributes
+    ----------
+    elevation : ndarray (n,)
+        Surface elevation η above each point's (X, Y) [m].
+    velocity : ndarray (n, 3)
+        Water particle velocity u [m/s], global axes.
+    acceleration : ndarray (n, 3)
+        Local acceleration ∂u/∂t [m/s²], global axes.
+    dynamic_pressure : ndarray (n,)
+        p_dyn = −ρ ∂Φ/∂t [Pa] (total pressure is p_dyn − ρ g Z).
+    submerged : ndarray (n,) of bool
+        Z <= η; where False all the other fields but ``elevation`` are zero.
+    """
+
+    elevation: NDArray[np.float64]
+    velocity: NDArray[np.float64]
+    acceleration: NDArray[np.float64]
+    dynamic_pressure: NDArray[np.float64]
+    submerged: NDArray[np.bool_]
+
+
+def _check_positive(name: str, value: float, unit: str) -> float:
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
+        raise ValueError(f"{name} = {value!r}: expected a positive number [{unit}]")
+    return float(value)
+
+
+class Sea:
+    """Linear waves (a set of Airy components) on water of a given depth, plus current.
+
+    Parameters
+    ----------
+    components : WaveComponents or None
+        The wave components; None for still water.
+    depth : float
+        Water depth h [m]; ``float('inf')`` for deep water.
+    gravity : float
+        g [m/s²].
+    water_density : float
+        ρ [kg/m³] (the dynamic pressure includes it).
+    wave_zone : {"wheeler", "vertical", "extrapolated", "airy"}
+        Treatment of the kinematics near the surface, see :class:`WaveZone`.
+    ramp_duration : float
+        T_r [s] >= 0 of the start-up ramp r(t) = ½ (1 − cos(π t/T_r)) for 0 <= t < T_r (0 for
+        t < 0, 1 after). η, u and p_dyn are multiplied by r(t); the acceleration is the exact
+        time derivative of the ramped velocity, r ∂u/∂t + ṙ u.
+    current : Current or None
+        Steady current, returned separately by :meth:`current_velocity`.
+    """
+
+    def __init__(
+        self,
+        components: WaveComponents | None = None,
+        depth: float = math.inf,
+        gravity: float = STANDARD_GRAVITY,
+        water_density: float = SEA_WATER_DENSITY,
+        wave_zone: WaveZone | str = WaveZone.WHEELER,
+        ramp_duration: float = 0.0,
+        current: Current | None = None,
+    ) -> None:
+        self.depth = _check_depth(depth)
+        self.gravity = _check_positive("gravity", gravity, "m/s^2")
+        self.water_density = _check_positive("water_density", water_density, "kg/m^3")
+        try:
+            self.wave_zone = WaveZone(wave_zone)
+        except ValueError as exc:
+            raise ValueError(
+                f"wave_zone = {wave_zone!r}: expected one of "
+                f"{', '.join(repr(z.value) for z in WaveZone)}"
+            ) from exc
+        if not (math.isfinite(ramp_duration) and ramp_duration >= 0.0):
+            raise ValueError(f"ramp_duration = {ramp_duration!r}: expected a time >= 0 [s]")
+        self.ramp_duration = float(ramp_duration)
+        if current is not None and not isinstance(current, Current):
+            raise ValueError(f"current = {current!r}: expected a Current or None")
+        if components is not None and not isinstance(components, WaveComponents):
+            raise ValueError(f"components = {components!r}: expected WaveComponents or None")
+        self.current = current
+        self.components = components
+        self.deep = math.isinf(self.depth)
+
+        if components is None:
+            a = w = beta = phi = np.zeros(0)
+        else:
+            a, w = components.amplitude, components.omega
+            beta, phi = components.direction, components.phase
+        k = wave_number(w, self.depth, self.gravity)
+        self.wave_numbers = k
+        self._a = np.ascontiguousarray(a)
+        self._omega = np.ascontiguousarray(w)
+        self._phase = np.ascontiguousarray(phi)
+        self._k = k
+        self._kx, self._ky = k * np.cos(beta), k * np.sin(beta)
+        cb, sb = np.cos(beta), np.sin(beta)
+        rho_g = self.water_density * self.gravity
+        aw, aw2 = a * w, a * w * w
+        if self.deep:
+            # Ch = Sh = Cp = e^{kZ}: cos-products give u_x, u_y, p, a_z; sin-products a_x, a_y, u_z.
+            self._w_cos = np.column_stack([aw * cb, aw * sb, rho_g * a, -aw2])
+            self._w_sin = np.column_stack([-aw2 * cb, -aw2 * sb, -aw])
+        else:
+            h = self.depth
+            tanh_kh = np.tanh(k * h)
+            inv_d1 = 1.0 / (-np.expm1(-2.0 * k * h))  # 1 / (1 − e^{−2kh})
+            # With Ch_ = e^{kZ} + e^{−k(Z+2h)} and Sh_ = e^{kZ} − e^{−k(Z+2h)}:
+            # cosh(k(Z+h))/sinh(kh) = Ch_/D1 and sinh(k(Z+h))/sinh(kh) = Sh_/D1, D1 = 1 − e^{−2kh}.
+            self._w_cos = np.column_stack([aw * cb * inv_d1, aw * sb * inv_d1,
+                                           rho_g * a * tanh_kh * inv_d1])
+            self._w_sin = np.column_stack([-aw2 * cb * inv_d1, -aw2 * sb * inv_d1])
+            self._w_ss = -aw * inv_d1    # u_z = −Σ aω Sh sinθ
+            self._w_cs = -aw2 * inv_d1   # a_z = −Σ aω² Sh cosθ
+            self._q = np.exp(-2.0 * k * h)  # e^{−2kh} (0 when it underflows)
+            self._needs_floor = bool(np.any(k * h > 300.0))
+
+    # ------------------------------------------------------------------ construction helpers
+    @classmethod
+    def still_water(cls, depth: float = math.inf, **kwargs: object) -> Sea:
+        """A sea without waves (current may still be given)."""
+        return cls(None, depth, **kwargs)  # type: ignore[arg-type]
+
+    @classmethod
+    def regular(
+        cls,
+        height: float,
+        period: float,
+        direction: float = 0.0,
+        phase: float = 0.0,
+        depth: float = math.inf,
+        **kwargs: object,
+    ) -> Sea:
+        """A regular Airy wave of height H [m], period T [s], direction β [rad], phase φ [rad]."""
+        return cls(regular_wave(height, period, direction, phase), depth, **kwargs)  # type: ignore[arg-type]
+
+    @classmethod
+    def irregular(
+        cls,
+        spectrum: Spectrum,
+        n_components: int,
+        seed: int | None,
+        spreading: CosineSpreading | tuple[float, int] | None = None,
+        discretisation: Discretisation = "equal_dw",
+        omega_range: tuple[float, float] | None = None,
+        direction: float = 0.0,
+        depth: float = math.inf,
+        **kwargs: object,
+    ) -> Sea:
+        """An irregular sea from ``spectrum``; see :func:`floatline.waves.discretise`.
+
+        ``n_components`` is per direction: with spreading ``(s, n_directions)`` the sea has
+        ``n_components * n_directions`` components.
+        """
+        comps = discretise(
+            spectrum, n_components, seed, direction=direction, spreading=spreading,
+            discretisation=discretisation, omega_range=omega_range,
+        )
+        return cls(comps, depth, **kwargs)  # type: ignore[arg-type]
+
+    # ------------------------------------------------------------------ evaluation
+    @property
+    def n_components(self) -> int:
+        return int(self._a.size)
+
+    def ramp(self, t: float) -> tuple[float, float]:
+        """Ramp factor r(t) and its rate ṙ(t) [1/s]."""
+        tr = self.ramp_duration
+        if tr == 0.0 or t >= tr:
+            return 1.0, 0.0
+        if t <= 0.0:
+            return 0.0, 0.0
+        x = math.pi * t / tr
+        return 0.5 * (1.0 - math.cos(x)), 0.5 * math.pi / tr * math.sin(x)
+
+    def _phase_matrix(
+        self, x: NDArray[np.float64], y: NDArray[np.float64], t: float
+    ) -> NDArray[np.float64]:
+        """θ (n, m) = ω t + φ − k_x X − k_y Y, with ω t + φ reduced modulo 2π first."""
+        base = np.remainder(self._omega * t + self._phase, _TWO_PI)
+        theta = np.multiply.outer(x, -self._kx)
+        theta -= np.multiply.outer(y, self._ky)
+        theta += base
+        return theta
+
+    def elevation(self, x: ArrayLike, y: ArrayLike, t: float) -> NDArray[np.float64]:
+        """Surface elevation η(X, Y, t) [m] at points (n,) (ramp included)."""
+        xa = np.atleast_1d(np.asarray(x, dtype=float))
+        ya = np.atleast_1d(np.asarray(y, dtype=float))
+        xa, ya = np.broadcast_arrays(xa, ya)
+        r, _ = self.ramp(float(t))
+        theta = self._phase_matrix(xa.ravel(), ya.ravel(), float(t))
+        np.cos(theta, out=theta)
+        return (r * (theta @ self._a)).reshape(xa.shape)
+
+    def current_velocity(self, z: ArrayLike) -> NDArray[np.float64]:
+        """Current velocity (n, 3) [m/s] at heights Z (n,) [m]; zeros without current."""
+        if self.current is None:
+            return np.zeros((*np.atleast_1d(np.asarray(z, dtype=float)).shape, 3))
+        return self.current.velocity(z)
+
+    def kinematics(self, points: ArrayLike, t: float) -> Kinematics:
+        """Wave kinematics at ``points`` (n, 3) [m] (global X, Y, Z) at time ``t`` [s].
+
+        One sin/cos evaluation of the (n, n_components) phase matrix serves η, u, ∂u/∂t and
+        p_dyn; the sums over components are matrix products. The points are processed in
+        blocks that keep the work arrays in cache. Points below the seabed are evaluated at
+        Z = −h.
+        """
+        p = np.asarray(points, dtype=float)
+        if p.ndim != 2 or p.shape[1] != 3:
+            raise ValueError(f"points have shape {p.shape}: expected (n, 3) global X, Y, Z [m]")
+        t = float(t)
+        if not math.isfinite(t):
+            raise ValueError(f"t = {t!r}: expected a finite time [s]")
+        n = p.shape[0]
+        r, rdot = self.ramp(t)
+        phase_rows = np.vstack(
+            [-self._kx, -self._ky, np.remainder(self._omega * t + self._phase, _TWO_PI)]
+        )
+        eta = np.empty(n)
+        vel = np.empty((n, 3))
+        acc = np.empty((n, 3))
+        pdyn = np.empty(n)
+        rows = max(1, _BLOCK_ELEMENTS // max(1, self.n_components))
+        for i0 in range(0, n, rows):
+            sl = slice(i0, min(n, i0 + rows))
+            self._block(p[sl], phase_rows, r, eta[sl], vel[sl], acc[sl], pdyn[sl])
+
+        if rdot != 0.0:
+            acc *= r
+            acc += rdot * vel
+        elif r != 1.0:
+            acc *= r
+        if r != 1.0:
+            vel *= r
+            pdyn *= r
+        submerged = p[:, 2] <= eta
+        dry = ~submerged
+        if np.any(dry):
+            vel[dry] = 0.0
+            acc[dry] = 0.0
+            pdyn[dry] = 0.0
+        return Kinematics(eta, vel, acc, pdyn, submerged)
+
+    def _block(
+        self,
+        p: NDArray[np.float64],
+        phase_rows: NDArray[np.float64],
+        r: float,
+        eta: NDArray[np.float64],
+        vel: NDArray[np.float64],
+        acc: NDArray[np.float64],
+        pdyn: NDArray[np.float64],
+    ) -> None:
+        """Kinematics of one block of points, unramped except for η (written into the outs)."""
+        z = p[:, 2]
+        # θ = [X, Y, 1] @ [−k_x; −k_y; ωt + φ]: one matrix product for the whole phase matrix.
+        xy1 = np.ones((p.shape[0], 3))
+        xy1[:, :2] = p[:, :2]
+        s_mat, c_mat = sincos(xy1 @ phase_rows)
+
+        np.matmul(c_mat, self._a, out=eta)
+        eta *= r
+        h = self.depth
+        zc = z if self.deep else np.maximum(z, -h)
+        mode = self.wave_zone
+        dz: NDArray[np.float64] | None = None
+        if mode is WaveZone.WHEELER:
+            if self.deep:
+                ze = zc - eta
+            else:
+                ze = (zc - eta) * (h / np.maximum(h + eta, 1e-9 * h))
+            ze = np.minimum(ze, 0.0)
+        elif mode is WaveZone.AIRY:
+            ze = np.minimum(zc, eta)
+        else:
+            ze = np.minimum(zc, 0.0)
+            if mode is WaveZone.EXTRAPOLATED:
+                dz = np.clip(np.minimum(zc, eta), 0.0, None)
+
+        k = self._k
+        e1 = np.multiply.outer(ze, k)
+        np.exp(e1, out=e1)  # E1 = e^{kZ}
+        if self.deep:
+            if dz is not None:
+                e1 *= 1.0 + np.multiply.outer(dz, k)
+            c_mat *= e1
+            s_mat *= e1
+            rc = c_mat @ self._w_cos  # u_x, u_y, p, a_z
+            rs = s_mat @ self._w_sin  # a_x, a_y, u_z
+            vel[:, 0], vel[:, 1], vel[:, 2] = rc[:, 0], rc[:, 1], rs[:, 2]
+            acc[:, 0], acc[:, 1], acc[:, 2] = rs[:, 0], rs[:, 1], rc[:, 3]
+            pdyn[:] = rc[:, 2]
+            return
+        # e^{−k(Z+2h)} = e^{−2kh} / E1 (<= e^{−kh} for Z >= −h). Where e^{−2kh} underflows
+        # (kh > ~350) the term is zero; the floor on E1 then keeps 0/0 away.
+        if self._needs_floor:
+            e3 = np.maximum(e1, _TINY)
+            np.divide(self._q, e3, out=e3)
+        else:
+            e3 = np.divide(self._q, e1)
+        e2 = np.subtract(e1, e3)  # Sh_ = e^{kZ} − e^{−k(Z+2h)} = sinh(k(Z+h)) 2 / e^{kh}
+        e1 += e3                  # Ch_ = e^{kZ} + e^{−k(Z+2h)} = cosh(k(Z+h)) 2 / e^{kh}
+        if dz is not None:
+            dzk = np.multiply.outer(dz, k)
+            ch = e1 + dzk * e2
+            e2 += dzk * e1
+            e1 = ch
+        ss = s_mat * e2
+        e2 *= c_mat           # C Sh_
+        s_mat *= e1           # S Ch_
+        c_mat *= e1           # C Ch_
+        rc = c_mat @ self._w_cos  # u_x, u_y, p
+        rs = s_mat @ self._w_sin  # a_x, a_y
+        vel[:, 0], vel[:, 1] = rc[:, 0], rc[:, 1]
+        np.matmul(ss, self._w_ss, out=vel[:, 2])
+        acc[:, 0], acc[:, 1] = rs[:, 0], rs[:, 1]
+        np.matmul(e2, self._w_cs, out=acc[:, 2])
+        pdyn[:] = rc[:, 2]
+
+    def __repr__(self) -> str:
+        return (
+            f"Sea({self.n_components} components, depth={self.depth} m, "
+            f"wave_zone={self.wave_zone.value!r}, ramp_duration={self.ramp_duration} s, "
+            f"current={self.current!r})"
+        )

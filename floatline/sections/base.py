@@ -150,7 +150,8 @@ def _first_bad(name: str, arr: FloatArray, bad: NDArray[np.bool_], expected: str
     idx = np.unravel_index(int(np.argmax(bad)), arr.shape) if arr.ndim else ()
     where = f"[{', '.join(str(int(i)) for i in idx)}]" if idx else ""
     return ValueError(
-        f"{name}{where} = {arr[idx]!r} ({int(bad.sum())} such value(s)): expected {expected}"
+        f"{name}{where} = {float(arr[idx])!r} ({int(bad.sum())} such value(s)): "
+        f"expected {expected}"
     )
 
 
@@ -178,7 +179,9 @@ def broadcast_poses(z_rel: ArrayLike, t23: ArrayLike, t33: ArrayLike) -> Poses:
     for a, name in zip(arrays, ("z_rel", "t23", "t33"), strict=True):
         # One pass over the data in the usual case: a sum is finite iff no value is NaN/inf
         # (barring overflow, which the exact test below then sorts out).
-        if not np.isfinite(a.sum()):
+        with np.errstate(invalid="ignore", over="ignore"):
+            total = a.sum()
+        if not np.isfinite(total):
             if name == "z_rel":
                 bad, expected = np.isnan(a), "a number [m], not NaN"
             else:
@@ -223,7 +226,7 @@ def normalise(
     ``0 < −Z_rel`` is then all or nothing). Its derivatives with respect to Z_rel are
     returned as zero (the true derivative is a Dirac pulse at Z_rel = 0).
     """
-    z_rel, t23, t33 = np.broadcast_arrays(z_rel, t23, t33)
+    z_rel, t23, t33 = (np.atleast_1d(a) for a in np.broadcast_arrays(z_rel, t23, t33))
     c = np.sqrt(t23 * t23 + t33 * t33)
     lim = 2.0 * extent
     vertical = c == 0.0

@@ -365,8 +365,11 @@ class Torsethaugen(Spectrum):
             h2 = math.sqrt(1.0 - rps**2) * hs
             m2 = 4.0 * (1.0 - 0.7 * math.exp(-hs / 3.0))
             s4 = max(0.01, 0.08 * (1.0 - math.exp(-hs / 3.0)))
-            tp2 = (16.0 * s4 * 0.4**n / (_g0(n, m2) * h2 * h2)) ** (-1.0 / (n - 1.0))
-            secondary = _Peak(h2, max(2.5, tp2), 1.0, n, m2)
+            tp2 = 2.5
+            if h2 > 0.0:
+                tp2 = max(tp2, float(16.0 * s4 * 0.4**n / (_g0(n, m2) * h2 * h2))
+                          ** (-1.0 / (n - 1.0)))
+            secondary = _Peak(h2, tp2, 1.0, n, m2)
         return primary, secondary
 
     @property

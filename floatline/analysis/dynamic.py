@@ -1,0 +1,319 @@
+"""Dynamic time-domain analysis: Newmark (average acceleration) and HHT-alpha.
+
+Equilibrium at the end of a step, HHT form (Hilber, Hughes & Taylor 1977) with
+``alpha`` in [-1/3, 0] (``alpha = 0`` is the trapezoidal Newmark rule)::
+
+    M a_{n+1} + (1 + alpha) g_{n+1} - alpha g_n = 0,   g = f_int(u) + C v - f_ext(t)
+    beta = (1 - alpha)^2 / 4,   gamma = 1/2 - alpha
+
+with the Newmark relations ``a_{n+1} = (du - dt v_n - dt^2 (1/2 - beta) a_n) / (beta dt^2)``
+and ``v_{n+1} = v_n + dt ((1 - gamma) a_n + gamma a_{n+1})`` for the step increment ``du``.
+Newton iterations on ``du`` use the effective tangent
+``K_eff = M / (beta dt^2) + (1 + alpha) gamma / (beta dt) C + (1 + alpha) K``. M, C, K and
+``f_ext`` are re-evaluated at every iteration, so state-dependent (immersion-dependent)
+added mass and damping from the extra-terms hook enter both the residual and the tangent.
+
+Rotations: the rotational part of ``du`` is the sum of the spatial incremental rotation
+vectors of the step's iterations (each applied exactly, ``R <- exp(skew(dtheta)) R``);
+angular velocity and acceleration are spatial (global axes) and the gyroscopic term
+``omega x J omega`` is neglected, appropriate for slender lines where rotary inertia is
+small.
+
+A step that does not converge within ``max_iterations`` is redone as two half steps,
+recursively up to ``max_halvings`` times; every halving is reported in ``events``.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from floatline.analysis.newton import ConvergenceError, NewtonOptions, Norms, correction_norms
+from floatline.fem.assembly import Factorization, SingularMatrixError
+from floatline.fem.structure import State
+from floatline.fem.system import Evaluation, FESystem
+
+FloatArray = NDArray[np.float64]
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class TimeScheme:
+    """HHT-alpha parameters; ``alpha = 0`` is Newmark's average acceleration rule.
+
+    Attributes
+    ----------
+    alpha : float
+        In [-1/3, 0]; more negative damps high frequencies more.
+    """
+
+    alpha: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not -1.0 / 3.0 - 1e-12 <= self.alpha <= 0.0:
+            raise ValueError(f"alpha = {self.alpha!r}: expected in [-1/3, 0] (HHT)")
+
+    @property
+    def beta(self) -> float:
+        return (1.0 - self.alpha) ** 2 / 4.0
+
+    @property
+    def gamma(self) -> float:
+        return 0.5 - self.alpha
+
+    @classmethod
+    def newmark(cls) -> TimeScheme:
+        """Average acceleration (trapezoidal) rule: beta = 1/4, gamma = 1/2."""
+        return cls(0.0)
+
+    @classmethod
+    def hht(cls, alpha: float = -0.05) -> TimeScheme:
+        return cls(alpha)
+
+
+@dataclass(frozen=True)
+class StepEvent:
+    """A reported incident during time stepping."""
+
+    time: float
+    dt: float
+    message: str
+
+
+@dataclass
+class TimeHistory:
+    """Stored response.
+
+    Attributes
+    ----------
+    time : (n_out,)
+    position : (n_out, n_node, 3)
+    rotation : (n_out, n_node, 3, 3)
+    velocity, acceleration : (n_out, n_node, 6)
+    iterations : list of int
+        Newton iterations of every (sub)step taken.
+    events : list of StepEvent
+        Step halvings and other incidents.
+    state : State
+        The final state.
+    """
+
+    time: FloatArray
+    position: FloatArray
+    rotation: FloatArray
+    velocity: FloatArray
+    acceleration: FloatArray
+    iterations: list[int] = field(default_factory=list)
+    events: list[StepEvent] = field(default_factory=list)
+    state: State | None = None
+
+
+class _Stepper:
+    def __init__(self, system: FESystem, scheme: TimeScheme, options: NewtonOptions) -> None:
+        self.system = system
+        self.scheme = scheme
+        self.opts = options
+        self.factor: Factorization | None = None
+        self.factor_dt: float | None = None
+
+    def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
+        v = state.velocity.reshape(-1)
+        return ev.f_int - ev.f_ext + self.system.matvec(ev.damping, v)
+
+    def step(
+        self, state_n: State, g_n: FloatArray, t_n: float, dt: float
+    ) -> tuple[bool, State, FloatArray, int, Norms]:
+        sysm = self.system
+        free = sysm.free
+        a_, b_, c_ = self.scheme.alpha, self.scheme.beta, self.scheme.gamma
+        v_n = state_n.velocity.reshape(-1).copy()
+        acc_n = state_n.acceleration.reshape(-1).copy()
+        t1 = t_n + dt
+        s = state_n.copy()
+        dd = np.where(free, dt * v_n + 0.5 * dt * dt * acc_n, 0.0)
+        sysm.apply_increment(s, dd)
+        sysm.apply_prescribed(s, t1)
+        norms = Norms(np.inf, 0.0, np.inf, np.inf)
+        last_res = np.inf
+        c_m = 1.0 / (b_ * dt * dt)
+        c_c = (1.0 + a_) * c_ / (b_ * dt)
+        c_k = 1.0 + a_
+        du_t, du_r = np.inf, np.inf
+        for it in range(1, self.opts.max_iterations + 1):
+            acc1 = (dd - dt * v_n - dt * dt * (0.5 - b_) * acc_n) * c_m
+            vel1 = v_n + dt * ((1.0 - c_) * acc_n + c_ * acc1)
+            sv = s.velocity.reshape(-1)
+            sa = s.acceleration.reshape(-1)
+            sv[free] = vel1[free]
+            sa[free] = acc1[free]
+            ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True)
+            inertia = sysm.matvec(ev.mass, sa)
+            g = ev.f_int - ev.f_ext + sysm.matvec(ev.damping, sv)
+            r = -(inertia + (1.0 + a_) * g - a_ * g_n)
+            r[~free] = 0.0
+            ref = max(
+                float(np.linalg.norm(ev.f_ext[free])),
+                float(np.linalg.norm(ev.f_int[free])),
+                float(np.linalg.norm(inertia[free])),
+            )
+            norms = Norms(float(np.linalg.norm(r)), ref, du_t, du_r)
+            if not np.isfinite(norms.residual):
+                return False, s, g, it, norms
+            if it > 1 and norms.converged(self.opts, sysm.length_scale):
+                return True, s, g, it - 1, norms
+            need = (
+                self.factor is None
+                or not self.opts.modified
+                or self.factor_dt != dt
+                or norms.residual > self.opts.refactor_ratio * last_res
+            )
+            if need:
+                parts = ev.mass + ev.damping + ev.damping_tangent + ev.stiffness
+                scales = (
+                    [c_m] * len(ev.mass)
+                    + [c_c] * (len(ev.damping) + len(ev.damping_tangent))
+                    + [c_k] * len(ev.stiffness)
+                )
+                try:
+                    self.factor = sysm.assembler.factorize(sysm.assembler.assemble(parts, scales))
+                except SingularMatrixError as exc:
+                    self.factor = None
+                    log.debug("singular effective tangent at t = %g: %s", t1, exc)
+                    return False, s, g, it, norms
+                self.factor_dt = dt
+            last_res = norms.residual
+            assert self.factor is not None
+            delta = np.where(free, self.factor.solve(r), 0.0)
+            if not np.all(np.isfinite(delta)):
+                return False, s, g, it, norms
+            dd += delta
+            sysm.apply_increment(s, delta)
+            du_t, du_r = correction_norms(delta, free)
+        return False, s, g, self.opts.max_iterations, norms
+
+
+def initial_acceleration(system: FESystem, state: State, t: float) -> None:
+    """Solve ``M a0 = f_ext - f_int - C v0`` for the free DOF (in place on ``state``).
+
+    Leaves ``state.acceleration`` unchanged where M is singular (no rotary inertia).
+    """
+    ev = system.evaluate(state, t, 1.0, matrices=True, dynamic=True)
+    v = state.velocity.reshape(-1)
+    rhs = ev.f_ext - ev.f_int - system.matvec(ev.damping, v)
+    rhs[~system.free] = 0.0
+    try:
+        fac = system.assembler.factorize(system.assembler.assemble(ev.mass))
+    except SingularMatrixError:
+        log.info("mass matrix singular: initial acceleration left as given")
+        return
+    a = fac.solve(rhs)
+    if np.all(np.isfinite(a)):
+        acc = state.acceleration.reshape(-1)
+        acc[system.free] = a[system.free]
+
+
+def solve_dynamic(
+    system: FESystem,
+    t_end: float,
+    dt: float,
+    state: State | None = None,
+    t_start: float = 0.0,
+    scheme: TimeScheme | None = None,
+    options: NewtonOptions | None = None,
+    max_halvings: int = 6,
+    output_every: int = 1,
+    solve_initial_acceleration: bool = True,
+    callback: Callable[[State], None] | None = None,
+) -> TimeHistory:
+    """Integrate from ``t_start`` to ``t_end`` with steps ``dt`` [s].
+
+    Parameters
+    ----------
+    system : FESystem
+    t_end, dt : float
+        End time and time step [s].
+    state : State or None
+        Initial state (e.g. a static equilibrium), not modified; default undeformed at rest.
+    scheme : TimeScheme
+        Newmark (default) or HHT-alpha.
+    options : NewtonOptions
+        ``modified=True`` reuses the factorised effective tangent across iterations and
+        steps while convergence is fast.
+    max_halvings : int
+        Step halvings allowed for a step that does not converge.
+    output_every : int
+        Store every k-th step (the first and last state are always stored).
+    solve_initial_acceleration : bool
+        Start from the acceleration in equilibrium with the initial state.
+    callback : callable or None
+        Called with the state after every stored step.
+    """
+    if not (np.isfinite(dt) and dt > 0.0):
+        raise ValueError(f"dt = {dt!r}: expected a positive time step [s]")
+    if not t_end > t_start:
+        raise ValueError(f"t_end = {t_end!r}: expected later than t_start = {t_start!r}")
+    if output_every < 1:
+        raise ValueError(f"output_every = {output_every!r}: expected >= 1")
+    scheme = scheme or TimeScheme()
+    opts = options or NewtonOptions()
+    st = state.copy() if state is not None else system.initial_state()
+    system.apply_prescribed(st, t_start)
+    if solve_initial_acceleration:
+        initial_acceleration(system, st, t_start)
+    stepper = _Stepper(system, scheme, opts)
+    ev0 = system.evaluate(st, t_start, 1.0, matrices=True, dynamic=True)
+    g = stepper.g_vector(ev0, st)
+    n_steps = int(np.ceil((t_end - t_start) / dt - 1e-9))
+    times = [t_start]
+    pos = [st.position.copy()]
+    rot = [st.rotation.copy()]
+    vel = [st.velocity.copy()]
+    acc = [st.acceleration.copy()]
+    hist_its: list[int] = []
+    events: list[StepEvent] = []
+
+    def advance(
+        s: State, g_n: FloatArray, t: float, h: float, depth: int
+    ) -> tuple[State, FloatArray]:
+        ok, s1, g1, its, norms = stepper.step(s, g_n, t, h)
+        if ok:
+            hist_its.append(its)
+            return s1, g1
+        if depth >= max_halvings:
+            raise ConvergenceError(
+                f"dynamic step from t = {t:.6g} s with dt = {h:.3g} s did not converge after "
+                f"{max_halvings} halvings; {norms.describe()}"
+            )
+        events.append(StepEvent(t, h, f"step did not converge ({norms.describe()}); halved"))
+        log.info("t = %.6g s: step dt = %.3g s did not converge; halving", t, h)
+        s_mid, g_mid = advance(s, g_n, t, h / 2.0, depth + 1)
+        return advance(s_mid, g_mid, t + h / 2.0, h / 2.0, depth + 1)
+
+    t = t_start
+    for k in range(1, n_steps + 1):
+        h = min(dt, t_end - t) if k == n_steps else dt
+        st, g = advance(st, g, t, h, 0)
+        t = t_start + k * dt if k < n_steps else t_end
+        st.time = t
+        if k % output_every == 0 or k == n_steps:
+            times.append(t)
+            pos.append(st.position.copy())
+            rot.append(st.rotation.copy())
+            vel.append(st.velocity.copy())
+            acc.append(st.acceleration.copy())
+            if callback is not None:
+                callback(st)
+    return TimeHistory(
+        time=np.array(times),
+        position=np.array(pos),
+        rotation=np.array(rot),
+        velocity=np.array(vel),
+        acceleration=np.array(acc),
+        iterations=hist_its,
+        events=events,
+        state=st,
+    )

@@ -1,0 +1,84 @@
+"""Newton-Raphson options, convergence test and the error raised when it fails."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+class ConvergenceError(RuntimeError):
+    """Equilibrium iterations did not converge; the message says where and by how much."""
+
+
+@dataclass(frozen=True)
+class NewtonOptions:
+    """Equilibrium-iteration settings.
+
+    Attributes
+    ----------
+    max_iterations : int
+        Iterations per load or time step before the step is cut.
+    force_tolerance : float
+        Converged when ``|r| <= force_tolerance * F_ref`` (Euclidean norms over free DOF),
+        ``F_ref`` the largest of the norms of the external, internal and inertia forces.
+    displacement_tolerance : float
+        ... and ``|du| <= displacement_tolerance * L`` (translations; L the structure's
+        size) and ``|dtheta| <= displacement_tolerance`` [rad] for the last correction.
+    line_search : bool
+        Energy line search ``du . r(u + s du)`` in every static iteration. Off by default:
+        full Newton steps converge faster on the usual problems, and the static driver
+        retries a failed load step with the line search on before it halves the step.
+    modified : bool
+        Modified Newton: keep the factorised tangent while the residual falls fast
+        (ratio below ``refactor_ratio``), refactorise otherwise.
+    refactor_ratio : float
+        See ``modified``.
+    """
+
+    max_iterations: int = 25
+    force_tolerance: float = 1e-7
+    displacement_tolerance: float = 1e-8
+    line_search: bool = False
+    modified: bool = False
+    refactor_ratio: float = 0.2
+
+    def __post_init__(self) -> None:
+        if self.max_iterations < 1:
+            raise ValueError(f"max_iterations = {self.max_iterations!r}: expected >= 1")
+        for name in ("force_tolerance", "displacement_tolerance", "refactor_ratio"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0.0):
+                raise ValueError(f"{name} = {v!r}: expected a positive number")
+
+
+@dataclass(frozen=True)
+class Norms:
+    """Norms of one iteration."""
+
+    residual: float
+    reference: float
+    translation: float
+    rotation: float
+
+    def converged(self, opts: NewtonOptions, length_scale: float) -> bool:
+        return (
+            self.residual <= opts.force_tolerance * max(self.reference, 1e-300)
+            and self.translation <= opts.displacement_tolerance * length_scale
+            and self.rotation <= opts.displacement_tolerance
+        )
+
+    def describe(self) -> str:
+        return (
+            f"|r| = {self.residual:.3e} (reference force {self.reference:.3e}), last correction "
+            f"|du| = {self.translation:.3e} m, |dtheta| = {self.rotation:.3e} rad"
+        )
+
+
+def correction_norms(du: FloatArray, free: NDArray[np.bool_]) -> tuple[float, float]:
+    """Norms of the translational and rotational parts of a correction (free DOF)."""
+    d = np.where(free, du, 0.0).reshape(-1, 6)
+    return float(np.linalg.norm(d[:, :3])), float(np.linalg.norm(d[:, 3:]))

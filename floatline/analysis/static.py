@@ -1,0 +1,185 @@
+"""Static equilibrium by Newton-Raphson with load incrementation and line search.
+
+The load factor ``lambda`` goes from 0 to 1 in steps; gravity, point loads, prescribed
+offsets and (through ``load_factor``) the extra-terms hook (buoyancy, current) are scaled by
+it. In each step Newton iterations solve ``f_ext(lambda) - f_int(u) = 0`` with the
+consistent tangent ``K = K_struct + K_load-correction``. A step that does not converge is
+halved (down to ``min_step``); then :class:`ConvergenceError` says at which load factor,
+after how many iterations, and with which residual it stopped.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from floatline.analysis.newton import ConvergenceError, NewtonOptions, Norms, correction_norms
+from floatline.fem.assembly import SingularMatrixError
+from floatline.fem.structure import State
+from floatline.fem.system import Evaluation, FESystem
+
+FloatArray = NDArray[np.float64]
+log = logging.getLogger(__name__)
+
+
+@dataclass
+class StaticResult:
+    """Outcome of a static analysis.
+
+    Attributes
+    ----------
+    state : State
+        The equilibrium state (with its element kinematics).
+    load_factors : list of float
+        Accepted load factors.
+    iterations : list of int
+        Newton iterations per accepted step.
+    cuts : int
+        Number of step halvings.
+    """
+
+    state: State
+    load_factors: list[float] = field(default_factory=list)
+    iterations: list[int] = field(default_factory=list)
+    cuts: int = 0
+
+
+def _norms(system: FESystem, ev: Evaluation, du: FloatArray | None) -> Norms:
+    free = system.free
+    r = ev.residual[free]
+    ref = max(float(np.linalg.norm(ev.f_ext[free])), float(np.linalg.norm(ev.f_int[free])))
+    t, rot = correction_norms(du, free) if du is not None else (np.inf, np.inf)
+    return Norms(float(np.linalg.norm(r)), ref, t, rot)
+
+
+def newton_static(
+    system: FESystem,
+    state: State,
+    t: float,
+    load_factor: float,
+    options: NewtonOptions,
+) -> tuple[bool, int, Norms]:
+    """Newton iterations at one load factor, in place on ``state``.
+
+    Returns (converged, iterations, last norms).
+    """
+    asm = system.assembler
+    free = system.free
+    ev = system.evaluate(state, t, load_factor)
+    du: FloatArray | None = None
+    fac = None
+    norms = _norms(system, ev, None)
+    for it in range(1, options.max_iterations + 1):
+        r = np.where(free, ev.residual, 0.0)
+        if fac is None or not options.modified:
+            try:
+                fac = asm.factorize(asm.assemble(ev.stiffness))
+            except SingularMatrixError as exc:
+                log.debug("singular tangent at load factor %g: %s", load_factor, exc)
+                return False, it, norms
+        du = np.where(free, fac.solve(r), 0.0)
+        if not np.all(np.isfinite(du)):
+            return False, it, norms
+        g0 = float(du @ r)
+        trial = state.copy()
+        system.apply_increment(trial, du)
+        ev_new = system.evaluate(trial, t, load_factor)
+        s = 1.0
+        if options.line_search and g0 > 0.0:
+            # energy line search (Crisfield 1991, sec. 9.3): shorten the step while it
+            # overshoots, i.e. while g(s) = du . r(u + s du) is strongly negative
+            for _ in range(4):
+                g = float(du @ np.where(free, ev_new.residual, 0.0))
+                if g >= -0.8 * g0:
+                    break
+                s = float(np.clip(s * g0 / (g0 - g), 0.1 * s, 0.9 * s))
+                trial = state.copy()
+                system.apply_increment(trial, s * du)
+                ev_new = system.evaluate(trial, t, load_factor)
+        _copy_into(state, trial)
+        ev = ev_new
+        norms = _norms(system, ev, s * du)
+        if norms.converged(options, system.length_scale):
+            return True, it, norms
+        if not np.isfinite(norms.residual):
+            return False, it, norms
+    return False, options.max_iterations, norms
+
+
+def _copy_into(dst: State, src: State) -> None:
+    dst.position[...] = src.position
+    dst.rotation[...] = src.rotation
+    dst.beam = src.beam
+    dst.bar = src.bar
+    dst.time = src.time
+
+
+def solve_static(
+    system: FESystem,
+    state: State | None = None,
+    n_steps: int = 10,
+    t: float = 0.0,
+    options: NewtonOptions | None = None,
+    min_step: float = 1e-4,
+) -> StaticResult:
+    """Static equilibrium with the loads ramped from 0 to 1 in ``n_steps`` increments.
+
+    Parameters
+    ----------
+    system : FESystem
+    state : State or None
+        Start state (default: undeformed). Not modified.
+    n_steps : int
+        Initial number of load increments (steps grow again after easy convergence).
+    t : float
+        Time at which prescribed displacements and time-dependent loads are taken [s].
+    options : NewtonOptions
+    min_step : float
+        Smallest load-factor increment before giving up.
+    """
+    if n_steps < 1:
+        raise ValueError(f"n_steps = {n_steps!r}: expected at least 1")
+    opts = options or NewtonOptions()
+    st = state.copy() if state is not None else system.initial_state()
+    st.velocity[...] = 0.0
+    st.acceleration[...] = 0.0
+    result = StaticResult(state=st)
+    lam = 0.0
+    dlam = 1.0 / n_steps
+    base = dlam
+    while lam < 1.0 - 1e-12:
+        step = min(dlam, 1.0 - lam)
+        trial = st.copy()
+        system.apply_prescribed(trial, t, scale=lam + step, kinematics=False)
+        ok, its, norms = newton_static(system, trial, t, lam + step, opts)
+        if not ok and not opts.line_search:
+            trial = st.copy()
+            system.apply_prescribed(trial, t, scale=lam + step, kinematics=False)
+            ok, its, norms = newton_static(
+                system, trial, t, lam + step, replace(opts, line_search=True)
+            )
+        if ok:
+            lam += step
+            _copy_into(st, trial)
+            result.load_factors.append(lam)
+            result.iterations.append(its)
+            if its <= opts.max_iterations // 4:
+                dlam = min(2.0 * dlam, max(base, dlam))
+        else:
+            result.cuts += 1
+            dlam = step / 2.0
+            log.info(
+                "static step to load factor %.4g failed (%s); halving", lam + step, norms.describe()
+            )
+            if dlam < min_step:
+                raise ConvergenceError(
+                    f"static equilibrium did not converge: stuck at load factor {lam:.6g} "
+                    f"(trying {lam + step:.6g}) after {its} iterations and {result.cuts} step "
+                    f"halvings; {norms.describe()}. Try more load steps (n_steps), a better start "
+                    "state, or check for a mechanism (unsupported DOF)."
+                )
+    system.evaluate(st, t, 1.0, matrices=False)
+    return result

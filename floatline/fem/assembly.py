@@ -1,0 +1,281 @@
+"""Sparse assembly of batched element matrices on a precomputed pattern, and the solve.
+
+The pattern is fixed when the assembler is made: every element group (beam, bar, node
+blocks) has a DOF map of shape (n_e, k); the position of each of its ``k x k`` entries in
+the global storage is computed once. An assembly is then one ``np.bincount`` per group with
+those positions as bins and the batched matrices as weights, with no loop over elements.
+
+Two storages and factorisations:
+
+* ``banded``: LAPACK general band LU (``dgbtrf``/``dgbtrs``) after a reverse Cuthill-McKee
+  renumbering of the nodes. DOF numbered along a line give a band of 11 sub- and
+  super-diagonals, so this is the fast path for hoses, risers and mooring lines; a closed
+  ring renumbered by RCM stays narrow too.
+* ``sparse``: CSC with ``scipy.sparse.linalg.splu`` for a wide band.
+
+Constrained DOF (fixed or prescribed) are removed by zeroing their rows and columns and
+putting a scaled 1 on the diagonal; the right-hand side is zero there.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, cast
+
+import numpy as np
+import scipy.sparse as sp
+from numpy.typing import NDArray
+from scipy.linalg import lapack
+from scipy.sparse.csgraph import reverse_cuthill_mckee
+from scipy.sparse.linalg import splu
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+SolverKind = Literal["auto", "banded", "sparse"]
+
+
+class SingularMatrixError(RuntimeError):
+    """The assembled tangent could not be factorised (a mechanism or zero pivot)."""
+
+
+@dataclass
+class Factorization:
+    """A factorised system matrix; :meth:`solve` returns the solution in original numbering."""
+
+    kind: str
+    data: object
+    kl: int
+    ku: int
+    perm: IntArray  # new -> old
+    iperm: IntArray  # old -> new
+
+    def solve(self, rhs: FloatArray) -> FloatArray:
+        b = rhs[self.perm]
+        if self.kind == "banded":
+            lu, piv = cast(tuple[FloatArray, IntArray], self.data)
+            x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv)
+            if info != 0:
+                raise SingularMatrixError(f"dgbtrs failed with info = {info}")
+        else:
+            x = cast(Any, self.data).solve(b)
+        return np.asarray(x)[self.iperm]
+
+
+class Assembler:
+    """Assembly and factorisation on a fixed pattern.
+
+    Parameters
+    ----------
+    n_dof : int
+        Number of global DOF.
+    groups : mapping name -> (n_e, k) int array
+        Global DOF of each element (or node block) of each group.
+    constrained : (n_dof,) bool
+        DOF removed from the system (rows and columns zeroed, unit diagonal).
+    solver : 'auto', 'banded' or 'sparse'
+        'auto' takes the banded LU when the renumbered half-bandwidth is at most
+        ``max_band``.
+    """
+
+    def __init__(
+        self,
+        n_dof: int,
+        groups: Mapping[str, IntArray],
+        constrained: NDArray[np.bool_],
+        solver: SolverKind = "auto",
+        max_band: int = 120,
+    ) -> None:
+        if solver not in ("auto", "banded", "sparse"):
+            raise ValueError(f"solver = {solver!r}: expected 'auto', 'banded' or 'sparse'")
+        self.n_dof = n_dof
+        self.groups = {k: np.asarray(v, dtype=np.int64) for k, v in groups.items()}
+        self.constrained = np.asarray(constrained, dtype=bool)
+        if self.constrained.shape != (n_dof,):
+            raise ValueError(f"constrained has shape {self.constrained.shape}: expected ({n_dof},)")
+        self.free = ~self.constrained
+        # --- renumbering (by nodes, keeping the 6 DOF of a node together)
+        rows, cols = self._coo()
+        n_node = n_dof // 6
+        g = sp.coo_matrix((np.ones(rows.size), (rows // 6, cols // 6)), shape=(n_node, n_node))
+        node_perm = np.asarray(reverse_cuthill_mckee(g.tocsr(), symmetric_mode=True), np.int64)
+        perm = (6 * node_perm[:, None] + np.arange(6)).ravel()
+        iperm = np.empty_like(perm)
+        iperm[perm] = np.arange(n_dof)
+        self.perm, self.iperm = perm, iperm
+        band = int(np.max(np.abs(iperm[rows] - iperm[cols]))) if rows.size else 0
+        self.band = band
+        if solver == "auto":
+            solver = "banded" if band <= max_band else "sparse"
+        self.kind = solver
+        self._build_positions()
+
+    def _coo(self) -> tuple[IntArray, IntArray]:
+        rs, cs = [], []
+        for dofs in self.groups.values():
+            k = dofs.shape[1]
+            rs.append(np.repeat(dofs, k, axis=1).ravel())
+            cs.append(np.tile(dofs, (1, k)).ravel())
+        diag = np.arange(self.n_dof)
+        rs.append(diag)
+        cs.append(diag)
+        return np.concatenate(rs), np.concatenate(cs)
+
+    def _build_positions(self) -> None:
+        n = self.n_dof
+        kl = ku = self.band
+        self.kl, self.ku = kl, ku
+        keep_of: dict[str, FloatArray] = {}
+        pos_of: dict[str, IntArray] = {}
+        if self.kind == "banded":
+            nrow = 2 * kl + ku + 1
+            self.size = nrow * n
+
+            def position(r: IntArray, c: IntArray) -> IntArray:
+                i, j = self.iperm[r], self.iperm[c]
+                return (kl + ku + i - j) * n + j
+
+            for name, dofs in self.groups.items():
+                k = dofs.shape[1]
+                r = np.repeat(dofs, k, axis=1).ravel()
+                c = np.tile(dofs, (1, k)).ravel()
+                pos_of[name] = position(r, c)
+                keep_of[name] = (self.free[r] & self.free[c]).astype(float)
+            diag = np.arange(n)
+            self._diag_pos = position(diag, diag)
+        else:
+            rows, cols = self._coo()
+            i, j = self.iperm[rows], self.iperm[cols]
+            key = j * n + i  # column-major: CSC order after unique
+            uniq, inverse = np.unique(key, return_inverse=True)
+            self.size = uniq.size
+            self._csc_indices = (uniq % n).astype(np.int32)
+            colcount = np.bincount(uniq // n, minlength=n)
+            self._csc_indptr = np.concatenate([[0], np.cumsum(colcount)]).astype(np.int32)
+            start = 0
+            for name, dofs in self.groups.items():
+                k = dofs.shape[1]
+                m = dofs.shape[0] * k * k
+                pos_of[name] = inverse[start : start + m]
+                r = np.repeat(dofs, k, axis=1).ravel()
+                c = np.tile(dofs, (1, k)).ravel()
+                keep_of[name] = (self.free[r] & self.free[c]).astype(float)
+                start += m
+            dkey = self.iperm * n + self.iperm  # indexed by original DOF
+            self._diag_pos = np.searchsorted(uniq, dkey)
+        self._pos = pos_of
+        self._keep = keep_of
+        # diagonal positions (indexed by original DOF) of constrained and free DOF
+        self._dpos_constrained = self._diag_pos[np.flatnonzero(self.constrained)]
+        self._dpos_free = self._diag_pos[np.flatnonzero(self.free)]
+
+    # ------------------------------------------------------------------ assembly
+    def assemble(
+        self, parts: Sequence[tuple[str, FloatArray | None]], scales: Sequence[float] | None = None
+    ) -> FloatArray:
+        """Storage array of the sum of the given batched matrices, constraints applied.
+
+        ``parts`` is a sequence of ``(group name, (n_e, k, k) array or None)``; a group
+        may appear several times (stiffness and load-correction stiffness, say).
+        ``scales`` multiplies each part (e.g. ``1/(beta dt^2)`` for the mass).
+        """
+        out = np.zeros(self.size)
+        for i, (name, mats) in enumerate(parts):
+            if mats is None:
+                continue
+            scale = 1.0 if scales is None else float(scales[i])
+            pos = self._pos.get(name)
+            if pos is None:
+                raise ValueError(f"group {name!r}: expected one of {sorted(self._pos)}")
+            w = np.asarray(mats, dtype=float).reshape(-1)
+            if w.size != pos.size:
+                raise ValueError(
+                    f"group {name!r} matrices have {w.size} entries: expected {pos.size}"
+                )
+            out += np.bincount(pos, weights=w * (self._keep[name] * scale), minlength=self.size)
+        dpos = self._dpos_constrained
+        if dpos.size:
+            dfree = out[self._dpos_free]
+            scale = float(np.mean(np.abs(dfree))) if dfree.size else 1.0
+            out[dpos] = scale if scale > 0.0 else 1.0
+        return out
+
+    def factorize(self, storage: FloatArray) -> Factorization:
+        """Factorise an assembled matrix; raises :class:`SingularMatrixError`."""
+        n = self.n_dof
+        if self.kind == "banded":
+            ab = storage.reshape(2 * self.kl + self.ku + 1, n)
+            lu, piv, info = lapack.dgbtrf(ab, self.kl, self.ku)
+            if info != 0:
+                dof = int(self.perm[info - 1])
+                raise SingularMatrixError(
+                    f"zero pivot at DOF {dof} (node {dof // 6}, dof {dof % 6}): the structure "
+                    "is a mechanism there"
+                )
+            return Factorization("banded", (lu, piv), self.kl, self.ku, self.perm, self.iperm)
+        mat = sp.csc_matrix((storage, self._csc_indices, self._csc_indptr), shape=(n, n))
+        try:
+            lu_sp = splu(mat)
+        except RuntimeError as exc:
+            raise SingularMatrixError(f"sparse LU failed: {exc}") from exc
+        return Factorization("sparse", lu_sp, 0, 0, self.perm, self.iperm)
+
+    def to_csc(
+        self, parts: Sequence[tuple[str, FloatArray | None]], constrained: bool = False
+    ) -> sp.csc_matrix:
+        """The plain sum as a CSC matrix in original numbering (for eigen analysis).
+
+        With ``constrained=False`` no constraint is applied.
+        """
+        rs, cs, vs = [], [], []
+        for name, mats in parts:
+            if mats is None:
+                continue
+            dofs = self.groups[name]
+            k = dofs.shape[1]
+            rs.append(np.repeat(dofs, k, axis=1).ravel())
+            cs.append(np.tile(dofs, (1, k)).ravel())
+            vs.append(np.asarray(mats, dtype=float).reshape(-1))
+        if not rs:
+            return sp.csc_matrix((self.n_dof, self.n_dof))
+        m = sp.coo_matrix(
+            (np.concatenate(vs), (np.concatenate(rs), np.concatenate(cs))),
+            shape=(self.n_dof, self.n_dof),
+        ).tocsc()
+        if constrained:
+            keep = sp.diags(self.free.astype(float))
+            m = (keep @ m @ keep + sp.diags(self.constrained.astype(float))).tocsc()
+        return m
+
+
+def scatter_vector(n_dof: int, dofs: IntArray, values: FloatArray) -> FloatArray:
+    """Sum element vectors (n_e, k) into a global vector (n_dof,)."""
+    out: FloatArray = np.bincount(
+        dofs.ravel(), weights=np.asarray(values, dtype=float).ravel(), minlength=n_dof
+    ).astype(float, copy=False)
+    return out
+
+
+def gather(vector: FloatArray, dofs: IntArray) -> FloatArray:
+    """Element vectors (n_e, k) from a global vector."""
+    return vector[dofs]
+
+
+def matvec(
+    n_dof: int,
+    groups: Mapping[str, IntArray],
+    parts: Sequence[tuple[str, FloatArray | None]],
+    x: FloatArray,
+) -> FloatArray:
+    """``A x`` for a sum of batched element matrices, without assembling A."""
+    out = np.zeros(n_dof)
+    for name, mats in parts:
+        if mats is None:
+            continue
+        dofs = groups[name]
+        xe = x[dofs]
+        out += np.bincount(
+            dofs.ravel(), weights=np.einsum("nij,nj->ni", mats, xe).ravel(), minlength=n_dof
+        )
+    return out

@@ -1,0 +1,106 @@
+"""Flat seabed at ``Z = -depth``: normal penalty contact and regularised Coulomb friction.
+
+Per node ``i`` with tributary length ``l_i`` (half the adjacent element lengths) and
+penetration ``p_i = -depth + offset - Z_i`` (positive into the seabed)::
+
+    F_n = k_n l_i p_i                              (upward, only where p_i > 0)
+    F_t = -mu F_n v_t / sqrt(|v_t|^2 + v_s^2)      (horizontal, opposing the sliding velocity)
+
+``k_n`` is a stiffness per unit length of line [N/m/m]; ``v_s`` [m/s] regularises the
+Coulomb law (full friction ``mu F_n`` when sliding much faster than ``v_s``). Friction
+needs a velocity, so it acts in dynamic analysis only; static analysis sees the normal
+force alone.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SeabedResponse:
+    """Nodal seabed forces and their derivatives, for the nodes in contact.
+
+    Attributes
+    ----------
+    force : (n_node, 3)
+        Force on each node [N].
+    stiffness : (n_node, 3, 3)
+        ``-dF/dx`` [N/m] (enters K).
+    damping : (n_node, 3, 3)
+        ``-dF/dv`` [N s/m] (enters C of the tangent only; the force is in ``force``).
+    """
+
+    force: FloatArray
+    stiffness: FloatArray
+    damping: FloatArray
+
+
+@dataclass(frozen=True)
+class FlatSeabed:
+    """Flat seabed.
+
+    Attributes
+    ----------
+    depth : float
+        Water depth [m]; the seabed is at ``Z = -depth``.
+    normal_stiffness : float
+        Contact stiffness per unit length of line k_n [N/m^2].
+    friction : float
+        Coulomb friction coefficient mu [-] (0 for none).
+    slip_velocity : float
+        Regularisation velocity v_s [m/s].
+    offset : float
+        Height of the contact point above the node (e.g. the pipe radius) [m].
+    """
+
+    depth: float
+    normal_stiffness: float
+    friction: float = 0.0
+    slip_velocity: float = 0.01
+    offset: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("depth", "normal_stiffness", "slip_velocity"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and v > 0.0):
+                raise ValueError(f"{name} = {v!r}: expected a positive number")
+        if not (np.isfinite(self.friction) and self.friction >= 0.0):
+            raise ValueError(f"friction = {self.friction!r}: expected a non-negative number")
+
+    def response(
+        self,
+        position: FloatArray,
+        velocity: FloatArray | None,
+        tributary_length: FloatArray,
+    ) -> SeabedResponse:
+        """Contact forces for nodes at ``position`` (n, 3) moving at ``velocity`` (n, 3)."""
+        n = position.shape[0]
+        pen = -self.depth + self.offset - position[:, 2]
+        contact = pen > 0.0
+        kn = self.normal_stiffness * tributary_length * contact
+        fn = kn * pen
+        force = np.zeros((n, 3))
+        force[:, 2] = fn
+        stiff = np.zeros((n, 3, 3))
+        stiff[:, 2, 2] = kn
+        damp = np.zeros((n, 3, 3))
+        if velocity is not None and self.friction > 0.0:
+            vt = velocity[:, :2]
+            s = np.sqrt(np.einsum("ni,ni->n", vt, vt) + self.slip_velocity**2)
+            mu = self.friction
+            force[:, :2] = -(mu * fn / s)[:, None] * vt
+            # d(F_t)/d(v_t) = -mu F_n (I/s - v v^T/s^3)
+            eye = np.eye(2)
+            dv = (mu * fn / s)[:, None, None] * (
+                eye - np.einsum("ni,nj->nij", vt, vt) / (s**2)[:, None, None]
+            )
+            damp[:, :2, :2] = dv
+            # d(F_t)/dZ = mu kn v_t / s   (F_n falls as Z rises) -> stiffness -dF/dZ
+            stiff[:, :2, 2] = -(mu * kn / s)[:, None] * vt
+        return SeabedResponse(force, stiff, damp)

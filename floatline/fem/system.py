@@ -1,0 +1,321 @@
+"""The FE system: structure + supports + loads + seabed + extra terms, evaluated per iteration.
+
+:meth:`FESystem.evaluate` returns, for one state, everything a Newton iteration needs:
+the resisting force ``f_int`` (elements and springs), the external force ``f_ext``
+(gravity, point loads, seabed contact, the extra-terms hook), and the batched stiffness,
+mass and damping matrices of each element group, ready for the :class:`Assembler` on its
+precomputed pattern. No Python loop runs over elements.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from floatline.fem.assembly import Assembler, SolverKind, matvec, scatter_vector
+from floatline.fem.extra_terms import Contribution, ElementMatrices, ExtraTerms
+from floatline.fem.loads import Gravity, NodalLoads
+from floatline.fem.rotations import exp_so3
+from floatline.fem.seabed import FlatSeabed
+from floatline.fem.shape_functions import frame_transformation
+from floatline.fem.structure import State, Structure
+from floatline.fem.supports import Supports
+
+FloatArray = NDArray[np.float64]
+Parts = list[tuple[str, FloatArray | None]]
+
+
+@dataclass
+class Evaluation:
+    """Forces and matrices of one state (global axes, global DOF)."""
+
+    f_int: FloatArray
+    f_ext: FloatArray
+    stiffness: Parts = field(default_factory=list)
+    mass: Parts = field(default_factory=list)
+    damping: Parts = field(default_factory=list)
+    #: damping that is in the tangent only (its force is already in f_ext): seabed friction
+    damping_tangent: Parts = field(default_factory=list)
+
+    @property
+    def residual(self) -> FloatArray:
+        """Static out-of-balance force ``f_ext - f_int``."""
+        return self.f_ext - self.f_int
+
+
+class FESystem:
+    """A structure with its boundary conditions and loads.
+
+    Parameters
+    ----------
+    structure : Structure
+    supports : Supports or None
+        Fixed DOF, springs, prescribed motions.
+    gravity : Gravity or None
+    loads : sequence of NodalLoads
+    seabed : FlatSeabed or None
+    extra : ExtraTerms or None
+        The hook for hydrodynamic (or any distributed, state-dependent) terms.
+    mass : 'consistent' or 'lumped'
+        Beam mass matrices (bars are always lumped unless ``bar_mass='consistent'``).
+    rayleigh : (a0, a1)
+        Rayleigh damping ``C = a0 M + a1 K`` of the structure (current structural tangent).
+    solver : 'auto', 'banded' or 'sparse'
+    """
+
+    def __init__(
+        self,
+        structure: Structure,
+        supports: Supports | None = None,
+        gravity: Gravity | None = None,
+        loads: Sequence[NodalLoads] = (),
+        seabed: FlatSeabed | None = None,
+        extra: ExtraTerms | None = None,
+        mass: Literal["consistent", "lumped"] = "consistent",
+        bar_mass: Literal["consistent", "lumped"] = "lumped",
+        rayleigh: tuple[float, float] = (0.0, 0.0),
+        solver: SolverKind = "auto",
+    ) -> None:
+        if mass not in ("consistent", "lumped"):
+            raise ValueError(f"mass = {mass!r}: expected 'consistent' or 'lumped'")
+        if bar_mass not in ("consistent", "lumped"):
+            raise ValueError(f"bar_mass = {bar_mass!r}: expected 'consistent' or 'lumped'")
+        if len(rayleigh) != 2 or min(rayleigh) < 0.0:
+            raise ValueError(f"rayleigh = {rayleigh!r}: expected (a0, a1) >= 0")
+        self.structure = structure
+        n = structure.n_node
+        self.supports = supports if supports is not None else Supports(n)
+        if self.supports.n_node != n:
+            raise ValueError(f"supports are for {self.supports.n_node} nodes: expected {n}")
+        self.gravity = gravity
+        self.loads = tuple(loads)
+        self.seabed = seabed
+        self.extra = extra
+        self.rayleigh = (float(rayleigh[0]), float(rayleigh[1]))
+        self.n_dof = structure.n_dof
+        cons = self.supports.constrained_dofs().reshape(n, 6)
+        cons[~structure.rotation_free, 3:] = True  # bar-only nodes: no rotational stiffness
+        self.constrained = cons.reshape(-1)
+        self.free = ~self.constrained
+        groups: dict[str, NDArray[np.int64]] = {}
+        if structure.beams is not None:
+            groups["beam"] = structure.beams.dofs
+        if structure.bars is not None:
+            groups["bar"] = structure.bars.dofs
+        groups["node"] = 6 * np.arange(n)[:, None] + np.arange(6)
+        self.groups = groups
+        self.assembler = Assembler(self.n_dof, groups, self.constrained, solver=solver)
+        self.beam_mass_local = (
+            structure.beams.local_mass(lumped=(mass == "lumped"))
+            if structure.beams is not None
+            else None
+        )
+        self.bar_mass = (
+            structure.bars.mass(lumped=(bar_mass == "lumped"))
+            if structure.bars is not None
+            else None
+        )
+        node_mass = np.zeros((n, 6, 6))
+        node_mass[:, np.arange(6), np.arange(6)] = structure.point_mass
+        self.node_mass = node_mass
+        springs = np.zeros((n, 6, 6))
+        springs[:, np.arange(6), np.arange(6)] = self.supports.springs
+        self.spring_matrix = springs
+        self.has_springs = bool(np.any(self.supports.springs > 0.0))
+        self.tributary = structure.tributary_length()
+        span = np.asarray(structure.nodes.max(axis=0) - structure.nodes.min(axis=0), dtype=float)
+        self.length_scale = max(float(np.linalg.norm(span)), 1e-3)
+
+    # ------------------------------------------------------------------ state updates
+    def initial_state(self) -> State:
+        """Undeformed state at rest."""
+        return State.initial(self.structure)
+
+    def apply_increment(self, state: State, du: FloatArray) -> None:
+        """``x += du_t``, ``R <- exp(skew(du_r)) R`` for every node (in place)."""
+        d = du.reshape(-1, 6)
+        state.position += d[:, :3]
+        rot = d[:, 3:]
+        moving = np.any(rot != 0.0, axis=1)
+        if np.any(moving):
+            state.rotation[moving] = exp_so3(rot[moving]) @ state.rotation[moving]
+
+    def apply_prescribed(
+        self, state: State, t: float, scale: float = 1.0, kinematics: bool = True
+    ) -> None:
+        """Put prescribed nodes at their position (and rotation) of time ``t`` times ``scale``."""
+        x0 = self.structure.nodes
+        for p in self.supports.prescribed:
+            d = scale * np.asarray(p.motion.displacement(t), dtype=float)
+            m = p.mask
+            state.position[p.node, m[:3]] = x0[p.node, m[:3]] + d[:3][m[:3]]
+            if m[3:].all():
+                state.rotation[p.node] = exp_so3(d[3:][None])[0]
+            if kinematics:
+                v = scale * np.asarray(p.motion.velocity(t), dtype=float)
+                a = scale * np.asarray(p.motion.acceleration(t), dtype=float)
+                state.velocity[p.node, m] = v[m]
+                state.acceleration[p.node, m] = a[m]
+
+    # ------------------------------------------------------------------ evaluation
+    def evaluate(
+        self,
+        state: State,
+        t: float,
+        load_factor: float = 1.0,
+        matrices: bool = True,
+        dynamic: bool = False,
+    ) -> Evaluation:
+        """Forces (and with ``matrices`` the batched K, M, C) at ``state``.
+
+        Sets ``state.beam`` and ``state.bar`` (the element kinematics) and ``state.time``.
+        """
+        st = self.structure
+        n_dof = self.n_dof
+        f_int = np.zeros(n_dof)
+        f_ext = np.zeros(n_dof)
+        ev = Evaluation(f_int, f_ext)
+        state.time = t
+        lf = float(load_factor)
+        if st.beams is not None:
+            kin, fb, kb = st.beams.internal_force(state.position, state.rotation, tangent=matrices)
+            state.beam = kin
+            f_int += scatter_vector(n_dof, st.beams.dofs, fb)
+            if matrices:
+                ev.stiffness.append(("beam", kb))
+                assert self.beam_mass_local is not None
+                lam = frame_transformation(kin.frame)
+                mb = lam.transpose(0, 2, 1) @ self.beam_mass_local @ lam
+                ev.mass.append(("beam", mb))
+        if st.bars is not None:
+            kin_b, fr, kr = st.bars.internal_force(state.position, tangent=matrices)
+            state.bar = kin_b
+            f_int += scatter_vector(n_dof, st.bars.dofs, fr)
+            if matrices:
+                ev.stiffness.append(("bar", kr))
+                ev.mass.append(("bar", self.bar_mass))
+        if matrices:
+            ev.mass.append(("node", self.node_mass))
+        # Rayleigh damping of the structure (before springs, seabed and extra terms)
+        a0, a1 = self.rayleigh
+        if matrices and (a0 > 0.0 or a1 > 0.0):
+            for name, m in ev.mass:
+                if a0 > 0.0 and m is not None:
+                    ev.damping.append((name, a0 * m))
+            for name, k in ev.stiffness:
+                if a1 > 0.0 and k is not None:
+                    ev.damping.append((name, a1 * k))
+        # springs to ground
+        if self.has_springs:
+            disp = state.displacement(st).reshape(-1)
+            f_int += self.supports.springs.reshape(-1) * disp
+            if matrices:
+                ev.stiffness.append(("node", self.spring_matrix))
+        # gravity and point loads
+        if self.gravity is not None:
+            f_ext += lf * self.gravity_vector(state)
+        for ld in self.loads:
+            f_ext += lf * ld.vector(n_dof, t)
+        # seabed
+        if self.seabed is not None:
+            resp = self.seabed.response(
+                state.position, state.velocity[:, :3] if dynamic else None, self.tributary
+            )
+            f_ext[self.groups["node"][:, :3].ravel()] += resp.force.ravel()
+            if matrices:
+                k6 = np.zeros((st.n_node, 6, 6))
+                k6[:, :3, :3] = resp.stiffness
+                ev.stiffness.append(("node", k6))
+                if dynamic:
+                    c6 = np.zeros((st.n_node, 6, 6))
+                    c6[:, :3, :3] = resp.damping
+                    ev.damping_tangent.append(("node", c6))
+        # the hook
+        if self.extra is not None:
+            contrib = self.extra.evaluate(state, t, load_factor=lf)
+            self._add_contribution(ev, contrib, matrices)
+        return ev
+
+    def _add_contribution(self, ev: Evaluation, c: Contribution, matrices: bool) -> None:
+        f = np.asarray(c.force, dtype=float)
+        if f.shape != (self.n_dof,):
+            raise ValueError(f"extra-terms force has shape {f.shape}: expected ({self.n_dof},)")
+        ev.f_ext += f
+        if not matrices:
+            return
+        for target, em in ((ev.stiffness, c.stiffness), (ev.mass, c.mass), (ev.damping, c.damping)):
+            if em is None:
+                continue
+            if not isinstance(em, ElementMatrices):
+                raise ValueError(
+                    f"extra-terms matrices {type(em).__name__}: expected ElementMatrices"
+                )
+            for name in ("beam", "bar", "node"):
+                m = getattr(em, name)
+                if m is not None:
+                    if name not in self.groups:
+                        raise ValueError(
+                            f"extra-terms {name} matrices given but the structure has no {name}s"
+                        )
+                    target.append((name, m))
+
+    def gravity_vector(self, state: State) -> FloatArray:
+        """Weight of beams (consistent, on the current secant), bars and point masses [N]."""
+        assert self.gravity is not None
+        st = self.structure
+        gvec = self.gravity.vector
+        out = np.zeros(self.n_dof)
+        if st.beams is not None:
+            b = st.beams
+            q = (b.section.mass_per_length)[:, None] * gvec  # (n, 3) N/m
+            fe = np.zeros((b.n, 12))
+            half = q * (b.length0 / 2.0)[:, None]
+            fe[:, 0:3] = half
+            fe[:, 6:9] = half
+            if self.gravity.consistent_moments:
+                kin = (
+                    state.beam
+                    if state.beam is not None
+                    else b.kinematics(state.position, state.rotation)
+                )
+                i1 = kin.frame[:, 0]
+                mom = np.cross(i1, q) * (b.length0**2 / 12.0)[:, None]
+                fe[:, 3:6] = mom
+                fe[:, 9:12] = -mom
+            out += scatter_vector(self.n_dof, b.dofs, fe)
+        if st.bars is not None:
+            r = st.bars
+            half = (r.mass_per_length * r.length0 / 2.0)[:, None] * gvec
+            out += scatter_vector(self.n_dof, r.dofs, np.concatenate([half, half], axis=1))
+        pm = st.point_mass[:, :3] * gvec
+        out.reshape(-1, 6)[:, :3] += pm
+        return out
+
+    # ------------------------------------------------------------------ helpers
+    def matvec(self, parts: Parts, x: FloatArray) -> FloatArray:
+        """``A x`` for a list of batched matrices (no assembly)."""
+        return matvec(self.n_dof, self.groups, parts, x)
+
+    def kinetic_energy(self, state: State, ev: Evaluation) -> float:
+        """``1/2 v^T M v`` with the mass matrices of ``ev`` [J]."""
+        v = state.velocity.reshape(-1)
+        return 0.5 * float(v @ self.matvec(ev.mass, v))
+
+    def strain_energy(self, state: State) -> float:
+        """Elastic energy of beams, bars and springs [J]."""
+        e = 0.0
+        st = self.structure
+        if st.beams is not None:
+            e += float(
+                np.sum(st.beams.strain_energy(st.beams.kinematics(state.position, state.rotation)))
+            )
+        if st.bars is not None:
+            e += float(np.sum(st.bars.strain_energy(st.bars.kinematics(state.position))))
+        if self.has_springs:
+            d = state.displacement(st).reshape(-1)
+            e += 0.5 * float(np.sum(self.supports.springs.reshape(-1) * d * d))
+        return e

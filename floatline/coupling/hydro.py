@@ -1,0 +1,356 @@
+"""The seed's §6: hydrodynamic loads integrated consistently into the finite elements.
+
+:class:`HydroCoupling` is an :class:`floatline.fem.ExtraTerms` hook. At every Newton
+iteration it
+
+1. places the sub-elements of every hydrodynamic element on the secant of the deformed
+   element, with the element's co-rotated frame turned by the interpolated local twist;
+2. evaluates the strip-theory loads of :mod:`floatline.loads` at their instantaneous pose
+   relative to the wave surface;
+3. integrates them with the element's displacement functions (§6.1, §6.2):
+
+   * hydrodynamic mass ``m^h = Σ N^T Δm N`` and damping ``c^h = Σ N^T Δb N`` over
+     (v, w, θx) with ``Δm = A_ij(Z_rel) Δx0``, ``Δb = B_ij(Z_rel) Δx0`` (full model) or
+     ``Δm = ρ A_S C_m Δx0`` and no damping (simplified model);
+   * the external load vector ``S_v = Σ N_v^T f_y^h Δx0``, ``S_w = Σ N_w^T f_z^h Δx0``,
+     ``S_θx = Σ N_θx^T f_θx^h Δx0``, ``S_u = ½ F_x^FK [1, 1] + Σ N_u^T f_x^D Δx0``, so that
+     the axial force of the element is the effective tension;
+4. adds the water-plane (buoyancy-spring) stiffness of §6.3 as the load-correction
+   stiffness: ``k̃_ww = Σ N^T (−∂f̃_Z/∂Z) N Δx0`` in global Z and ``k_θxθx`` in local torsion,
+   both with linear displacement functions.
+
+The same hook serves bar elements (mooring lines): linear displacement functions for all
+three translations and no rotational DOF.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from floatline.coupling.subelements import SubElementLayout
+from floatline.fem.extra_terms import Contribution, ElementMatrices
+from floatline.fem.structure import NDOF, State, Structure
+from floatline.loads import HydroProperties, SubElementLoads, sub_element_loads
+from floatline.loads.end_pressure import element_axial_end_force
+from floatline.loads.strip import SeaState
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+#: Names of the per-term hydrodynamic force output.
+TERMS = ("froude_krylov", "diffraction", "radiation", "drag", "end_pressure")
+
+
+def _vertical_frames(direction: FloatArray) -> FloatArray:
+    """Frames (rows i1, i2, i3) with i1 = direction and i3 the part of +Z normal to it."""
+    e1 = direction
+    up = np.zeros_like(e1)
+    up[:, 2] = 1.0
+    vertical = np.abs(e1[:, 2]) > 1.0 - 1e-10
+    up[vertical] = [1.0, 0.0, 0.0]
+    e3 = up - np.einsum("ni,ni->n", up, e1)[:, None] * e1
+    e3 /= np.linalg.norm(e3, axis=1)[:, None]
+    e2 = np.cross(e3, e1)
+    return np.stack([e1, e2, e3], axis=1)
+
+
+def _rotate_about_i1(frame: FloatArray, angle: FloatArray) -> FloatArray:
+    """Frames turned by ``angle`` [rad] about their own i1 (right-handed, i2 toward i3)."""
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    out = frame.copy()
+    out[:, 1] = c * frame[:, 1] + s * frame[:, 2]
+    out[:, 2] = -s * frame[:, 1] + c * frame[:, 2]
+    return out
+
+
+@dataclass(frozen=True)
+class _ElementSet:
+    """The hydrodynamic elements of one kind (beams or bars) and their sub-elements."""
+
+    kind: str
+    connectivity: IntArray  # (n_el, 2) node numbers
+    section_type: IntArray  # (n_el,) index into the properties; -1 = no hydrodynamics
+    layout: SubElementLayout
+    # (section type, mask over sub-elements, mask over elements) per section type present
+    groups: tuple[tuple[int, NDArray[np.bool_], NDArray[np.bool_]], ...]
+
+    @property
+    def n_el(self) -> int:
+        return int(self.connectivity.shape[0])
+
+    @property
+    def dof_per_node(self) -> int:
+        return 6 if self.kind == "beam" else 3
+
+    def global_dofs(self) -> IntArray:
+        """(n_el, n_dof_el) global DOF numbers of each element's DOF."""
+        k = self.dof_per_node
+        local = np.arange(k)
+        return np.concatenate(
+            [NDOF * self.connectivity[:, [0]] + local, NDOF * self.connectivity[:, [1]] + local],
+            axis=1,
+        )
+
+
+def _make_set(
+    kind: str, connectivity: ArrayLike, length0: ArrayLike, section_type: ArrayLike,
+    n_sub: ArrayLike, n_types: int, rule: str,
+) -> _ElementSet:
+    conn = np.asarray(connectivity, dtype=np.int64).reshape(-1, 2)
+    types = np.broadcast_to(np.asarray(section_type, dtype=np.int64), (conn.shape[0],)).copy()
+    if np.any(types >= n_types) or np.any(types < -1):
+        raise ValueError(
+            f"{kind}_section_type = {section_type!r}: expected indices in [-1, {n_types - 1}] "
+            "(-1 for elements without hydrodynamic loads)"
+        )
+    layout = SubElementLayout.build(length0, n_sub, kind, rule)
+    sub_type = types[layout.element]
+    groups = tuple(
+        (int(t), sub_type == t, types == t) for t in np.unique(types) if t >= 0
+    )
+    return _ElementSet(kind, conn, types, layout, groups)
+
+
+@dataclass(frozen=True)
+class HydroState:
+    """The hydrodynamic state of one kind of element at one evaluation (for output)."""
+
+    z_rel: FloatArray  # (n_sub,) relative immersion [m]
+    area: FloatArray  # (n_sub,) immersed area [m^2]
+    term_forces: dict[str, FloatArray]  # name -> (n_el, 3) global resultants [N]
+
+
+class HydroCoupling:
+    """Hydrodynamic loads, mass, damping and water-plane stiffness for the FE solvers.
+
+    Parameters
+    ----------
+    structure : Structure
+        The FE model.
+    sea : SeaState
+        Waves and current (:class:`floatline.waves.Sea`).
+    properties : sequence of HydroProperties
+        One entry per hydrodynamic section type.
+    beam_section_type, bar_section_type : int array
+        Per beam (bar) element, the index into ``properties``; -1 for no hydrodynamics.
+    beam_n_sub, bar_n_sub : int or int array
+        Sub-elements per element.
+    end_pressure : bool
+        Include the end-pressure forces of §1.1 (effective-tension formulation).
+    integration : {"exact", "midpoint"}
+        How the shape functions are integrated over a sub-element
+        (:class:`~floatline.coupling.SubElementLayout`).
+    """
+
+    def __init__(
+        self,
+        structure: Structure,
+        sea: SeaState,
+        properties: Sequence[HydroProperties],
+        beam_section_type: ArrayLike | None = None,
+        beam_n_sub: ArrayLike = 4,
+        bar_section_type: ArrayLike | None = None,
+        bar_n_sub: ArrayLike = 1,
+        end_pressure: bool = True,
+        integration: str = "exact",
+    ) -> None:
+        self.structure = structure
+        self.sea = sea
+        self.properties = tuple(properties)
+        self.end_pressure = end_pressure
+        self.sets: list[_ElementSet] = []
+        n_types = len(self.properties)
+        if structure.beams is not None and structure.beams.n > 0 and beam_section_type is not None:
+            self.sets.append(_make_set("beam", structure.beams.connectivity,
+                                       structure.beams.length0, beam_section_type, beam_n_sub,
+                                       n_types, integration))
+        if structure.bars is not None and structure.bars.n > 0 and bar_section_type is not None:
+            self.sets.append(_make_set("bar", structure.bars.connectivity,
+                                       structure.bars.length0, bar_section_type, bar_n_sub,
+                                       n_types, integration))
+        self._dofs = [s.global_dofs() for s in self.sets]
+        self.last: dict[str, HydroState] = {}
+
+    # ------------------------------------------------------------------ geometry
+    def _frames(self, es: _ElementSet, state: State) -> tuple[FloatArray, FloatArray]:
+        """Element frames and sub-element frames (with the interpolated twist)."""
+        lay = es.layout
+        if es.kind == "beam":
+            kin = state.beam_kinematics
+            frame = kin.frame
+            twist = kin.local_rotation[:, :, 0]  # (n_el, 2) θx of the two ends
+            angle = (1.0 - lay.xi) * twist[lay.element, 0] + lay.xi * twist[lay.element, 1]
+            sub_frame = _rotate_about_i1(frame[lay.element], angle)
+        else:
+            d = state.position[es.connectivity[:, 1]] - state.position[es.connectivity[:, 0]]
+            frame = _vertical_frames(d / np.linalg.norm(d, axis=1)[:, None])
+            sub_frame = frame[lay.element]
+        return frame, sub_frame
+
+    def _sub_points(self, es: _ElementSet, state: State) -> tuple[FloatArray, FloatArray]:
+        """Sub-element mid-points on the deformed secant and their velocities (global)."""
+        lay = es.layout
+        n1 = es.connectivity[lay.element, 0]
+        n2 = es.connectivity[lay.element, 1]
+        xi = lay.xi[:, None]
+        centre = (1.0 - xi) * state.position[n1] + xi * state.position[n2]
+        velocity = (1.0 - xi) * state.velocity[n1, :3] + xi * state.velocity[n2, :3]
+        return centre, velocity
+
+    # ------------------------------------------------------------------ evaluation
+    def _set_terms(
+        self, es: _ElementSet, state: State, t: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, HydroState]:
+        """Local element load vectors, local mass, damping, torsion stiffness, Z-stiffness."""
+        lay = es.layout
+        frame, sub_frame = self._frames(es, state)
+        centre, velocity = self._sub_points(es, state)
+        n_sub = lay.n_sub
+        f4 = np.zeros((n_sub, 4))  # (f_x^D, f_y^h, f_z^h, f_θx^h) in the sub-element frame
+        m4 = np.zeros((n_sub, 4, 4))
+        b4 = np.zeros((n_sub, 4, 4))
+        k_z = np.zeros(n_sub)
+        k_roll = np.zeros(n_sub)
+        z_rel = np.full(n_sub, np.nan)
+        area = np.zeros(n_sub)
+        terms = {name: np.zeros((n_sub, 3)) for name in ("froude_krylov", "diffraction", "drag")}
+        end_force = np.zeros(es.n_el)
+        for type_index, sub_mask, el_mask in es.groups:
+            props = self.properties[type_index]
+            loads: SubElementLoads = sub_element_loads(
+                props, centre[sub_mask], sub_frame[sub_mask], velocity[sub_mask], self.sea, t
+            )
+            excitation = loads.excitation
+            f4[sub_mask, 0] = loads.drag[:, 0]
+            f4[sub_mask, 1:3] = excitation[:, 1:3]
+            f4[sub_mask, 3] = loads.moment
+            m4[sub_mask, 1:, 1:] = loads.radiation.mass_matrix()
+            b4[sub_mask, 1:, 1:] = loads.radiation.damping_matrix()
+            k_z[sub_mask] = loads.water_plane_stiffness
+            k_roll[sub_mask] = loads.roll_stiffness
+            z_rel[sub_mask] = loads.z_rel
+            area[sub_mask] = loads.immersion.area
+            terms["froude_krylov"][sub_mask] = loads.froude_krylov
+            terms["diffraction"][sub_mask] = loads.diffraction
+            terms["drag"][sub_mask] = loads.drag
+            if self.end_pressure:
+                ends = state.position[es.connectivity[el_mask]]
+                end_force[el_mask] = element_axial_end_force(
+                    props, ends[:, 0], ends[:, 1], frame[el_mask], self.sea, t
+                )
+
+        # From the twisted sub-element frame to the element frame: (v, w) turn by −twist.
+        q = np.einsum("sij,skj->sik", frame[lay.element], sub_frame)  # element <- sub (3x3)
+        q4 = np.zeros((n_sub, 4, 4))
+        q4[:, :3, :3] = q
+        q4[:, 3, 3] = 1.0
+        f4_el = np.einsum("sij,sj->si", q4, f4)
+        m4_el = np.einsum("sij,sjk,slk->sil", q4, m4, q4)
+        b4_el = np.einsum("sij,sjk,slk->sil", q4, b4, q4)
+
+        s_local = lay.integrate_vector(f4_el)
+        s_local[:, 0] += 0.5 * end_force
+        s_local[:, s_local.shape[1] // 2] += 0.5 * end_force
+        m_local = lay.integrate_matrix(m4_el)
+        c_local = lay.integrate_matrix(b4_el)
+
+        # Per-term resultants (global) for output.
+        dx0 = lay.dx0[:, None]
+        resultants: dict[str, FloatArray] = {}
+        for name, f in terms.items():
+            f_global = np.einsum("sji,sj->si", sub_frame, f) * dx0
+            resultants[name] = np.asarray(lay.summation @ f_global)
+        resultants["end_pressure"] = end_force[:, None] * frame[:, 0]
+        resultants["radiation"] = self._radiation_resultant(es, state, sub_frame, m4, b4)
+        hydro_state = HydroState(z_rel=z_rel, area=area, term_forces=resultants)
+        return s_local, m_local, c_local, k_roll, k_z, hydro_state
+
+    def _radiation_resultant(
+        self, es: _ElementSet, state: State, sub_frame: FloatArray, m4: FloatArray, b4: FloatArray
+    ) -> FloatArray:
+        """−Σ (A v̈ + B v̇) Δx0 per element (global translational resultant) for output."""
+        lay = es.layout
+        n1 = es.connectivity[lay.element, 0]
+        n2 = es.connectivity[lay.element, 1]
+        xi = lay.xi[:, None]
+
+        def local4(field: FloatArray) -> FloatArray:
+            g = (1.0 - xi) * field[n1] + xi * field[n2]
+            out = np.zeros((lay.n_sub, 4))
+            out[:, :3] = np.einsum("sij,sj->si", sub_frame, g[:, :3])
+            out[:, 3] = np.einsum("si,si->s", sub_frame[:, 0], g[:, 3:6])
+            return out
+
+        acc = local4(state.acceleration)
+        vel = local4(state.velocity)
+        f = -(np.einsum("sij,sj->si", m4, acc) + np.einsum("sij,sj->si", b4, vel))
+        f_global = np.einsum("sji,sj->si", sub_frame, f[:, :3]) * lay.dx0[:, None]
+        return np.asarray(lay.summation @ f_global)
+
+    def evaluate(self, state: State, t: float, load_factor: float = 1.0) -> Contribution:
+        """The hook: global force, load-correction stiffness, hydrodynamic mass and damping."""
+        force = np.zeros(self.structure.n_dof)
+        mats: dict[str, dict[str, FloatArray]] = {"stiffness": {}, "mass": {}, "damping": {}}
+        for es, dofs in zip(self.sets, self._dofs, strict=True):
+            s_local, m_local, c_local, k_roll, k_z, hydro_state = self._set_terms(es, state, t)
+            self.last[es.kind] = hydro_state
+            frame, _ = self._frames(es, state)
+            rot = _block_rotation(frame, s_local.shape[1] // 3)
+            s_global = np.einsum("eji,ej->ei", rot, s_local)
+            force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
+                                 minlength=force.size)
+            mats["mass"][es.kind] = np.einsum("eki,ekl,elj->eij", rot, m_local, rot)
+            mats["damping"][es.kind] = np.einsum("eki,ekl,elj->eij", rot, c_local, rot)
+            mats["stiffness"][es.kind] = load_factor * self._water_plane(es, rot, k_roll, k_z)
+        return Contribution(
+            force=force,
+            stiffness=ElementMatrices(**mats["stiffness"]),
+            mass=ElementMatrices(**mats["mass"]),
+            damping=ElementMatrices(**mats["damping"]),
+        )
+
+    def _water_plane(
+        self, es: _ElementSet, rot: FloatArray, k_roll: FloatArray, k_z: FloatArray
+    ) -> FloatArray:
+        """§6.3 with linear functions: global Z buoyancy springs and local torsion."""
+        lay = es.layout
+        d = rot.shape[1]
+        half = d // 2
+        lin = np.stack([1.0 - lay.xi, lay.xi], axis=1)  # (n_sub, 2)
+        nn = lin[:, :, None] * lin[:, None, :] * lay.dx0[:, None, None]  # (n_sub, 2, 2)
+        kz_el = np.asarray(lay.summation @ (nn * k_z[:, None, None]).reshape(-1, 4))
+        kz_el = kz_el.reshape(-1, 2, 2)
+        out = np.zeros((es.n_el, d, d))
+        z = [2, half + 2]
+        out[:, z[0]:z[0] + 1, z[0]:z[0] + 1] = kz_el[:, :1, :1]
+        out[:, z[0], z[1]] = kz_el[:, 0, 1]
+        out[:, z[1], z[0]] = kz_el[:, 1, 0]
+        out[:, z[1], z[1]] = kz_el[:, 1, 1]
+        if es.kind == "beam":
+            kr_el = np.asarray(lay.summation @ (nn * k_roll[:, None, None]).reshape(-1, 4))
+            kr_el = kr_el.reshape(-1, 2, 2)
+            local = np.zeros((es.n_el, d, d))
+            r = [3, half + 3]
+            for a in range(2):
+                for b in range(2):
+                    local[:, r[a], r[b]] = kr_el[:, a, b]
+            out += np.einsum("eki,ekl,elj->eij", rot, local, rot)
+        return out
+
+    def hydro_state(self, kind: str = "beam") -> HydroState:
+        """The hydrodynamic state of the last evaluation (z_rel, areas, per-term forces)."""
+        if kind not in self.last:
+            raise ValueError(f"kind = {kind!r}: no evaluation yet for it; have {sorted(self.last)}")
+        return self.last[kind]
+
+
+def _block_rotation(frame: FloatArray, n_blocks: int) -> FloatArray:
+    """blockdiag(T, ..., T) with ``n_blocks`` blocks: local = R @ global."""
+    out = np.zeros((frame.shape[0], 3 * n_blocks, 3 * n_blocks))
+    for k in range(n_blocks):
+        out[:, 3 * k:3 * k + 3, 3 * k:3 * k + 3] = frame
+    return out

@@ -1,0 +1,28 @@
+"""2D added mass and potential damping of symmetric cross sections (Frank 1967 close-fit).
+
+Public surface:
+
+* :func:`frank_coefficients` — one immersion, one or more frequencies;
+* :func:`solve_radiation` — the same, returning source strengths and potentials;
+* :class:`Coefficients` — a22, a33, a44, a24, b22, b33, b44, b24 per unit length [SI];
+* :func:`irregular_frequencies` — where the plain source method fails (for checks);
+* :class:`ImmersionTable` — coefficients tabulated over the relative immersion Z_rel.
+
+See ``docs/hydro2d.md`` for the method and its validation.
+"""
+
+from floatline.hydro2d.solver import (
+    COEFFICIENT_NAMES,
+    Coefficients,
+    RadiationSolution,
+    frank_coefficients,
+    solve_radiation,
+)
+
+__all__ = [
+    "COEFFICIENT_NAMES",
+    "Coefficients",
+    "RadiationSolution",
+    "frank_coefficients",
+    "solve_radiation",
+]

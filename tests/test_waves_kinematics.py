@@ -18,7 +18,11 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from floatline.waves import Current, Sea, WaveComponents
+from floatline.waves import Current, Sea, WaveComponents, _kernel
+
+# Every physics check runs on the numpy reference path and, when numba is installed, on the
+# compiled kernel.
+ENGINES = ["numpy"] + (["numba"] if _kernel.AVAILABLE else [])
 
 G = 9.80665
 RHO = 1025.0
@@ -70,8 +74,9 @@ def deep_points(n: int = 40, seed: int = 0, zmin: float = -30.0) -> np.ndarray:
 
 
 @pytest.mark.parametrize("depth", [math.inf, 40.0, 8.0])
-def test_velocity_pressure_acceleration_from_the_potential(depth: float) -> None:
-    sea = Sea(COMPS, depth=depth, wave_zone="airy", water_density=RHO)
+@pytest.mark.parametrize("engine", ENGINES)
+def test_velocity_pressure_acceleration_from_the_potential(depth: float, engine) -> None:
+    sea = Sea(COMPS, depth=depth, wave_zone="airy", water_density=RHO, engine=engine)
     pts = deep_points(zmin=-min(30.0, depth - 0.5))
     t = 13.7
     kin = sea.kinematics(pts, t)
@@ -121,8 +126,9 @@ def test_pressure_is_positive_under_a_crest() -> None:
 
 
 @pytest.mark.parametrize("depth", [math.inf, 15.0])
-def test_velocity_is_divergence_free(depth: float) -> None:
-    sea = Sea(COMPS, depth=depth, wave_zone="airy")
+@pytest.mark.parametrize("engine", ENGINES)
+def test_velocity_is_divergence_free(depth: float, engine) -> None:
+    sea = Sea(COMPS, depth=depth, wave_zone="airy", engine=engine)
     pts = deep_points(seed=5, zmin=-min(30.0, depth - 0.5))
     t, step = 2.0, 1e-4
 
@@ -138,19 +144,21 @@ def test_velocity_is_divergence_free(depth: float) -> None:
     np.testing.assert_allclose(div, 0.0, atol=1e-7)
 
 
-def test_seabed_has_no_normal_flow() -> None:
-    sea = Sea(COMPS, depth=12.0, wave_zone="wheeler")
+@pytest.mark.parametrize("engine", ENGINES)
+def test_seabed_has_no_normal_flow(engine) -> None:
+    sea = Sea(COMPS, depth=12.0, wave_zone="wheeler", engine=engine)
     pts = np.column_stack([np.linspace(-50, 50, 30), np.zeros(30), np.full(30, -12.0)])
     w = sea.kinematics(pts, 3.0).velocity[:, 2]
     # sinh(0) = 0; the exponential form leaves at most round-off of the surface scale.
     np.testing.assert_allclose(w, 0.0, atol=1e-14)
 
 
-def test_large_kh_finite_depth_matches_deep_water() -> None:
+@pytest.mark.parametrize("engine", ENGINES)
+def test_large_kh_finite_depth_matches_deep_water(engine) -> None:
     # kh ~ 5e3: cosh(k(Z+h)) alone would overflow; the ratios must equal e^{kZ}.
     comps = WaveComponents([0.5, 0.3], [1.2, 2.5], [0.0, 1.0], [0.0, 1.0])
-    finite = Sea(comps, depth=3000.0, wave_zone="airy")
-    deep = Sea(comps, depth=math.inf, wave_zone="airy")
+    finite = Sea(comps, depth=3000.0, wave_zone="airy", engine=engine)
+    deep = Sea(comps, depth=math.inf, wave_zone="airy", engine=engine)
     pts = np.array([[1.0, 2.0, -0.9], [5.0, -3.0, -20.0], [0.0, 0.0, -2999.0]])
     kf, kd = finite.kinematics(pts, 1.0), deep.kinematics(pts, 1.0)
     assert np.all(np.isfinite(kf.velocity))
@@ -174,8 +182,11 @@ def airy_at_surface_level(comps, depth, x, y, t):
 
 
 @pytest.mark.parametrize("depth", [math.inf, 20.0])
-def test_wheeler_at_the_instantaneous_surface_equals_airy_at_still_water_level(depth) -> None:
-    sea = Sea(COMPS, depth=depth, wave_zone="wheeler", water_density=RHO)
+@pytest.mark.parametrize("engine", ENGINES)
+def test_wheeler_at_the_instantaneous_surface_equals_airy_at_still_water_level(
+    depth, engine
+) -> None:
+    sea = Sea(COMPS, depth=depth, wave_zone="wheeler", water_density=RHO, engine=engine)
     rng = np.random.default_rng(7)
     x, y = rng.uniform(-60, 60, (2, 40))
     t = 9.1
@@ -213,8 +224,9 @@ def crest_points(sea, n=20, seed=11, t=0.0):
 
 
 @pytest.mark.parametrize("depth", [math.inf, 20.0])
-def test_vertical_stretching_holds_the_still_water_values(depth) -> None:
-    sea = Sea(COMPS, depth=depth, wave_zone="vertical", water_density=RHO)
+@pytest.mark.parametrize("engine", ENGINES)
+def test_vertical_stretching_holds_the_still_water_values(depth, engine) -> None:
+    sea = Sea(COMPS, depth=depth, wave_zone="vertical", water_density=RHO, engine=engine)
     x, y, z = crest_points(sea)
     kin = sea.kinematics(np.column_stack([x, y, z]), 0.0)
     u, a, p = airy_at_surface_level(COMPS, depth, x, y, 0.0)
@@ -224,8 +236,9 @@ def test_vertical_stretching_holds_the_still_water_values(depth) -> None:
 
 
 @pytest.mark.parametrize("depth", [math.inf, 20.0])
-def test_extrapolation_uses_the_vertical_gradient_at_still_water(depth) -> None:
-    sea = Sea(COMPS, depth=depth, wave_zone="extrapolated", water_density=RHO)
+@pytest.mark.parametrize("engine", ENGINES)
+def test_extrapolation_uses_the_vertical_gradient_at_still_water(depth, engine) -> None:
+    sea = Sea(COMPS, depth=depth, wave_zone="extrapolated", water_density=RHO, engine=engine)
     x, y, z = crest_points(sea)
     kin = sea.kinematics(np.column_stack([x, y, z]), 0.0)
     # f(Z) = f(0) + Z ∂f/∂Z(0), the gradient by central differences of the potential's
@@ -254,8 +267,9 @@ def test_airy_mode_grows_exponentially_above_still_water() -> None:
 
 
 @pytest.mark.parametrize("zone", ["wheeler", "vertical", "extrapolated", "airy"])
-def test_points_above_the_surface_get_zero_kinematics(zone) -> None:
-    sea = Sea(COMPS, depth=20.0, wave_zone=zone, current=Current.uniform(1.0))
+@pytest.mark.parametrize("engine", ENGINES)
+def test_points_above_the_surface_get_zero_kinematics(zone, engine) -> None:
+    sea = Sea(COMPS, depth=20.0, wave_zone=zone, current=Current.uniform(1.0), engine=engine)
     rng = np.random.default_rng(2)
     x, y = rng.uniform(-50, 50, (2, 30))
     eta = sea.elevation(x, y, 1.0)
@@ -268,10 +282,11 @@ def test_points_above_the_surface_get_zero_kinematics(zone) -> None:
 
 
 # ----------------------------------------------------------------------------- ramp
-def test_ramp_scales_the_waves_and_acceleration_is_the_time_derivative() -> None:
+@pytest.mark.parametrize("engine", ENGINES)
+def test_ramp_scales_the_waves_and_acceleration_is_the_time_derivative(engine) -> None:
     tr = 20.0
-    sea = Sea(COMPS, depth=30.0, ramp_duration=tr, wave_zone="airy")
-    full = Sea(COMPS, depth=30.0, wave_zone="airy")
+    sea = Sea(COMPS, depth=30.0, ramp_duration=tr, wave_zone="airy", engine=engine)
+    full = Sea(COMPS, depth=30.0, wave_zone="airy", engine=engine)
     pts = deep_points(n=10, seed=4)
     t = 7.0
     r = 0.5 * (1 - math.cos(math.pi * t / tr))
@@ -304,7 +319,7 @@ def test_still_water_has_no_waves_but_keeps_current() -> None:
 def test_block_processing_matches_a_single_block() -> None:
     import floatline.waves.sea as sea_module
 
-    sea = Sea(COMPS, depth=25.0)
+    sea = Sea(COMPS, depth=25.0, engine="numpy")
     pts = deep_points(n=300, seed=9)
     whole = sea.kinematics(pts, 1.0)
     saved = sea_module._BLOCK_ELEMENTS

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from floatline.constants import SEA_WATER_DENSITY, STANDARD_GRAVITY
+from floatline.waves import _kernel
 from floatline.waves._trig import sincos
 from floatline.waves.components import WaveComponents, regular_wave
 from floatline.waves.current import Current
@@ -61,6 +62,14 @@ class WaveZone(StrEnum):
     VERTICAL = "vertical"
     EXTRAPOLATED = "extrapolated"
     AIRY = "airy"
+
+
+_KERNEL_MODE = {
+    WaveZone.WHEELER: _kernel.WHEELER,
+    WaveZone.VERTICAL: _kernel.VERTICAL,
+    WaveZone.EXTRAPOLATED: _kernel.EXTRAPOLATED,
+    WaveZone.AIRY: _kernel.AIRY,
+}
 
 
 @dataclass(frozen=True, eq=False)
@@ -115,6 +124,10 @@ class Sea:
         time derivative of the ramped velocity, r ∂u/∂t + ṙ u.
     current : Current or None
         Steady current, returned separately by :meth:`current_velocity`.
+    engine : {"auto", "numpy", "numba"}
+        Evaluation of the kinematics: the vectorised numpy path (the reference), or the fused
+        compiled kernel of :mod:`floatline.waves._kernel` (same arithmetic, several times
+        faster; needs the optional package numba). "auto" takes numba when it is installed.
     """
 
     def __init__(
@@ -126,6 +139,7 @@ class Sea:
         wave_zone: WaveZone | str = WaveZone.WHEELER,
         ramp_duration: float = 0.0,
         current: Current | None = None,
+        engine: str = "auto",
     ) -> None:
         self.depth = _check_depth(depth)
         self.gravity = _check_positive("gravity", gravity, "m/s^2")
@@ -144,6 +158,12 @@ class Sea:
             raise ValueError(f"current = {current!r}: expected a Current or None")
         if components is not None and not isinstance(components, WaveComponents):
             raise ValueError(f"components = {components!r}: expected WaveComponents or None")
+        if engine not in ("auto", "numpy", "numba"):
+            raise ValueError(f"engine = {engine!r}: expected 'auto', 'numpy' or 'numba'")
+        if engine == "numba" and not _kernel.AVAILABLE:
+            raise ValueError("engine = 'numba': numba is not installed; use 'numpy' or 'auto'")
+        self.engine = "numba" if engine == "auto" and _kernel.AVAILABLE else engine
+        self.engine = "numpy" if self.engine == "auto" else self.engine
         self.current = current
         self.components = components
         self.deep = math.isinf(self.depth)
@@ -167,6 +187,12 @@ class Sea:
             # Ch = Sh = Cp = e^{kZ}: cos-products give u_x, u_y, p, a_z; sin-products a_x, a_y, u_z.
             self._w_cos = np.column_stack([aw * cb, aw * sb, rho_g * a, -aw2])
             self._w_sin = np.column_stack([-aw2 * cb, -aw2 * sb, -aw])
+            # compiled kernel: the same weights in the finite-depth layout (Ch = Sh = e^{kZ})
+            self._kw = (np.ascontiguousarray(self._w_cos[:, :3]),
+                        np.ascontiguousarray(self._w_sin[:, :2]),
+                        np.ascontiguousarray(self._w_sin[:, 2]),
+                        np.ascontiguousarray(self._w_cos[:, 3]))
+            self._q = np.zeros_like(k)
         else:
             h = self.depth
             tanh_kh = np.tanh(k * h)
@@ -180,6 +206,7 @@ class Sea:
             self._w_cs = -aw2 * inv_d1   # a_z = −Σ aω² Sh cosθ
             self._q = np.exp(-2.0 * k * h)  # e^{−2kh} (0 when it underflows)
             self._needs_floor = bool(np.any(k * h > 300.0))
+            self._kw = (self._w_cos, self._w_sin, self._w_ss, self._w_cs)
 
     # ------------------------------------------------------------------ construction helpers
     @classmethod
@@ -288,10 +315,19 @@ class Sea:
         vel = np.empty((n, 3))
         acc = np.empty((n, 3))
         pdyn = np.empty(n)
-        rows = max(1, _BLOCK_ELEMENTS // max(1, self.n_components))
-        for i0 in range(0, n, rows):
-            sl = slice(i0, min(n, i0 + rows))
-            self._block(p[sl], phase_rows, r, eta[sl], vel[sl], acc[sl], pdyn[sl])
+        if self.engine == "numba" and self.n_components > 0:
+            wc, ws, wss, wcs = self._kw
+            _kernel.kinematics_kernel(
+                np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1]),
+                np.ascontiguousarray(p[:, 2]), self._kx, self._ky, phase_rows[2], self._k,
+                self._a, self._q, wc, ws, wss, wcs, self.depth, self.deep,
+                _KERNEL_MODE[self.wave_zone], r, eta, vel, acc, pdyn,
+            )
+        else:
+            rows = max(1, _BLOCK_ELEMENTS // max(1, self.n_components))
+            for i0 in range(0, n, rows):
+                sl = slice(i0, min(n, i0 + rows))
+                self._block(p[sl], phase_rows, r, eta[sl], vel[sl], acc[sl], pdyn[sl])
 
         if rdot != 0.0:
             acc *= r
@@ -389,5 +425,5 @@ class Sea:
         return (
             f"Sea({self.n_components} components, depth={self.depth} m, "
             f"wave_zone={self.wave_zone.value!r}, ramp_duration={self.ramp_duration} s, "
-            f"current={self.current!r})"
+            f"current={self.current!r}, engine={self.engine!r})"
         )

@@ -1,0 +1,54 @@
+"""The compiled kernel (numba, optional) against the numpy reference path, all wave zones."""
+
+import math
+
+import numpy as np
+import pytest
+
+from floatline.waves import Sea, WaveComponents, jonswap
+
+pytest.importorskip("numba")
+
+COMPS = WaveComponents(
+    amplitude=np.array([0.9, 0.5, 0.3, 0.2, 0.05]),
+    omega=np.array([0.5, 0.8, 1.1, 1.6, 3.0]),
+    direction=np.array([0.0, 0.7, -2.0, 3.0, 1.0]),
+    phase=np.array([0.1, 2.0, 4.0, 5.5, 0.3]),
+)
+
+
+@pytest.mark.parametrize("depth", [math.inf, 30.0, 4.0, 2000.0])
+@pytest.mark.parametrize("zone", ["wheeler", "vertical", "extrapolated", "airy"])
+def test_numba_equals_numpy(depth, zone) -> None:
+    rng = np.random.default_rng(8)
+    zmin = -min(40.0, depth + 1.0)  # a few points below a shallow seabed
+    pts = rng.uniform([-200.0, -200.0, zmin], [200.0, 200.0, 2.0], (500, 3))
+    kw = {"depth": depth, "wave_zone": zone, "ramp_duration": 30.0}
+    ref = Sea(COMPS, engine="numpy", **kw).kinematics(pts, 12.0)
+    fast = Sea(COMPS, engine="numba", **kw).kinematics(pts, 12.0)
+    np.testing.assert_array_equal(fast.submerged, ref.submerged)
+    # Same arithmetic, different summation order and fused steps: rounding of the ~1 m/s and
+    # ~1e4 Pa scales only.
+    np.testing.assert_allclose(fast.elevation, ref.elevation, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(fast.velocity, ref.velocity, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(fast.acceleration, ref.acceleration, rtol=0, atol=1e-13)
+    np.testing.assert_allclose(fast.dynamic_pressure, ref.dynamic_pressure, rtol=0, atol=1e-9)
+
+
+def test_numba_on_an_irregular_sea() -> None:
+    kw = {"depth": 60.0}
+    comps = Sea.irregular(jonswap(3.0, 9.0), 200, seed=2, spreading=(3.0, 3)).components
+    rng = np.random.default_rng(1)
+    pts = rng.uniform([-300.0, -300.0, -20.0], [300.0, 300.0, 2.0], (300, 3))
+    ref = Sea(comps, engine="numpy", **kw).kinematics(pts, 100.0)
+    fast = Sea(comps, engine="numba", **kw).kinematics(pts, 100.0)
+    # 600 components: summation-order rounding grows with the count, still ~1e-14 m/s
+    np.testing.assert_allclose(fast.velocity, ref.velocity, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(fast.dynamic_pressure, ref.dynamic_pressure, rtol=0, atol=1e-8)
+
+
+def test_engine_choice() -> None:
+    assert Sea(COMPS).engine == "numba"  # "auto" picks the compiled kernel when available
+    assert Sea(COMPS, engine="numpy").engine == "numpy"
+    with pytest.raises(ValueError, match="engine"):
+        Sea(COMPS, engine="fortran")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import xarray as xr
 
-from floatline.results.writer import STEPS_WRITTEN, TIME
+from floatline.results.writer import OPEN_PATHS, STEPS_WRITTEN, TIME
 
 #: Values of the ``file_state`` attribute that :func:`open_results` sets.
 COMPLETE = "complete"
@@ -44,7 +44,7 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
         raise FileNotFoundError(f"results file {path} does not exist")
     try:
         ds = xr.open_dataset(path, engine="h5netcdf")
-        state = COMPLETE
+        state = OPEN_OR_INTERRUPTED if str(path.resolve()) in OPEN_PATHS else COMPLETE
     except OSError as exc:
         if not _is_swmr_locked(exc):
             raise
@@ -58,6 +58,7 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
             nc.close()
             raise
         state = OPEN_OR_INTERRUPTED
+    raw = ds
     if STEPS_WRITTEN in ds.variables:
         n = int(ds[STEPS_WRITTEN].values)
         ds = ds.drop_vars(STEPS_WRITTEN)
@@ -65,6 +66,8 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
             ds = ds.isel({TIME: slice(0, n)})
         ds.attrs[STEPS_WRITTEN] = n
     ds.attrs["file_state"] = state
+    # Derived datasets do not always inherit the closer; closing ``ds`` must close the file.
+    ds.set_close(raw.close)
     return ds
 
 

@@ -51,6 +51,11 @@ from numpy.typing import ArrayLike, NDArray
 TIME = "time"
 STEPS_WRITTEN = "steps_written"
 
+#: Resolved paths of the files that writers of this process hold open. HDF5 shares one open
+#: file between all handles of a process, so a reader in the writer's own process cannot tell
+#: from the file that it is still being written; it looks here.
+OPEN_PATHS: set[str] = set()
+
 #: Default wall-clock interval between flushes [s]. See docs/results.md for the measurement
 #: behind it: a flush of a 20-variable step costs a few milliseconds, which is a large fraction
 #: of a solver step when paid every step, and negligible once a second.
@@ -397,6 +402,7 @@ class ResultsWriter:
             nc.close()  # writes _NCProperties; leaves the h5py file open (we passed it in)
 
             self._h5 = h5
+            self._h5s = h5py.h5s
             self._dsets = {s.name: h5[s.name] for s in specs}
             self._tds = h5[TIME]
             self._marker = h5[STEPS_WRITTEN]
@@ -410,6 +416,8 @@ class ResultsWriter:
             raise
         self._closed = False
         self._last_flush = _time.monotonic()
+        self._key = str(self.path.resolve())
+        OPEN_PATHS.add(self._key)
 
     @staticmethod
     def _create_static(
@@ -429,6 +437,19 @@ class ResultsWriter:
             raise ValueError(f"static variable {name!r}: unsupported dtype {data.dtype}")
         for key, val in attrs.items():
             var.attrs[key] = _attr_value(key, val)
+
+    def _write_rows(self, ds: Any, n0: int, block: NDArray[Any]) -> None:
+        """Extend ``ds`` along time to ``n0 + len(block)`` rows and write ``block`` there.
+
+        Low-level h5py calls: the high-level ``ds[a:b] = x`` builds and caches selection
+        objects on every call, which is slower and holds memory.
+        """
+        shape = block.shape
+        ds.id.set_extent((n0 + shape[0], *shape[1:]))
+        fspace = ds.id.get_space()
+        fspace.select_hyperslab((n0,) + (0,) * (len(shape) - 1), shape)
+        mspace = self._h5s.create_simple(shape)
+        ds.id.write(mspace, fspace, np.ascontiguousarray(block))
 
     # ------------------------------------------------------------------------------------
     @property
@@ -505,10 +526,8 @@ class ResultsWriter:
             n0 = self._n_written
             n1 = n0 + k
             for name, ds in self._dsets.items():
-                ds.resize(n1, axis=0)
-                ds[n0:n1] = self._buffer[name][:k]
-            self._tds.resize((n1,))
-            self._tds[n0:n1] = self._tbuf[:k]
+                self._write_rows(ds, n0, self._buffer[name][:k])
+            self._write_rows(self._tds, n0, self._tbuf[:k])
             # Data and metadata first, then the count that declares them complete.
             self._h5.flush()
             self._marker[()] = n1
@@ -527,6 +546,7 @@ class ResultsWriter:
             self.flush()
         finally:
             self._closed = True
+            OPEN_PATHS.discard(self._key)
             self._h5.close()
 
     def __enter__(self) -> ResultsWriter:

@@ -34,7 +34,7 @@ import numpy as np
 from floatline.results.writer import ResultsWriter
 
 path, flush_every = sys.argv[1], int(sys.argv[2])
-n = %(n)d
+n = int(sys.argv[3])
 w = ResultsWriter(
     path,
     coords={"node": n, "element": n - 1, "component": ["x", "y", "z"], "term": 5},
@@ -61,7 +61,7 @@ while True:
     i += 1
     if w.n_written == i:  # everything appended so far is durable
         print(i, flush=True)
-""" % {"n": N_NODE}
+"""
 
 
 def _check_integrity(path: Path, confirmed: int) -> int:
@@ -90,7 +90,7 @@ def _check_integrity(path: Path, confirmed: int) -> int:
 def _run_and_kill(script: Path, path: Path, flush_every: int, delay: float | None) -> int:
     """Start the child, kill it ``delay`` s after it is ready (None: during start-up)."""
     child = subprocess.Popen(
-        [sys.executable, str(script), str(path), str(flush_every)],
+        [sys.executable, str(script), str(path), str(flush_every), str(N_NODE)],
         stdout=subprocess.PIPE,
         text=True,
     )
@@ -127,7 +127,6 @@ def test_sigkill_at_random_moments_keeps_every_flushed_step(tmp_path: Path) -> N
             held.append(-1)
             continue
         held.append(_check_integrity(path, confirmed))
-    print("held", held)
     assert max(held) > 0, f"no kill happened while steps were being written: {held}"
 
     # A killed file is refused by a plain HDF5 open (SWMR flag) but recover() makes it plain.

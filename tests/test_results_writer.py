@@ -151,7 +151,8 @@ def test_another_process_reads_every_flushed_step_while_the_run_goes_on(tmp_path
                 w.append(float(i), _step(i))
                 reader.stdin.write(f"{path}\n")
                 reader.stdin.flush()
-                assert reader.stdout.readline().split() == [str(i + 1), "open_or_interrupted", "True"]
+                answer = reader.stdout.readline().split()
+                assert answer == [str(i + 1), "open_or_interrupted", "True"]
         reader.stdin.write(f"{path}\n")
         reader.stdin.flush()
         assert reader.stdout.readline().split() == ["3", "complete", "True"]

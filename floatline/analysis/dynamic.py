@@ -156,9 +156,10 @@ class _Stepper:
             r = -(inertia + (1.0 + a_) * g - a_ * g_n)
             r[~free] = 0.0
             ref = max(
-                float(np.linalg.norm(ev.f_ext[free])),
-                float(np.linalg.norm(ev.f_int[free])),
-                float(np.linalg.norm(inertia[free])),
+                float(np.linalg.norm(ev.f_ext)),
+                float(np.linalg.norm(ev.f_int)),
+                float(np.linalg.norm(inertia)),
+                ev.load_norm,
             )
             norms = Norms(float(np.linalg.norm(r)), ref, du_t, du_r)
             if not np.isfinite(norms.residual):

@@ -23,8 +23,9 @@ class NewtonOptions:
     max_iterations : int
         Iterations per load or time step before the step is cut.
     force_tolerance : float
-        Converged when ``|r| <= force_tolerance * F_ref`` (Euclidean norms over free DOF),
-        ``F_ref`` the largest of the norms of the external, internal and inertia forces.
+        Converged when ``|r| <= force_tolerance * F_ref`` (``|r|`` over the free DOF),
+        ``F_ref`` the largest of the norms of the external, internal (including reactions)
+        and inertia forces over all DOF.
     displacement_tolerance : float
         ... and ``|du| <= displacement_tolerance * L`` (translations; L the structure's
         size) and ``|dtheta| <= displacement_tolerance`` [rad] for the last correction.
@@ -65,7 +66,14 @@ class Norms:
     rotation: float
 
     def converged(self, opts: NewtonOptions, length_scale: float) -> bool:
-        return (
+        """Force and displacement criteria; or a correction at round-off level.
+
+        The second case covers a residual floor set by round-off (stiff axial terms times
+        coordinates) above ``force_tolerance * F_ref`` when the loads are tiny: once the
+        corrections are ~1e-13 of the structure's size, iterating cannot improve anything.
+        """
+        at_roundoff = self.translation <= 1e-13 * length_scale and self.rotation <= 1e-13
+        return at_roundoff or (
             self.residual <= opts.force_tolerance * max(self.reference, 1e-300)
             and self.translation <= opts.displacement_tolerance * length_scale
             and self.rotation <= opts.displacement_tolerance

@@ -50,7 +50,9 @@ class StaticResult:
 def _norms(system: FESystem, ev: Evaluation, du: FloatArray | None) -> Norms:
     free = system.free
     r = ev.residual[free]
-    ref = max(float(np.linalg.norm(ev.f_ext[free])), float(np.linalg.norm(ev.f_int[free])))
+    # over all DOF, so that reactions (prescribed offsets, supports) set the force scale
+    # ... and the separate loads' norms, which do not vanish when weight and buoyancy balance
+    ref = max(float(np.linalg.norm(ev.f_ext)), float(np.linalg.norm(ev.f_int)), ev.load_norm)
     t, rot = correction_norms(du, free) if du is not None else (np.inf, np.inf)
     return Norms(float(np.linalg.norm(r)), ref, t, rot)
 

@@ -40,6 +40,10 @@ class Evaluation:
     damping: Parts = field(default_factory=list)
     #: damping that is in the tangent only (its force is already in f_ext): seabed friction
     damping_tangent: Parts = field(default_factory=list)
+    #: Sum of the norms of the separate external loads (gravity, point loads, the hook) [N]:
+    #: a force scale for convergence checks that does not vanish when the loads balance
+    #: each other (a floating body's weight and buoyancy).
+    load_norm: float = 0.0
 
     @property
     def residual(self) -> FloatArray:
@@ -217,9 +221,13 @@ class FESystem:
                 ev.stiffness.append(("node", self.spring_matrix))
         # gravity and point loads
         if self.gravity is not None:
-            f_ext += lf * self.gravity_vector(state)
+            fg = lf * self.gravity_vector(state)
+            f_ext += fg
+            ev.load_norm += float(np.linalg.norm(fg))
         for ld in self.loads:
-            f_ext += lf * ld.vector(n_dof, t)
+            fl = lf * ld.vector(n_dof, t)
+            f_ext += fl
+            ev.load_norm += float(np.linalg.norm(fl))
         # seabed
         if self.seabed is not None:
             resp = self.seabed.response(
@@ -245,6 +253,7 @@ class FESystem:
         if f.shape != (self.n_dof,):
             raise ValueError(f"extra-terms force has shape {f.shape}: expected ({self.n_dof},)")
         ev.f_ext += f
+        ev.load_norm += float(np.linalg.norm(f))
         if not matrices:
             return
         for target, em in ((ev.stiffness, c.stiffness), (ev.mass, c.mass), (ev.damping, c.damping)):

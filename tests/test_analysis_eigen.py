@@ -1,0 +1,103 @@
+"""Natural frequencies of beams against Euler-Bernoulli closed forms; added mass via the hook."""
+
+import numpy as np
+import pytest
+
+from floatline.analysis import natural_modes
+from floatline.fem import (
+    BeamSection,
+    Contribution,
+    ElementMatrices,
+    FESystem,
+    Structure,
+    Supports,
+    chain,
+    line_nodes,
+    local_to_global,
+    n_v,
+    n_w,
+)
+from floatline.fem.shape_functions import V_DOFS, W_DOFS
+
+LENGTH, EI, M = 10.0, 2.0, 3.0
+
+
+def _beam(n: int = 20) -> Structure:
+    x = line_nodes([0, 0, 0], [LENGTH, 0, 0], n)
+    # no rotary inertia for bending: the Euler-Bernoulli closed forms have none
+    return Structure.build(x, chain(n + 1), BeamSection.from_stiffness(M, 1e6, EI, EI, EI, inertia_x=1e-3))
+
+
+def test_simply_supported_beam_frequencies():
+    """omega_k = (k pi / L)^2 sqrt(EI / m), two planes; 20 cubic elements, within 0.5 %.
+
+    (Consistent-mass Hermite elements converge as h^4; the observed error is ~1e-5.)
+    """
+    st = _beam()
+    sup = Supports(st.n_node).fix(0, "translations").fix(0, ["rx"]).fix(20, "translations")
+    md = natural_modes(FESystem(st, sup), n_modes=6)
+    exact = np.array([(k * np.pi / LENGTH) ** 2 * np.sqrt(EI / M) for k in (1, 1, 2, 2, 3, 3)])
+    assert md.omega == pytest.approx(exact, rel=5e-3)
+    assert md.period[0] == pytest.approx(2 * np.pi / exact[0], rel=5e-3)
+
+
+def test_free_free_beam_frequencies():
+    """Six rigid-body modes at ~0, then (beta L)^2 sqrt(EI / (m L^4)), beta L = 4.7300, 7.8532."""
+    st = _beam()
+    md = natural_modes(FESystem(st), n_modes=10)
+    first = (4.730040745 / LENGTH) ** 2 * np.sqrt(EI / M)
+    assert np.all(md.omega[:6] < 1e-3 * first)
+    bl = np.array([4.730040745, 4.730040745, 7.853204624, 7.853204624])
+    assert md.omega[6:10] == pytest.approx((bl / LENGTH) ** 2 * np.sqrt(EI / M), rel=5e-3)
+    # mass normalisation
+    assert np.isfinite(md.shapes).all()
+
+
+class UniformAddedMass:
+    """Added mass per length ``ma`` along i2 and i3, integrated with the element's N_v, N_w.
+
+    Built the way the hydrodynamic layer will (seed §6.1): ``m_vv = sum N_v^T dm N_v`` over
+    sub-elements in local axes, then ``L^T m L`` with the element frame.
+    """
+
+    def __init__(self, ma: float, n_sub: int = 8) -> None:
+        self.ma = ma
+        self.xi = (np.arange(n_sub) + 0.5) / n_sub
+        self.n_sub = n_sub
+
+    def evaluate(self, state, t, load_factor=1.0):
+        kin = state.beam_kinematics
+        n = kin.length0.shape[0]
+        m_loc = np.zeros((n, 12, 12))
+        dx = kin.length0 / self.n_sub
+        for xi in self.xi:  # a loop over sub-element positions, vectorised over elements
+            nv = n_v(xi, kin.length0)
+            nw = n_w(xi, kin.length0)
+            m_loc[:, V_DOFS[:, None], V_DOFS[None, :]] += np.einsum("na,nb->nab", nv, nv) * (self.ma * dx)[:, None, None]
+            m_loc[:, W_DOFS[:, None], W_DOFS[None, :]] += np.einsum("na,nb->nab", nw, nw) * (self.ma * dx)[:, None, None]
+        return Contribution(
+            force=np.zeros(6 * (n + 1)),
+            mass=ElementMatrices(beam=local_to_global(m_loc, kin.frame)),
+        )
+
+
+def test_added_mass_from_the_hook_lowers_bending_frequencies():
+    """Bending frequencies scale by sqrt(m / (m + m_a)) with a transverse added mass.
+
+    Midpoint sums of N^T N with 8 sub-elements are not exact, but for these smooth low
+    modes (20 elements per span) the resulting frequency error is below 1e-5, so the
+    tolerance is 2e-4. That is tight enough to check the sign convention of N_w: with
+    ``w' = +thy`` instead of ``-thy`` the x-z plane modes come out 1e-3 to 4e-3 off.
+    """
+    st = _beam()
+    sup = Supports(st.n_node).fix(0, "translations").fix(0, ["rx"]).fix(20, "translations")
+    ma = 1.5
+    dry = natural_modes(FESystem(st, sup), n_modes=4)
+    wet = natural_modes(FESystem(st, sup, extra=UniformAddedMass(ma)), n_modes=4)
+    assert wet.omega / dry.omega == pytest.approx(np.full(4, np.sqrt(M / (M + ma))), rel=2e-4)
+
+
+def test_eigen_rejects_too_many_modes():
+    st = _beam(2)
+    with pytest.raises(ValueError, match="n_modes"):
+        natural_modes(FESystem(st, Supports(st.n_node).fix(0)), n_modes=100)

@@ -180,6 +180,7 @@ class Sea:
         self._phase = np.ascontiguousarray(phi)
         self._k = k
         self._kx, self._ky = k * np.cos(beta), k * np.sin(beta)
+        self._neg_kx, self._neg_ky = -self._kx, -self._ky
         cb, sb = np.cos(beta), np.sin(beta)
         rho_g = self.water_density * self.gravity
         aw, aw2 = a * w, a * w * w
@@ -308,9 +309,10 @@ class Sea:
             raise ValueError(f"t = {t!r}: expected a finite time [s]")
         n = p.shape[0]
         r, rdot = self.ramp(t)
-        phase_rows = np.vstack(
-            [-self._kx, -self._ky, np.remainder(self._omega * t + self._phase, _TWO_PI)]
-        )
+        phase_rows = np.empty((3, self.n_components))
+        phase_rows[0] = self._neg_kx
+        phase_rows[1] = self._neg_ky
+        np.remainder(self._omega * t + self._phase, _TWO_PI, out=phase_rows[2])
         eta = np.empty(n)
         vel = np.empty((n, 3))
         acc = np.empty((n, 3))

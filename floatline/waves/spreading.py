@@ -7,6 +7,7 @@ direction θ̄.
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,7 +32,10 @@ class CosineSpreading:
     n_directions: int
 
     def __post_init__(self) -> None:
-        if not (isinstance(self.s, (int, float)) and math.isfinite(self.s) and self.s > 0.0):
+        s = self.s
+        if isinstance(s, bool) or not isinstance(s, numbers.Real) or not (
+            math.isfinite(s) and s > 0.0
+        ):
             raise ValueError(f"s = {self.s!r}: expected a spreading exponent s > 0")
         n = self.n_directions
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:

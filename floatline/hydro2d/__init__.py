@@ -18,10 +18,12 @@ from floatline.hydro2d.solver import (
     frank_coefficients,
     solve_radiation,
 )
+from floatline.hydro2d.table import ImmersionTable
 
 __all__ = [
     "COEFFICIENT_NAMES",
     "Coefficients",
+    "ImmersionTable",
     "RadiationSolution",
     "frank_coefficients",
     "solve_radiation",

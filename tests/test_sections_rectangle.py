@@ -117,7 +117,10 @@ def test_properties_and_errors() -> None:
     assert isinstance(BOX, Section)
     assert (BOX.area, BOX.breadth, BOX.height, BOX.perimeter) == (2.0, 2.0, 1.0, 6.0)
     np.testing.assert_array_equal(BOX.half_outline(), [[0, -0.5], [1, -0.5], [1, 0.5], [0, 0.5]])
-    for args, name in (((0.0, 1.0), "breadth"), ((1.0, -2.0), "height"),
-                       ((float("nan"), 1.0), "breadth")):
+    for args, name in (
+        ((0.0, 1.0), "breadth"),
+        ((1.0, -2.0), "height"),
+        ((float("nan"), 1.0), "breadth"),
+    ):
         with pytest.raises(ValueError, match=name):
             Rectangle(*args)

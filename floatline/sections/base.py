@@ -97,9 +97,7 @@ class Section(Protocol):
     height: float
     perimeter: float
 
-    def immersion(
-        self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
-    ) -> Immersion:
+    def immersion(self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0) -> Immersion:
         """Immersed geometry for poses ``(z_rel [m], t23 [-], t33 [-])`` (broadcast)."""
         ...
 
@@ -150,8 +148,7 @@ def _first_bad(name: str, arr: FloatArray, bad: NDArray[np.bool_], expected: str
     idx = np.unravel_index(int(np.argmax(bad)), arr.shape) if arr.ndim else ()
     where = f"[{', '.join(str(int(i)) for i in idx)}]" if idx else ""
     return ValueError(
-        f"{name}{where} = {float(arr[idx])!r} ({int(bad.sum())} such value(s)): "
-        f"expected {expected}"
+        f"{name}{where} = {float(arr[idx])!r} ({int(bad.sum())} such value(s)): expected {expected}"
     )
 
 
@@ -244,9 +241,7 @@ def normalise(
     return c, n_y, n_z, d
 
 
-def evaluate(
-    kernel: Kernel, poses: Poses, extent: float, block: int = BLOCK_VALUES
-) -> Immersion:
+def evaluate(kernel: Kernel, poses: Poses, extent: float, block: int = BLOCK_VALUES) -> Immersion:
     """Run ``kernel(c, n_y, n_z, d)`` over the poses block by block.
 
     The kernel returns the seven :class:`Immersion` fields in declaration order, each of
@@ -269,9 +264,7 @@ def darea_from_waterline(waterline: FloatArray, c: FloatArray) -> FloatArray:
     return -waterline / np.maximum(c, np.finfo(np.float64).tiny)
 
 
-def buoyancy_moment(
-    immersion: Immersion, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
-) -> FloatArray:
+def buoyancy_moment(immersion: Immersion, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0) -> FloatArray:
     """Moment about the local x-axis of the buoyancy, per unit rho·g [m^3].
 
     M_x / (rho g) = A_S·(y_B·T33 − z_B·T23): the local-x component of r_B × (A_S·I3)
@@ -286,4 +279,3 @@ def buoyancy_moment(
     """
     a = immersion.area
     return np.asarray(a * (immersion.y_b * np.asarray(t33) - immersion.z_b * np.asarray(t23)))
-

@@ -39,9 +39,14 @@ def _segment_area_factor(alpha: FloatArray, s: FloatArray, sin_a: FloatArray) ->
         x = 2.0 * alpha[small]
         x2 = x * x
         # (x − sin x)/2 = x³/12 − x⁵/240 + x⁷/10080 − x⁹/725760 + x¹¹/79833600 − ...
-        series = x2 * x * (
-            1.0 / 12.0
-            - x2 * (1.0 / 240.0 - x2 * (1.0 / 10080.0 - x2 * (1.0 / 725760.0 - x2 / 79833600.0)))
+        series = (
+            x2
+            * x
+            * (
+                1.0 / 12.0
+                - x2
+                * (1.0 / 240.0 - x2 * (1.0 / 10080.0 - x2 * (1.0 / 725760.0 - x2 / 79833600.0)))
+            )
         )
         direct[small] = series
     return direct
@@ -102,9 +107,7 @@ class Circle:
         pts[-1, 0] = 0.0
         return pts
 
-    def immersion(
-        self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
-    ) -> Immersion:
+    def immersion(self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0) -> Immersion:
         """Immersed segment for poses (broadcast arrays).
 
         Parameters

@@ -42,6 +42,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
 
 from floatline.sections.base import FloatArray
 
@@ -63,6 +64,8 @@ class HalfPlaneClip:
     i_w : ndarray
         ∫ v² dl over the chords [m^3], v measured along the water line from the foot of
         the perpendicular from the section centre.
+    submerged : ndarray of bool
+        Every vertex strictly below the water line.
     """
 
     area: FloatArray
@@ -71,6 +74,7 @@ class HalfPlaneClip:
     wetted: FloatArray
     waterline: FloatArray
     i_w: FloatArray
+    submerged: NDArray[np.bool_]
 
 
 class PolygonClipper:
@@ -133,9 +137,9 @@ class PolygonClipper:
         f = np.where(exits, t_x, 1.0 - t_x)
         h = np.where(exits, t_x * t_x, 1.0 - t_x * t_x)
         w = self.weights_t
-        v_x = n_z.take(rows) * (self.y0.take(cols) + t_x * self.dy.take(cols)) - n_y.take(
-            rows
-        ) * (self.z0.take(cols) + t_x * self.dz.take(cols))
+        v_x = n_z.take(rows) * (self.y0.take(cols) + t_x * self.dy.take(cols)) - n_y.take(rows) * (
+            self.z0.take(cols) + t_x * self.dz.take(cols)
+        )
         sv = np.where(exits, v_x, -v_x)
         sv2 = sv * v_x
 
@@ -159,4 +163,5 @@ class PolygonClipper:
             wetted=sums[:, 3] + p_len,
             waterline=j1,
             i_w=j3 / 3.0,
+            submerged=w0.all(axis=1),
         )

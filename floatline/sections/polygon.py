@@ -188,9 +188,7 @@ class SymmetricPolygon:
         """(n, 2) half-offsets (y >= 0, z) [m] from the keel to the top, as given."""
         return self._half.copy()
 
-    def immersion(
-        self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
-    ) -> Immersion:
+    def immersion(self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0) -> Immersion:
         """Immersed part for poses (broadcast arrays), by exact half-plane clipping.
 
         Parameters
@@ -200,23 +198,27 @@ class SymmetricPolygon:
         t23, t33 : array_like
             Global-Z components of the local axes i2, i3 [-] (norm = cos pitch).
         """
-        return evaluate(
-            self._kernel, broadcast_poses(z_rel, t23, t33), self._extent, self._block
-        )
+        return evaluate(self._kernel, broadcast_poses(z_rel, t23, t33), self._extent, self._block)
 
     def _kernel(
         self, c: FloatArray, n_y: FloatArray, n_z: FloatArray, d: FloatArray
     ) -> tuple[FloatArray | float, ...]:
         cl = self._clipper.clip(n_y, n_z, d)
-        # Round-off can leave a sliver of −1e−16 A or A (1 + 1e−16); keep 0 <= A_S <= A.
+        # Round-off can leave a sliver of −1e−16 A or A (1 + 1e−16); keep 0 <= A_S <= A,
+        # and return the section's own A and centroid exactly when it is wholly submerged.
         area = np.clip(cl.area, 0.0, self.area)
+        area[cl.submerged] = self.area
         inv_area = 1.0 / np.maximum(area, np.finfo(np.float64).tiny)
+        y_b = cl.q_y * inv_area
+        z_b = cl.q_z * inv_area
+        y_b[cl.submerged] = 0.0
+        z_b[cl.submerged] = self.centroid[1]
         roll = c * (cl.i_w + n_y * cl.q_y + n_z * cl.q_z)
         return (
             area,
             cl.wetted,
-            cl.q_y * inv_area,
-            cl.q_z * inv_area,
+            y_b,
+            z_b,
             cl.waterline,
             darea_from_waterline(cl.waterline, c),
             roll,

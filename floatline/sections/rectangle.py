@@ -68,9 +68,7 @@ class Rectangle:
         for name, value in (("breadth", breadth), ("height", height)):
             v = float(value)
             if not (math.isfinite(v) and v > 0.0):
-                raise ValueError(
-                    f"Rectangle {name} = {value!r}: expected a finite number > 0 [m]"
-                )
+                raise ValueError(f"Rectangle {name} = {value!r}: expected a finite number > 0 [m]")
         self.breadth = float(breadth)
         self.height = float(height)
         self.area = self.breadth * self.height
@@ -85,9 +83,7 @@ class Rectangle:
         a, e = 0.5 * self.breadth, 0.5 * self.height
         return np.array([[0.0, -e], [a, -e], [a, e], [0.0, e]])
 
-    def immersion(
-        self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0
-    ) -> Immersion:
+    def immersion(self, z_rel: ArrayLike, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0) -> Immersion:
         """Immersed part for poses (broadcast arrays), exact for any roll.
 
         Parameters

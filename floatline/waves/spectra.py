@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Literal
 
@@ -80,7 +80,15 @@ def dnv_gamma(hs: float, tp: float) -> float:
 
 
 class Spectrum(ABC):
-    """A one-sided elevation spectrum S(ω) [m² s/rad], ω in [rad/s]."""
+    """A one-sided elevation spectrum S(ω) [m² s/rad], ω in [rad/s].
+
+    Attributes
+    ----------
+    hs : float
+        Significant wave height Hs = 4 √m0 [m] the spectrum is built for.
+    """
+
+    hs: float
 
     @abstractmethod
     def density(self, omega: ArrayLike) -> NDArray[np.float64]:
@@ -90,11 +98,6 @@ class Spectrum(ABC):
     @abstractmethod
     def peak_frequency(self) -> float:
         """Angular frequency of the (primary) spectral peak ωp [rad/s]."""
-
-    @property
-    @abstractmethod
-    def hs(self) -> float:
-        """Significant wave height Hs = 4 √m0 [m] the spectrum is built for."""
 
     def _upper_scan_frequency(self) -> float:
         return 20.0 * self.peak_frequency
@@ -166,22 +169,18 @@ class PiersonMoskowitz(Spectrum):
 
     Attributes
     ----------
-    hs_m : float
+    hs : float
         Significant wave height Hs [m].
     tp : float
         Peak period Tp [s].
     """
 
-    hs_m: float
+    hs: float
     tp: float
     gravity: float = STANDARD_GRAVITY
 
     def __post_init__(self) -> None:
-        _check_tp(self.tp, _check_hs(self.hs_m), self.gravity)
-
-    @property
-    def hs(self) -> float:
-        return self.hs_m
+        _check_tp(self.tp, _check_hs(self.hs), self.gravity)
 
     @property
     def peak_frequency(self) -> float:
@@ -190,7 +189,7 @@ class PiersonMoskowitz(Spectrum):
     def density(self, omega: ArrayLike) -> NDArray[np.float64]:
         w = np.asarray(omega, dtype=float)
         wp = self.peak_frequency
-        return (5.0 / 16.0) * self.hs_m**2 / wp * _pm_shape(w / wp)
+        return (5.0 / 16.0) * self.hs**2 / wp * _pm_shape(w / wp)
 
 
 @dataclass(frozen=True)
@@ -201,7 +200,7 @@ class JONSWAP(Spectrum):
 
     Attributes
     ----------
-    hs_m : float
+    hs : float
         Significant wave height Hs [m], > 0.
     tp : float
         Peak period Tp [s].
@@ -215,7 +214,7 @@ class JONSWAP(Spectrum):
         ``"dnv"``: A_γ = 1 − 0.287 ln γ.
     """
 
-    hs_m: float
+    hs: float
     tp: float
     gamma: float | None = None
     sigma_a: float = 0.07
@@ -224,8 +223,8 @@ class JONSWAP(Spectrum):
     gravity: float = STANDARD_GRAVITY
 
     def __post_init__(self) -> None:
-        _check_tp(self.tp, _check_hs(self.hs_m), self.gravity)
-        gamma = dnv_gamma(self.hs_m, self.tp) if self.gamma is None else float(self.gamma)
+        _check_tp(self.tp, _check_hs(self.hs), self.gravity)
+        gamma = dnv_gamma(self.hs, self.tp) if self.gamma is None else float(self.gamma)
         if not (math.isfinite(gamma) and gamma >= 1.0):
             raise ValueError(f"gamma = {self.gamma!r}: expected a peak enhancement gamma >= 1")
         for name in ("sigma_a", "sigma_b"):
@@ -234,10 +233,6 @@ class JONSWAP(Spectrum):
                 raise ValueError(f"{name} = {v!r}: expected a positive spectral width")
         _check_normalisation(self.normalisation)
         object.__setattr__(self, "gamma", gamma)
-
-    @property
-    def hs(self) -> float:
-        return self.hs_m
 
     @property
     def peak_frequency(self) -> float:
@@ -260,7 +255,7 @@ class JONSWAP(Spectrum):
         return (
             self.normalising_factor
             * (5.0 / 16.0)
-            * self.hs_m**2
+            * self.hs**2
             / wp
             * _pm_shape(x)
             * _peak_factor(x, gamma, self.sigma_a, self.sigma_b)
@@ -306,7 +301,7 @@ class Torsethaugen(Spectrum):
 
     Attributes
     ----------
-    hs_m : float
+    hs : float
         Significant wave height Hs [m].
     tp : float
         Primary peak period Tp [s], at most T_u = 25 s (the model's swell limit).
@@ -314,13 +309,13 @@ class Torsethaugen(Spectrum):
         ``"exact"`` scales each peak numerically to m0_j = H_j²/16; ``"dnv"`` uses G0 A_γ.
     """
 
-    hs_m: float
+    hs: float
     tp: float
     normalisation: Normalisation = "exact"
     gravity: float = STANDARD_GRAVITY
 
     def __post_init__(self) -> None:
-        _check_tp(self.tp, _check_hs(self.hs_m), self.gravity)
+        _check_tp(self.tp, _check_hs(self.hs), self.gravity)
         if self.tp > TORSETHAUGEN_TU:
             raise ValueError(
                 f"tp = {self.tp!r} s: outside the Torsethaugen model's range; expected "
@@ -329,13 +324,9 @@ class Torsethaugen(Spectrum):
         _check_normalisation(self.normalisation)
 
     @property
-    def hs(self) -> float:
-        return self.hs_m
-
-    @property
     def fully_developed_period(self) -> float:
         """T_f = 6.6 Hs^(1/3) [s], the border between wind- and swell-dominated seas."""
-        return 6.6 * self.hs_m ** (1.0 / 3.0)
+        return 6.6 * self.hs ** (1.0 / 3.0)
 
     @property
     def wind_dominated(self) -> bool:
@@ -345,7 +336,7 @@ class Torsethaugen(Spectrum):
     @property
     def peaks(self) -> tuple[_Peak, _Peak]:
         """(primary, secondary) peaks: height [m], Tp [s], γ, N, M."""
-        hs, tp, g = self.hs_m, self.tp, self.gravity
+        hs, tp, g = self.hs, self.tp, self.gravity
         tf = self.fully_developed_period
         n = 0.5 * math.sqrt(hs) + 3.2
         small_sea = 35.0 * (1.0 + 3.5 * math.exp(-hs))
@@ -411,6 +402,7 @@ class TabulatedSpectrum(Spectrum):
 
     omega: NDArray[np.float64]
     values: NDArray[np.float64]
+    hs: float = field(init=False)
 
     def __post_init__(self) -> None:
         w = np.asarray(self.omega, dtype=float).ravel()
@@ -428,10 +420,7 @@ class TabulatedSpectrum(Spectrum):
             raise ValueError(f"values = {s!r}: expected S >= 0 with some S > 0 [m^2 s/rad]")
         object.__setattr__(self, "omega", w)
         object.__setattr__(self, "values", s)
-
-    @property
-    def hs(self) -> float:
-        return 4.0 * math.sqrt(float(integrate.trapezoid(self.values, self.omega)))
+        object.__setattr__(self, "hs", 4.0 * math.sqrt(float(integrate.trapezoid(s, w))))
 
     @property
     def peak_frequency(self) -> float:

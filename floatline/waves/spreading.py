@@ -65,7 +65,8 @@ class CosineSpreading:
         """Directions [rad] and weights (sum 1) of the ``n_directions`` bins."""
         if not math.isfinite(mean_direction):
             raise ValueError(f"direction = {mean_direction!r}: expected a finite angle [rad]")
-        edges = np.linspace(-0.5 * math.pi, 0.5 * math.pi, self.n_directions + 1)
+        n = int(self.n_directions)
+        edges = np.linspace(-0.5 * math.pi, 0.5 * math.pi, n + 1)
         weights = np.diff(self.cumulative(edges))
-        centres = 0.5 * (edges[:-1] + edges[1:])
+        centres = (np.arange(n, dtype=np.float64) + 0.5 - 0.5 * n) * (math.pi / n)
         return mean_direction + centres, weights

@@ -248,21 +248,21 @@ class HydroCoupling:
         q4 = np.zeros((n_sub, 4, 4))
         q4[:, :3, :3] = q
         q4[:, 3, 3] = 1.0
-        f4_el = np.einsum("sij,sj->si", q4, f4)
-        m4_el = np.einsum("sij,sjk,slk->sil", q4, m4, q4)
-        b4_el = np.einsum("sij,sjk,slk->sil", q4, b4, q4)
+        f4_el = (q4 @ f4[:, :, None])[:, :, 0]
+        q4t = q4.transpose(0, 2, 1)
+        mb_el = q4 @ np.stack([m4, b4]) @ q4t  # mass and damping, element frame
 
         s_local = lay.integrate_vector(f4_el)
         s_local[:, 0] += 0.5 * end_force
         s_local[:, s_local.shape[1] // 2] += 0.5 * end_force
-        m_local = lay.integrate_matrix(m4_el)
-        c_local = lay.integrate_matrix(b4_el)
+        m_local, c_local = lay.integrate_matrix(mb_el)
 
         # Per-term resultants (global) for output.
         dx0 = lay.dx0[:, None]
         resultants: dict[str, FloatArray] = {}
+        sub_frame_t = sub_frame.transpose(0, 2, 1)
         for name, f in terms.items():
-            f_global = np.einsum("sji,sj->si", sub_frame, f) * dx0
+            f_global = (sub_frame_t @ f[:, :, None])[:, :, 0] * dx0
             resultants[name] = np.asarray(lay.summation @ f_global)
         resultants["end_pressure"] = end_force[:, None] * frame[:, 0]
         resultants["radiation"] = self._radiation_resultant(es, state, sub_frame, m4, b4)
@@ -300,12 +300,16 @@ class HydroCoupling:
             self.last[es.kind] = hydro_state
             frame, _ = self._frames(es, state)
             rot = _block_rotation(frame, s_local.shape[1] // 3)
-            s_global = np.einsum("eji,ej->ei", rot, s_local)
+            rot_t = rot.transpose(0, 2, 1)
+            s_global = (rot_t @ s_local[:, :, None])[:, :, 0]
             force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
                                  minlength=force.size)
-            mats["mass"][es.kind] = np.einsum("eki,ekl,elj->eij", rot, m_local, rot)
-            mats["damping"][es.kind] = np.einsum("eki,ekl,elj->eij", rot, c_local, rot)
-            mats["stiffness"][es.kind] = load_factor * self._water_plane(es, rot, k_roll, k_z)
+            k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z)
+            local = np.stack([m_local, c_local, load_factor * k_roll_local])
+            mass, damping, k_roll_global = rot_t @ local @ rot
+            mats["mass"][es.kind] = mass
+            mats["damping"][es.kind] = damping
+            mats["stiffness"][es.kind] = load_factor * k_z_global + k_roll_global
         return Contribution(
             force=force,
             stiffness=ElementMatrices(**mats["stiffness"]),
@@ -314,32 +318,27 @@ class HydroCoupling:
         )
 
     def _water_plane(
-        self, es: _ElementSet, rot: FloatArray, k_roll: FloatArray, k_z: FloatArray
-    ) -> FloatArray:
-        """§6.3 with linear functions: global Z buoyancy springs and local torsion."""
+        self, es: _ElementSet, k_roll: FloatArray, k_z: FloatArray
+    ) -> tuple[FloatArray, FloatArray]:
+        """§6.3 with linear functions: global-Z buoyancy springs (global axes) and the
+        torsional hydrostatic stiffness (local axes), both (n_el, d, d)."""
         lay = es.layout
-        d = rot.shape[1]
+        d = lay.shape.shape[2]
         half = d // 2
         lin = np.stack([1.0 - lay.xi, lay.xi], axis=1)  # (n_sub, 2)
-        nn = lin[:, :, None] * lin[:, None, :] * lay.dx0[:, None, None]  # (n_sub, 2, 2)
-        kz_el = np.asarray(lay.summation @ (nn * k_z[:, None, None]).reshape(-1, 4))
-        kz_el = kz_el.reshape(-1, 2, 2)
-        out = np.zeros((es.n_el, d, d))
-        z = [2, half + 2]
-        out[:, z[0]:z[0] + 1, z[0]:z[0] + 1] = kz_el[:, :1, :1]
-        out[:, z[0], z[1]] = kz_el[:, 0, 1]
-        out[:, z[1], z[0]] = kz_el[:, 1, 0]
-        out[:, z[1], z[1]] = kz_el[:, 1, 1]
+        nn = (lin[:, :, None] * lin[:, None, :] * lay.dx0[:, None, None]).reshape(-1, 4)
+        both = np.asarray(lay.summation @ np.concatenate(
+            [nn * k_z[:, None], nn * k_roll[:, None]], axis=1))
+        kz_el = both[:, :4].reshape(-1, 2, 2)
+        kr_el = both[:, 4:].reshape(-1, 2, 2)
+        z_dofs = np.array([2, half + 2])
+        k_z_global = np.zeros((es.n_el, d, d))
+        k_z_global[:, z_dofs[:, None], z_dofs[None, :]] = kz_el
+        k_roll_local = np.zeros((es.n_el, d, d))
         if es.kind == "beam":
-            kr_el = np.asarray(lay.summation @ (nn * k_roll[:, None, None]).reshape(-1, 4))
-            kr_el = kr_el.reshape(-1, 2, 2)
-            local = np.zeros((es.n_el, d, d))
-            r = [3, half + 3]
-            for a in range(2):
-                for b in range(2):
-                    local[:, r[a], r[b]] = kr_el[:, a, b]
-            out += np.einsum("eki,ekl,elj->eij", rot, local, rot)
-        return out
+            r_dofs = np.array([3, half + 3])
+            k_roll_local[:, r_dofs[:, None], r_dofs[None, :]] = kr_el
+        return k_z_global, k_roll_local
 
     def hydro_state(self, kind: str = "beam") -> HydroState:
         """The hydrodynamic state of the last evaluation (z_rel, areas, per-term forces)."""

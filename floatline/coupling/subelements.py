@@ -31,6 +31,7 @@ over a sub-element, as the seed assumes:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -139,13 +140,30 @@ class SubElementLayout:
         contrib = np.einsum("sri,sr->si", self.vector_shape, f_local)
         return np.asarray(self.summation @ contrib)
 
+    @cached_property
+    def _pair_basis(self) -> FloatArray:
+        """Σ_g N_r^T N_q over the quadrature points for r, q in (v, w, θx): (n_sub, 9, d²)."""
+        n = self.matrix_shape[:, :, 1:4, :]
+        d = n.shape[-1]
+        basis = np.einsum("sgri,sgqj->srqij", n, n)
+        return np.ascontiguousarray(basis.reshape(self.n_sub, 9, d * d))
+
     def integrate_matrix(self, m_local: FloatArray) -> FloatArray:
-        """Σ_i N^T(ξ_i) m(ξ_i) N(ξ_i) Δx0 per element: (n_sub, 4, 4) -> (n_el, d, d)."""
-        n = self.matrix_shape
-        contrib = np.einsum("sgri,srq,sgqj->sij", n, m_local, n, optimize=True)
+        """Σ_i ∫ N^T m N dx per element: (..., n_sub, 4, 4) -> (..., n_el, d, d).
+
+        The coefficient matrices act on (v, w, θx) only (rows and columns 1–3 of the
+        (u, v, w, θx) order): added mass and potential damping have no axial part. Leading
+        axes (e.g. mass and damping stacked) are evaluated in one product.
+        """
+        m = np.asarray(m_local, dtype=float)
+        lead = m.shape[:-3]
+        coeff = m[..., 1:4, 1:4].reshape(-1, self.n_sub, 9)  # (k, n_sub, 9)
+        per_sub = np.matmul(coeff.transpose(1, 0, 2), self._pair_basis)  # (n_sub, k, d²)
         d = self.shape.shape[2]
-        out = self.summation @ contrib.reshape(self.n_sub, d * d)
-        return np.asarray(out).reshape(-1, d, d)
+        k = coeff.shape[0]
+        per_el = self.summation @ per_sub.reshape(self.n_sub, k * d * d)
+        out = np.asarray(per_el).reshape(-1, k, d, d).transpose(1, 0, 2, 3)
+        return out.reshape(*lead, -1, d, d)
 
 
 def _shape(xi: FloatArray, length0: FloatArray, kind: str) -> FloatArray:

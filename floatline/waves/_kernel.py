@@ -9,6 +9,7 @@ of size (n, n_components) is stored. Tests compare it with the numpy path.
 
 from __future__ import annotations
 
+import importlib.util
 import math
 from typing import Any
 
@@ -16,16 +17,13 @@ import numpy as np
 
 from floatline.waves._trig import _COS, _PIO2_HI, _PIO2_LO, _SIN
 
-numba: Any
-try:  # numba is optional: not a declared dependency of floatline
-    import numba
-except ImportError:  # pragma: no cover - depends on the environment
-    numba = None
+#: numba is optional (not a declared dependency of floatline). It is imported, and the kernel
+#: compiled (or loaded from numba's on-disk cache), on the first call only, so that importing
+#: floatline stays fast.
+AVAILABLE = importlib.util.find_spec("numba") is not None
 
 #: Wave-zone codes of the kernel (same meaning as floatline.waves.WaveZone).
 WHEELER, VERTICAL, EXTRAPOLATED, AIRY = 0, 1, 2, 3
-
-AVAILABLE = numba is not None
 
 _S7, _S6, _S5, _S4, _S3, _S2, _S1 = _SIN
 _C8, _C7, _C6, _C5, _C4, _C3, _C2, _C1 = _COS
@@ -123,6 +121,14 @@ def _kinematics_py(
         pdyn[i] = pp
 
 
-kinematics_kernel: Any = (
-    numba.njit(cache=True, fastmath=False, nogil=True)(_kinematics_py) if AVAILABLE else None
-)
+_compiled: Any = None
+
+
+def kinematics_kernel(*args: Any) -> None:
+    """Run the compiled kernel (compiling it on first use); arguments as ``_kinematics_py``."""
+    global _compiled
+    if _compiled is None:
+        import numba
+
+        _compiled = numba.njit(cache=True, fastmath=False, nogil=True)(_kinematics_py)
+    _compiled(*args)

@@ -21,6 +21,7 @@ e^{kZ} (1 + e^{−2k(Z+h)}) / (1 − e^{−2kh}), which cannot overflow for any 
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 from enum import StrEnum
 
@@ -98,7 +99,9 @@ class Kinematics:
 
 
 def _check_positive(name: str, value: float, unit: str) -> float:
-    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0.0):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (
+        math.isfinite(value) and value > 0.0
+    ):
         raise ValueError(f"{name} = {value!r}: expected a positive number [{unit}]")
     return float(value)
 
@@ -126,8 +129,9 @@ class Sea:
         Steady current, returned separately by :meth:`current_velocity`.
     engine : {"auto", "numpy", "numba"}
         Evaluation of the kinematics: the vectorised numpy path (the reference), or the fused
-        compiled kernel of :mod:`floatline.waves._kernel` (same arithmetic, several times
-        faster; needs the optional package numba). "auto" takes numba when it is installed.
+        compiled kernel of :mod:`floatline.waves._kernel` (same arithmetic, about twice as
+        fast for 1,000 points x 200 components; needs the optional package numba). "auto"
+        takes numba when it is installed.
     """
 
     def __init__(

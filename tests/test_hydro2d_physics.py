@@ -1,0 +1,167 @@
+"""Independent physical facts the Frank close-fit coefficients must obey."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from floatline.hydro2d import frank_coefficients, solve_radiation
+from floatline.hydro2d.irregular import irregular_frequencies
+
+G = 9.81
+RHO = 1025.0
+R = 1.0
+HALF = RHO * np.pi * R**2 / 2  # ρπR²/2, the double-body added mass of the semicircle
+
+
+def circle(n: int = 80, radius: float = R) -> np.ndarray:
+    th = np.linspace(-np.pi / 2, np.pi / 2, n + 1)
+    pts = np.column_stack([radius * np.cos(th), radius * np.sin(th)])
+    pts[0, 0] = pts[-1, 0] = 0.0
+    return pts
+
+
+def rectangle(breadth: float, height: float) -> np.ndarray:
+    b, h = breadth / 2, height / 2
+    return np.array([[0.0, -h], [b, -h], [b, h], [0.0, h]])
+
+
+def omega_of(kr: float, length: float = R) -> float:
+    return float(np.sqrt(kr * G / length))
+
+
+def test_heave_added_mass_tends_to_the_double_body_value_at_high_frequency() -> None:
+    # A33(K) = ρπR²/2 (1 − c/(KR) + …): Richardson extrapolation of KR = 20 and 40 in
+    # 1/K removes the leading term; the limit must be 1 within 0.5 % (the O(1/K²) rest
+    # and the discretisation at 120 segments, where a wave is 16 segments long).
+    kr = np.array([20.0, 40.0])
+    a = np.array([float(frank_coefficients(circle(120), 0.0, omega_of(k), RHO, G, 120).a33)
+                  for k in kr]) / HALF
+    limit = 2 * a[1] - a[0]
+    assert limit == pytest.approx(1.0, abs=5e-3)
+    assert a[0] < a[1] < 1.0  # approached from below
+
+
+def test_sway_added_mass_tends_to_the_double_body_value_at_low_frequency() -> None:
+    # A22 → ρπR²/2 as K → 0 (rigid-wall image); at KR = 1e-3 the K ln K correction is
+    # below 0.5 %, so 1 % holds with the discretisation error (~0.1 %).
+    c = frank_coefficients(circle(), 0.0, omega_of(1e-3), RHO, G, 80)
+    assert float(c.a22) / HALF == pytest.approx(1.0, rel=0.01)
+    assert float(c.b22) / (HALF * omega_of(1e-3)) < 1e-4
+
+
+def test_deeply_submerged_circle_has_infinite_fluid_added_mass_and_no_damping() -> None:
+    # Centre 10 R below the surface at KR = 1: wave effects ~ e^{−2Kh} = 2e-9, the image
+    # term (R/2h)² = 0.25 %; so A = ρπR² within 1 % in sway and heave and B ≈ 0.
+    for z_rel in (-10.0,):
+        c = frank_coefficients(circle(), z_rel, omega_of(1.0), RHO, G, 80)
+        full = 2 * HALF
+        assert float(c.a33) / full == pytest.approx(1.0, rel=0.01)
+        assert float(c.a22) / full == pytest.approx(1.0, rel=0.01)
+        assert abs(float(c.b33)) / (full * omega_of(1.0)) < 1e-6
+        assert abs(float(c.b22)) / (full * omega_of(1.0)) < 1e-6
+
+
+def _far_field_damping(sol, mode: int) -> float:
+    """B from the radiated wave: φ ~ C e^{Kz} e^{iK|y|}, B = ρω|C|² (both sides)."""
+    y = 80.0 / sol.k
+    phi = sol.potential(np.array([[y, 0.0], [y + 0.25 * np.pi / sol.k, 0.0]]))[mode]
+    # the local (non-wave) field has decayed below 1e-4 of the wave at K y = 80
+    return sol.rho * sol.omega * float(np.mean(np.abs(phi)) ** 2)
+
+
+@pytest.mark.parametrize(
+    ("outline", "z_rel", "kr"),
+    [(circle(), 0.0, 0.3), (circle(), 0.0, 1.5), (circle(), -0.4, 1.0),
+     (rectangle(2.0, 2.0), 0.0, 0.8), (rectangle(2.0, 1.0), 0.2, 2.0)],
+)
+def test_damping_equals_the_radiated_wave_energy(outline, z_rel, kr) -> None:
+    # Energy balance: the mean power ½ B U² put in equals the flux ρ g² |A|²/(2ω) of the
+    # two radiated wave trains (deep water, c_g = g/2ω). 1 % as the issue asks.
+    sol = solve_radiation(outline, z_rel, omega_of(kr), RHO, G, 60)[0]
+    c = sol.coefficients
+    for mode, b in ((0, c.b22), (1, c.b33), (2, c.b44)):
+        scale = max(float(b), 1e-6 * float(c.b33))
+        assert _far_field_damping(sol, mode) == pytest.approx(float(b), abs=0.01 * scale)
+
+
+@pytest.mark.parametrize(
+    ("outline", "z_rel"),
+    [(rectangle(2.0, 2.0), 0.0), (rectangle(2.0, 1.0), 0.3),
+     (np.array([[0, -1.0], [0.8, -0.9], [1.0, 0.0], [0.5, 0.6], [0, 0.7]]), 0.1),
+     (rectangle(2.0, 1.0), -1.2)],
+)
+def test_sway_roll_coupling_is_reciprocal(outline, z_rel) -> None:
+    # Green's theorem: A24 = A42 and B24 = B42. The discrete values differ by the
+    # discretisation error, which at 80 segments is below 1 % of sqrt(A22 A44).
+    for kr in (0.3, 1.2):
+        c = frank_coefficients(outline, z_rel, omega_of(kr), RHO, G, 80)
+        sa = np.sqrt(float(c.a22) * float(c.a44))
+        sb = np.sqrt(abs(float(c.b22) * float(c.b44))) + 1e-9 * sa
+        assert abs(float(c.a24) - float(c.a42)) < 0.01 * sa
+        assert abs(float(c.b24) - float(c.b42)) < 0.01 * max(sb, 1e-3 * sa)
+
+
+def test_circle_has_no_roll_added_mass_or_damping_about_its_centre() -> None:
+    # Every normal of a circle passes through its centre, so n4 = y n_z − z n_y = 0. The
+    # discrete contour (a 400-chord polyline cut at the water line and resampled into 80
+    # segments) has normals that miss the centre by O(h²/R); relative to the natural
+    # scales ρR³ (A24) and ρR⁴ (A44), and ρωR³, ρωR⁴ for damping, that leaves < 1e-4.
+    for z_rel in (0.0, 0.5, -0.6, -3.0):
+        for kr in (0.2, 1.0):
+            w = omega_of(kr)
+            c = frank_coefficients(circle(400), z_rel, w, RHO, G, 80)
+            assert abs(float(c.a44)) < 1e-4 * RHO * R**4
+            assert abs(float(c.b44)) < 1e-4 * RHO * w * R**4
+            assert abs(float(c.a24)) < 1e-4 * RHO * R**3
+            assert abs(float(c.b24)) < 1e-4 * RHO * w * R**3
+
+
+def test_damping_is_non_negative_and_sway_roll_damping_has_rank_one() -> None:
+    # Damping is radiated energy: B22, B33, B44 >= 0. In 2D sway and roll both radiate the
+    # same antisymmetric pair of waves, with complex amplitudes C2 and C4, so
+    # B_ij = ρω Re(C_i C_j*) and B22 B44 = B24 B42 exactly. Discretely within 2 % of
+    # B22 B44 (the worst case is the deep draft at KR = 0.1, where B44 is 1e-3 of B22
+    # and carries the largest relative discretisation error).
+    for z_rel in (0.9, 0.3, 0.0, -0.3, -0.8):
+        for kr in (0.1, 0.7, 2.0):
+            c = frank_coefficients(rectangle(2.0, 2.0), z_rel, omega_of(kr), RHO, G, 40)
+            assert float(c.b22) >= 0.0 and float(c.b33) >= 0.0 and float(c.b44) >= 0.0
+            det = float(c.b22 * c.b44 - c.b24 * c.b42)
+            assert abs(det) <= 0.02 * float(c.b22 * c.b44) + 1e-12
+
+
+def test_irregular_frequencies_of_a_rectangle_match_the_interior_eigenvalues() -> None:
+    # Interior problem of the plain source method for B x T: K*_n = (nπ/B) coth(nπT/B),
+    # odd n symmetric, even n antisymmetric. 40 segments locate them within 0.1 %.
+    breadth, draft = 2.0, 1.0
+    found = irregular_frequencies(rectangle(breadth, 2 * draft), 0.0, 3.5, n_segments=40,
+                                  n_scan=60)
+    expected = [(n * np.pi / breadth) / np.tanh(n * np.pi * draft / breadth) for n in (1, 2)]
+    assert [f.symmetric for f in found] == [True, False]
+    np.testing.assert_allclose([f.k for f in found], expected, rtol=1e-3)
+
+
+@pytest.mark.parametrize("shape", ["circle", "rectangle"])
+def test_curves_are_smooth_through_the_first_irregular_frequency(shape) -> None:
+    # Sample A33, B33 at K* and K* ± 1 % (K* located by the detector). Without the lid the
+    # value at K* departs from the mean of its neighbours by far more than the curvature
+    # of the true curve allows; with the lid the second difference is as small as the
+    # smooth curve's (bounded by 0.2 % of the value here).
+    outline = circle(40) if shape == "circle" else rectangle(2.0, 2.0)
+    first = irregular_frequencies(outline, 0.0, 2.5, n_segments=40, n_scan=50)[0]
+    assert first.symmetric
+    ks = first.k * np.array([0.99, 1.0, 1.01])
+    om = np.sqrt(ks * G)
+
+    def second_difference(remove: bool) -> np.ndarray:
+        c = frank_coefficients(outline, 0.0, om, RHO, G, 40, remove_irregular=remove)
+        out = []
+        for v in (c.a33, c.b33):
+            out.append(abs(v[1] - 0.5 * (v[0] + v[2])) / abs(v[1]))
+        return np.array(out)
+
+    plain = second_difference(False)
+    lid = second_difference(True)
+    assert np.all(lid < 2e-3), lid
+    assert plain.max() > 10 * lid.max(), (plain, lid)

@@ -107,14 +107,17 @@ class Section(Protocol):
 
 
 #: Poses are evaluated in blocks of about this many values per temporary array: numpy
-#: temporaries that fit in the CPU cache are several times faster than 10^5-long ones
-#: (measured on the project machine: 0.5 against 3 ns per element and operation).
-BLOCK_VALUES = 4096
+#: temporaries that stay in the CPU cache are several times faster than 10^5-long ones,
+#: while a block must be long enough to amortise numpy's per-call overhead. The shapes
+#: scale it (circle ×4, polygon ÷ vertices); the values were tuned on the project machine.
+BLOCK_VALUES = 8192
 
 Kernel = Callable[
     [FloatArray, FloatArray, FloatArray, FloatArray],
     tuple[FloatArray | float, ...],
 ]
+#: A kernel on raw poses ``(z_rel, t23, t33)`` writing the seven fields into given views.
+RawKernel = Callable[[FloatArray, FloatArray, FloatArray, list[FloatArray]], None]
 
 
 @dataclass(frozen=True)
@@ -241,18 +244,30 @@ def normalise(
     return c, n_y, n_z, d
 
 
-def evaluate(kernel: Kernel, poses: Poses, extent: float, block: int = BLOCK_VALUES) -> Immersion:
-    """Run ``kernel(c, n_y, n_z, d)`` over the poses block by block.
+def evaluate(
+    kernel: Kernel | None,
+    poses: Poses,
+    extent: float,
+    block: int = BLOCK_VALUES,
+    raw_kernel: RawKernel | None = None,
+) -> Immersion:
+    """Run a kernel over the poses block by block.
 
-    The kernel returns the seven :class:`Immersion` fields in declaration order, each of
-    the block's length or a scalar. The loop is over blocks of ``block`` poses, not over
-    poses: every block is one set of vectorised numpy operations.
+    ``kernel(c, n_y, n_z, d)`` returns the seven :class:`Immersion` fields in declaration
+    order, each of the block's length or a scalar; alternatively ``raw_kernel(z_rel, t23,
+    t33, out)`` takes the raw poses and writes the fields into the seven views ``out``. The
+    loop is over blocks of ``block`` poses, not over poses: every block is one set of
+    vectorised numpy operations on cache-sized arrays.
     """
     out = np.empty((7, poses.size))
     step = max(1, int(block))
     for start in range(0, poses.size, step):
         stop = min(start + step, poses.size)
         z, ty, tz = poses.block(start, stop)
+        if raw_kernel is not None:
+            raw_kernel(z, ty, tz, [row[start:stop] for row in out])
+            continue
+        assert kernel is not None
         values = kernel(*normalise(z, ty, tz, extent))
         for k, v in enumerate(values):
             out[k, start:stop] = v

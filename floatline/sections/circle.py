@@ -20,11 +20,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from floatline.sections.base import (
+    BLOCK_VALUES,
     FloatArray,
     Immersion,
     broadcast_poses,
     darea_from_waterline,
     evaluate,
+    normalise,
 )
 
 #: Below this half-angle [rad] α − sinα cosα is summed as a series (avoids cancellation).
@@ -122,7 +124,54 @@ class Circle:
         Immersion
             See :class:`floatline.sections.Immersion`; ``roll_stiffness`` is exactly 0.
         """
-        return evaluate(self._kernel, broadcast_poses(z_rel, t23, t33), self.radius)
+        return evaluate(
+            None,
+            broadcast_poses(z_rel, t23, t33),
+            self.radius,
+            block=4 * BLOCK_VALUES,
+            raw_kernel=self._raw_kernel,
+        )
+
+    def _raw_kernel(
+        self, z: FloatArray, t23: FloatArray, t33: FloatArray, out: list[FloatArray]
+    ) -> None:
+        """The closed form on raw poses, in place in ``out`` (the hot path)."""
+        area, wetted, y_b, z_b, waterline, darea, roll = out
+        c2 = t23 * t23 + t33 * t33
+        if np.any(c2 == 0.0):  # a vertical element somewhere in the block: general path
+            values = self._kernel(*normalise(z, t23, t33, self.radius))
+            for o, v in zip(out, values, strict=True):
+                o[...] = v
+            return
+        r = self.radius
+        inv_c = np.sqrt(np.atleast_1d(c2))
+        np.divide(1.0, inv_c, out=inv_c)
+        s = np.multiply(z, inv_c)
+        s *= -1.0 / r
+        np.clip(s, -1.0, 1.0, out=s)  # d/R; beyond ±1 the circle is wholly wet or dry
+        sin_a = np.subtract(1.0, s, out=waterline)
+        sin_a *= 1.0 + s
+        np.sqrt(sin_a, out=sin_a)
+        alpha = np.negative(s, out=wetted)
+        np.arccos(alpha, out=alpha)
+        np.multiply(s, sin_a, out=area)
+        area += alpha
+        small = alpha < _SERIES_ALPHA
+        if small.any():
+            area[small] = _segment_area_factor(alpha[small], s[small], sin_a[small])
+        area *= r * r
+        u_b = np.multiply(sin_a, sin_a, out=s)
+        u_b *= sin_a
+        u_b *= -2.0 / 3.0 * r**3
+        u_b /= np.maximum(area, np.finfo(np.float64).tiny)
+        u_b *= inv_c
+        np.multiply(u_b, t23, out=y_b)
+        np.multiply(u_b, t33, out=z_b)
+        wetted *= 2.0 * r
+        waterline *= 2.0 * r
+        np.multiply(waterline, inv_c, out=darea)
+        np.negative(darea, out=darea)
+        roll[...] = 0.0
 
     def _kernel(
         self, c: FloatArray, n_y: FloatArray, n_z: FloatArray, d: FloatArray

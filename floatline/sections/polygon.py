@@ -178,8 +178,8 @@ class SymmetricPolygon:
         self.perimeter = float(2.0 * np.hypot(*np.diff(half, axis=0).T).sum())
         self._extent = float(np.max(np.hypot(verts[:, 0], verts[:, 1])))
         self._clipper = PolygonClipper(verts)
-        # Keep each (poses, vertices) temporary of a block near BLOCK_VALUES values.
-        self._block = max(512, 16 * BLOCK_VALUES // (verts.shape[0] + 1))
+        # Keep each (poses, vertices) temporary of a block near 8·BLOCK_VALUES values.
+        self._block = max(512, 8 * BLOCK_VALUES // (verts.shape[0] + 1))
 
     def __repr__(self) -> str:
         return f"SymmetricPolygon(half_offsets=<{self._half.shape[0]} points>)"

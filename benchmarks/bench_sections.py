@@ -7,12 +7,13 @@ top, so dry, partly and wholly immersed sections are mixed as in a real sea stat
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 import numpy as np
 
 from benchmarks.registry import benchmark
-from floatline.sections import Circle, Immersion, Rectangle, Section, SymmetricPolygon
+from floatline.sections import Circle, Rectangle, Section, SymmetricPolygon
 
 N_POSES = 100_000
 
@@ -32,9 +33,21 @@ def _circle_offsets(n_half: int) -> np.ndarray:
     return pts
 
 
-def _case(section: Section, size: float) -> Callable[[], Immersion]:
+def _case(section: Section, size: float) -> Callable[[], dict[str, float]]:
+    """Time one evaluation of 10^5 poses; also report the throughput in thread CPU time.
+
+    On the shared 2-core machine other jobs often hold the CPU, and the wall-clock median
+    then measures the queue; the CPU-time figure is what one core does with the work.
+    """
     z, t23, t33 = _poses(size)
-    return lambda: section.immersion(z, t23, t33)
+
+    def run() -> dict[str, float]:
+        t0 = time.thread_time()
+        section.immersion(z, t23, t33)
+        cpu = time.thread_time() - t0
+        return {"M poses/s per CPU-second": N_POSES / max(cpu, 1e-9) / 1e6}
+
+    return run
 
 
 @benchmark(
@@ -43,12 +56,12 @@ def _case(section: Section, size: float) -> Callable[[], Immersion]:
     unit="poses",
     note="target >= 1e7 poses/s",
 )
-def _circle() -> Callable[[], Immersion]:
+def _circle() -> Callable[[], dict[str, float]]:
     return _case(Circle(2.0), 1.0)
 
 
 @benchmark("sections.rectangle", items=N_POSES, unit="poses", note="closed form, any roll")
-def _rectangle() -> Callable[[], Immersion]:
+def _rectangle() -> Callable[[], dict[str, float]]:
     return _case(Rectangle(2.0, 1.0), 1.1)
 
 
@@ -58,7 +71,7 @@ def _rectangle() -> Callable[[], Immersion]:
     unit="poses",
     note="16-vertex outline (9 half-offsets); target >= 1e6 poses/s",
 )
-def _polygon16() -> Callable[[], Immersion]:
+def _polygon16() -> Callable[[], dict[str, float]]:
     return _case(SymmetricPolygon(_circle_offsets(9)), 1.0)
 
 
@@ -68,5 +81,5 @@ def _polygon16() -> Callable[[], Immersion]:
     unit="poses",
     note="16 half-offsets = 30-vertex outline",
 )
-def _polygon30() -> Callable[[], Immersion]:
+def _polygon30() -> Callable[[], dict[str, float]]:
     return _case(SymmetricPolygon(_circle_offsets(16)), 1.0)

@@ -56,9 +56,18 @@ def test_time_range_selects_a_window() -> None:
     # ends) and min c - a at 3T/4.
     s = statistics(ds, time_range=(period / 2, period))
     stat = s["effective_tension"]
+    # Sample values: rounding of one sin evaluation times a, so 1e-12 is ample.
     np.testing.assert_allclose(stat.sel(statistic="min"), [99.0, -5.5, -0.1], rtol=1e-12)
-    np.testing.assert_allclose(stat.sel(statistic="max"), [100.0, -3.0, 0.0], atol=1e-12)
+    np.testing.assert_allclose(
+        stat.sel(statistic="max"), [100.0, -3.0, 0.0], rtol=1e-12, atol=1e-12
+    )
     assert s.attrs["time_start"] == period / 2 and s.attrs["time_end"] == period
+    # An open end: from 2T on, the last period alone, which again has mean c.
+    tail = statistics(ds, time_range=(2 * period, None))["effective_tension"]
+    # Same rounding bound as above (64 terms of size ~100).
+    np.testing.assert_allclose(
+        tail.sel(statistic="mean"), [100.0, -3.0, 0.0], rtol=1e-12, atol=1e-12
+    )
 
 
 def test_statistics_of_cases_concatenate_along_case() -> None:

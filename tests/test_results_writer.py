@@ -261,3 +261,12 @@ def test_open_results_in_the_writers_own_process_sees_the_flushed_steps(tmp_path
             assert ds.attrs["file_state"] == "open_or_interrupted"
             assert ds.sizes["time"] == 2  # the third step is still in the buffer
             np.testing.assert_array_equal(ds["energy"].values, [0.0, 0.5])
+
+
+def test_stale_set_up_temporaries_of_dead_writers_are_removed(tmp_path: Path) -> None:
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"],
+                          capture_output=True, text=True, check=True)
+    stale = tmp_path / f".s.nc.partial-{int(dead.stdout)}"
+    stale.write_bytes(b"half a file")
+    _writer(tmp_path / "s.nc").close()
+    assert not stale.exists()

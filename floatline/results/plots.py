@@ -184,7 +184,7 @@ def plot_envelopes(
     path: str | os.PathLike[str],
     *,
     selection: Mapping[str, Any] | None = None,
-    time_range: tuple[float, float] | None = None,
+    time_range: tuple[float | None, float | None] | None = None,
     dpi: int = 110,
 ) -> Path:
     """Plot the minimum, maximum and mean over time along the line, one panel per variable.
@@ -204,8 +204,8 @@ def plot_envelopes(
         The PNG to write.
     selection : mapping, optional
         As in :func:`plot_time_series`.
-    time_range : (float, float), optional
-        Only samples with ``t0 <= time <= t1`` [s].
+    time_range : (float or None, float or None), optional
+        Only samples with ``t0 <= time <= t1`` [s]; ``None`` leaves that end open.
     """
     names = _names(variables, ds)
     if time_range is not None:
@@ -343,7 +343,7 @@ def plot_command(
     variables: Sequence[str] | None = None,
     selection: Mapping[str, Any] | None = None,
     time: float | None = None,
-    time_range: tuple[float, float] | None = None,
+    time_range: tuple[float | None, float | None] | None = None,
     surface: Surface | None = None,
 ) -> list[Path]:
     """Make the standard figures of a results file (entry point for ``floatline plot``).
@@ -368,8 +368,8 @@ def plot_command(
         that it does not mention default to their middle index.
     time : float, optional
         Time of the snapshot [s] (default: the last step).
-    time_range : (float, float), optional
-        Time window of the envelopes [s].
+    time_range : (float or None, float or None), optional
+        Time window of the envelopes [s]; ``None`` leaves that end open.
     surface : callable, optional
         Wave elevation for the snapshot, as in :func:`plot_snapshot`.
     """

@@ -17,7 +17,7 @@ def statistics(
     ds: xr.Dataset,
     variables: Sequence[str] | None = None,
     *,
-    time_range: tuple[float, float] | None = None,
+    time_range: tuple[float | None, float | None] | None = None,
 ) -> xr.Dataset:
     """Minimum, maximum, mean and standard deviation over time, with the times of the extremes.
 
@@ -40,8 +40,9 @@ def statistics(
         A run, e.g. from :func:`floatline.results.open_results`.
     variables : sequence of str, optional
         Variables to summarise (default: every numeric variable with a ``time`` dimension).
-    time_range : (float, float), optional
-        Only samples with ``t0 <= time <= t1`` [s] (e.g. to skip the start-up transient).
+    time_range : (float or None, float or None), optional
+        Only samples with ``t0 <= time <= t1`` [s] (e.g. to skip the start-up transient);
+        ``None`` leaves that end open.
     """
     if TIME not in ds.dims:
         raise ValueError(f"ds has dimensions {tuple(ds.dims)}; expected a 'time' dimension")
@@ -63,7 +64,7 @@ def statistics(
                 )
     if time_range is not None:
         t0, t1 = time_range
-        if not t0 <= t1:
+        if t0 is not None and t1 is not None and not t0 <= t1:
             raise ValueError(f"time_range={time_range!r}: expected t0 <= t1")
         ds = ds.sel({TIME: slice(t0, t1)})
     if ds.sizes[TIME] == 0:

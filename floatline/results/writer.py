@@ -147,6 +147,24 @@ def _flatten(prefix: str, settings: Mapping[str, Any], out: dict[str, Any]) -> N
             out[name] = _attr_value(name, value)
 
 
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _remove_stale_partials(path: Path) -> None:
+    """Delete set-up temporaries of ``path`` left by killed writers (their pid is gone)."""
+    for stale in path.parent.glob(f".{path.name}.partial-*"):
+        pid = stale.name.rsplit("-", 1)[-1]
+        if pid.isdigit() and int(pid) != os.getpid() and not _pid_alive(int(pid)):
+            stale.unlink(missing_ok=True)
+
+
 class ResultsWriter:
     """Write a time-domain run to a netCDF4 file as the output steps come, crash-safely.
 
@@ -333,6 +351,7 @@ class ResultsWriter:
         self._closed = True  # until the file is fully set up
 
         # ---- build the file in a hidden temporary next to the target ----------------------
+        _remove_stale_partials(self.path)
         tmp = self.path.with_name(f".{self.path.name}.partial-{os.getpid()}")
         # Chunk cache per dataset: room for a few chunks, bounded [bytes].
         h5 = h5py.File(

@@ -183,3 +183,11 @@ def test_bad_offsets_are_rejected_with_a_clear_message(offsets: list, match: str
 def test_half_outline_round_trips() -> None:
     half = circle_offsets(9)
     np.testing.assert_array_equal(SymmetricPolygon(half).half_outline(), half)
+
+
+def test_vertical_element_is_all_or_nothing_for_every_shape() -> None:
+    for section in (Rectangle(1.0, 2.0), SymmetricPolygon(circle_offsets(7))):
+        got = section.immersion(np.array([-0.1, 0.0, 0.1]), 0.0, 0.0)
+        np.testing.assert_array_equal(got.area, [section.area, 0.0, 0.0])
+        np.testing.assert_array_equal(got.darea_dzrel, [0.0, 0.0, 0.0])
+        assert np.all(np.isfinite(got.roll_stiffness))

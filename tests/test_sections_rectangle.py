@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from floatline.sections import Rectangle, Section
+from floatline.sections import Rectangle, Section, buoyancy_moment
 
 B, H = 2.0, 1.0
 BOX = Rectangle(B, H)
@@ -124,3 +124,15 @@ def test_properties_and_errors() -> None:
     ):
         with pytest.raises(ValueError, match=name):
             Rectangle(*args)
+
+
+def test_buoyancy_moment_of_a_stable_box_opposes_the_roll() -> None:
+    # a wide box floating at half draft: rolling it by +θ must give a moment M_x < 0
+    # (about +i1), and for small θ M_x ≈ −K θ (per unit rho g)
+    theta = 1e-3
+    imm0 = BOX.immersion(0.0)
+    t23, t33 = math.sin(theta), math.cos(theta)
+    m = float(buoyancy_moment(BOX.immersion(0.0, t23, t33), t23, t33))
+    assert m < 0.0
+    # linearisation error O(θ²) relative: 1e-5 leaves room
+    assert m == pytest.approx(-float(imm0.roll_stiffness) * theta, rel=1e-5)

@@ -191,3 +191,19 @@ def test_vertical_element_is_all_or_nothing_for_every_shape() -> None:
         np.testing.assert_array_equal(got.area, [section.area, 0.0, 0.0])
         np.testing.assert_array_equal(got.darea_dzrel, [0.0, 0.0, 0.0])
         assert np.all(np.isfinite(got.roll_stiffness))
+
+
+def test_water_line_through_vertices_and_along_faces() -> None:
+    # 16-gon with vertices at (±1, 0): the water line z = 0 passes through two vertices
+    poly = SymmetricPolygon(circle_offsets(9))
+    half = poly.immersion(0.0)
+    assert half.area == pytest.approx(poly.area / 2, rel=1e-15)
+    assert half.waterline == pytest.approx(2.0, rel=1e-15)
+    assert half.wetted_perimeter == pytest.approx(poly.perimeter / 2, rel=1e-15)
+    # the rectangle as a polygon on its flat faces, against the closed form's conventions
+    rect = Rectangle(1.3, 0.7)
+    as_poly = SymmetricPolygon(rect.half_outline())
+    for z in (0.35, -0.35):  # bottom, then top, exactly on the water line
+        a, b = rect.immersion(z), as_poly.immersion(z)
+        for name in ("area", "wetted_perimeter", "waterline", "z_b"):
+            assert float(getattr(a, name)) == pytest.approx(float(getattr(b, name)), abs=1e-15)

@@ -53,13 +53,14 @@ class Immersion:
         dA_S/dZ_rel = −b_w / sqrt(T23² + T33²) [m] (<= 0), the buoyancy-spring term of
         seed §6.3 per unit rho·g.
     roll_stiffness : ndarray
-        K = −dM_x/dθ_x / (rho·g) [m^4], the torsional hydrostatic stiffness of seed §6.3.
-        M_x = rho·g·(T33·∫y dA − T23·∫z dA) is the moment about the local x-axis (through the
-        section centre) of the buoyancy rho·g·A_S acting vertically through r_B, and θ_x a
-        right-handed rotation of the section about its local x-axis at fixed Z_rel (which
-        turns (T23, T33) into (T23 cosθ + T33 sinθ, T33 cosθ − T23 sinθ)). The closed form
-        is K = c·(I_w + ∫u dA) with I_w = ∫ v² dl over the water-line chord(s) and u = n·p
-        the height above the section centre. **K > 0 means restoring** (stable: the
+        K = −dM_x/dθ_x / (rho·g) [m^3], the torsional hydrostatic stiffness of seed §6.3
+        (M_x per unit length of member is in N·m/m, so rho·g·K is in N·m/m per rad).
+        M_x = rho·g·(T33·∫y dA − T23·∫z dA) is the moment about the local x-axis (through
+        the section centre) of the buoyancy rho·g·A_S acting vertically through r_B, and
+        θ_x a right-handed rotation of the section about its local x-axis at fixed Z_rel
+        (which turns (T23, T33) into (T23 cosθ + T33 sinθ, T33 cosθ − T23 sinθ)). The closed
+        form is K = c·(I_w + ∫u dA) with I_w = ∫ v² dl over the water-line chord(s) and
+        u = n·p the height above the section centre. **K > 0 means restoring** (stable: the
         metacentre lies above the section centre); it enters the tangent stiffness matrix
         with this sign. For an upright circle it is zero.
     """

@@ -136,6 +136,8 @@ class Rectangle:
         roll = c * (i_w + p * qy + q * qz)
         qy_out = np.where(swap, qz, qy)
         qz_out = np.where(swap, qy, qz)
+        # undo the reflection: multiply by sign(n_y), sign(n_z) (for n = ±0 the reduced
+        # first moment is exactly 0 by symmetry, so the sign given to it does not matter)
         np.copysign(qy_out, qy_out * n_y, out=qy_out)
         np.copysign(qz_out, qz_out * n_z, out=qz_out)
         inv_area = 1.0 / np.maximum(area, np.finfo(np.float64).tiny)

@@ -163,5 +163,5 @@ class PolygonClipper:
             wetted=sums[:, 3] + p_len,
             waterline=j1,
             i_w=j3 / 3.0,
-            submerged=np.asarray(w0.all(axis=1)),
+            submerged=np.asarray(wet.all(axis=1)),
         )

@@ -205,7 +205,7 @@ class SymmetricPolygon:
     ) -> tuple[FloatArray | float, ...]:
         cl = self._clipper.clip(n_y, n_z, d)
         # Round-off can leave a sliver of −1e−16 A or A (1 + 1e−16); keep 0 <= A_S <= A,
-        # and return the section's own A and centroid exactly when it is wholly submerged.
+        # and return the section's own A, centroid and perimeter when it is wholly submerged.
         area = np.clip(cl.area, 0.0, self.area)
         area[cl.submerged] = self.area
         inv_area = 1.0 / np.maximum(area, np.finfo(np.float64).tiny)
@@ -213,10 +213,12 @@ class SymmetricPolygon:
         z_b = cl.q_z * inv_area
         y_b[cl.submerged] = 0.0
         z_b[cl.submerged] = self.centroid[1]
+        wetted = cl.wetted
+        wetted[cl.submerged] = self.perimeter
         roll = c * (cl.i_w + n_y * cl.q_y + n_z * cl.q_z)
         return (
             area,
-            cl.wetted,
+            wetted,
             y_b,
             z_b,
             cl.waterline,

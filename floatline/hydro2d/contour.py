@@ -56,19 +56,19 @@ def check_half_outline(points: ArrayLike, name: str = "half_outline") -> FloatAr
     if np.any(pts[:, 0] < -tol):
         i = int(np.argmin(pts[:, 0]))
         raise ValueError(
-            f"{name}[{i}] has y = {pts[i, 0]!r} < 0: expected the starboard half (y >= 0) of "
-            "a section symmetric about its local x-z plane"
+            f"{name}[{i}] has y = {float(pts[i, 0])!r} < 0: expected the starboard half "
+            "(y >= 0) of a section symmetric about its local x-z plane"
         )
     for end, label in ((0, "first (keel)"), (-1, "last (top)")):
         if abs(pts[end, 0]) > tol:
             raise ValueError(
-                f"{name}: the {label} point has y = {pts[end, 0]!r}: expected y = 0, so that "
-                "the outline mirrored across y = 0 is closed"
+                f"{name}: the {label} point has y = {float(pts[end, 0])!r}: expected y = 0, "
+                "so that the outline mirrored across y = 0 is closed"
             )
     if pts[0, 1] >= pts[-1, 1]:
         raise ValueError(
-            f"{name} runs from z = {pts[0, 1]!r} to z = {pts[-1, 1]!r}: expected it to start "
-            "at the keel (lowest point) and end at the top"
+            f"{name} runs from z = {float(pts[0, 1])!r} to z = {float(pts[-1, 1])!r}: "
+            "expected it to start at the keel (lowest point) and end at the top"
         )
     seg = np.diff(pts, axis=0)
     length = np.hypot(seg[:, 0], seg[:, 1])
@@ -84,44 +84,57 @@ def check_half_outline(points: ArrayLike, name: str = "half_outline") -> FloatAr
 
 
 def half_outline_from_closed(points: ArrayLike, rtol: float = 1e-6) -> FloatArray:
-    """Starboard half of a closed outline (n, 2) [m] symmetric about y = 0.
+    """Starboard half (y >= 0) of a closed outline (n, 2) [m] symmetric about y = 0.
 
-    The outline may be given in either direction and with or without the first point
-    repeated at the end. Raises ValueError when it is not closed or not symmetric.
+    The outline may run either way round, with or without the first point repeated, and
+    need not have vertices on the centre line (the crossings are inserted). Raises
+    ValueError when it is not symmetric or does not enclose the centre line.
     """
     pts = np.asarray(points, dtype=float)
-    if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 4:
-        raise ValueError(f"outline has shape {pts.shape}: expected (n >= 4, 2) points (y, z)")
+    if pts.ndim != 2 or pts.shape[1] != 2 or pts.shape[0] < 3:
+        raise ValueError(f"outline has shape {pts.shape}: expected (n >= 3, 2) points (y, z)")
     scale = float(np.max(np.abs(pts)))
     tol = rtol * scale
     if np.hypot(*(pts[0] - pts[-1])) <= tol:
         pts = pts[:-1]
-    # Symmetry: every mirrored vertex must lie on the outline (vertex match).
+    # symmetry: every vertex mirrored across y = 0 lies on the outline
+    nxt = np.roll(pts, -1, axis=0)
     mirrored = pts * np.array([-1.0, 1.0])
-    dist = np.hypot(
-        mirrored[:, None, 0] - pts[None, :, 0], mirrored[:, None, 1] - pts[None, :, 1]
-    ).min(axis=1)
-    if np.any(dist > tol * 1e3):
+    d = nxt - pts
+    rel = mirrored[:, None, :] - pts[None, :, :]
+    t = np.clip(np.sum(rel * d[None], axis=2) / np.sum(d * d, axis=1)[None], 0.0, 1.0)
+    foot = pts[None] + t[..., None] * d[None]
+    dist = np.hypot(*(mirrored[:, None, :] - foot).transpose(2, 0, 1)).min(axis=1)
+    if np.any(dist > 1e3 * tol):
         i = int(np.argmax(dist))
         raise ValueError(
             f"outline point {i} {pts[i].tolist()} has no mirror image across y = 0 "
-            f"(nearest is {dist[i]:.3g} m away): expected a section symmetric about its "
-            "local x-z plane"
+            f"(the nearest point of the outline is {float(dist[i]):.3g} m away): expected "
+            "a section symmetric about its local x-z plane"
         )
-    # Walk from the lowest point on the centre line round the starboard side.
-    on_axis = np.abs(pts[:, 0]) <= tol * 1e3
+    # insert the crossings of y = 0 and keep the part with y >= 0
+    out: list[FloatArray] = []
+    for p, q in zip(pts, nxt, strict=True):
+        out.append(p)
+        if (p[0] > tol and q[0] < -tol) or (p[0] < -tol and q[0] > tol):
+            f = p[0] / (p[0] - q[0])
+            out.append(np.array([0.0, p[1] + f * (q[1] - p[1])]))
+    ring = np.array(out)
+    on_axis = np.abs(ring[:, 0]) <= 1e3 * tol
     if on_axis.sum() < 2:
-        raise ValueError("outline crosses the centre line y = 0 fewer than twice: expected a "
-                         "closed outline around the section centre line")
-    keel = int(np.flatnonzero(on_axis)[np.argmin(pts[on_axis, 1])])
-    top = int(np.flatnonzero(on_axis)[np.argmax(pts[on_axis, 1])])
-    n = len(pts)
-    forward = [(keel + i) % n for i in range(n)]
-    idx = forward[: forward.index(top) + 1]
-    if np.mean(pts[idx, 0]) < 0:
-        backward = [(keel - i) % n for i in range(n)]
-        idx = backward[: backward.index(top) + 1]
-    return check_half_outline(pts[idx])
+        raise ValueError("outline meets the centre line y = 0 fewer than twice: expected a "
+                         "closed outline around the section's centre line")
+    axis_idx = np.flatnonzero(on_axis)
+    keel = int(axis_idx[np.argmin(ring[axis_idx, 1])])
+    top = int(axis_idx[np.argmax(ring[axis_idx, 1])])
+    n = len(ring)
+    for step in (1, -1):
+        idx = [(keel + step * i) % n for i in range(n)]
+        half = ring[idx[: idx.index(top) + 1]]
+        if np.all(half[1:-1, 0] > -1e3 * tol) and np.any(half[:, 0] > 1e3 * tol):
+            return check_half_outline(half)
+    raise ValueError("outline: no starboard half found between the keel and the top on the "
+                     "centre line: expected a simple closed outline")
 
 
 @dataclass(frozen=True)
@@ -213,9 +226,9 @@ def discretise(points: FloatArray, n_segments: int, cluster: float = 0.0) -> Flo
     """Nodes (n_segments + 1, 2) [m] splitting a polyline into ``n_segments`` segments.
 
     Corners of the polyline are kept as nodes; the smooth pieces between them get segments
-    in proportion to their length (at least one each), spaced by arc length with a mild
-    grading toward the piece ends (corners, keel, water line), where the source density
-    varies fastest.
+    in proportion to their length (at least one each), equally spaced by arc length
+    (``cluster`` > 0 grades them toward the piece ends; uniform spacing was the most
+    accurate with the curvature correction for circles and rectangles alike).
     """
     if n_segments < MIN_SEGMENTS:
         raise ValueError(

@@ -6,9 +6,9 @@ frequency on a grid of Z_rel and interpolated:
 
 * the grid runs from dry (Z_rel = −z_min, all coefficients zero) through the partly
   immersed range (cosine spacing, so both ends are resolved) to a depth where the free
-  surface no longer matters (top of the section ``max(5 a, 2.5/K)`` below the surface, at
-  most 50 a, with a the larger half-dimension; there e^{−2Kd} < 1 % and the image term
-  (a/2h)² < 1 %), graded geometrically;
+  surface no longer matters (top of the section ``max(10 a, 2.5/K)`` below the surface,
+  at most 50 a, with a the larger half-dimension; there e^{−2Kd} < 1 % and the image
+  term 2(a/2h)² < 0.5 %), graded geometrically;
 * the submergence transition itself is bridged: linear theory is singular where the
   top of the section meets the surface (the gap flow over a just-submerged top makes the
   damping grow without bound as the gap closes, and the just-piercing section has a
@@ -91,11 +91,12 @@ def immersion_grid(
     height = z_max - z_min
     a = 0.5 * max(2.0 * float(outline[:, 0].max()), height)
     gap = band * height
-    depth = float(min(max(5.0 * a, 2.5 / k_min), 50.0 * a))
+    depth = float(min(max(10.0 * a, 2.5 / k_min), 50.0 * a))
     n_part = int(round(PARTIAL_SHARE * n_immersions))
     n_deep = int(n_immersions) - n_part
     u = 0.5 * (1.0 - np.cos(np.pi * np.linspace(0.0, 1.0, n_part)))
     partial = (-z_max + gap) + u * (height - gap)  # freeboard `gap` .. dry (Z_rel = −z_min)
+    partial[-1] = -z_min  # exactly dry
     c = 40.0  # geometric grading of the depths of the top below the surface
     v = np.linspace(0.0, 1.0, n_deep)
     deep = -z_max - gap - (depth - gap) * np.expm1(np.log1p(c) * v) / c

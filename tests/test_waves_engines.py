@@ -52,3 +52,22 @@ def test_engine_choice() -> None:
     assert Sea(COMPS, engine="numpy").engine == "numpy"
     with pytest.raises(ValueError, match="engine"):
         Sea(COMPS, engine="fortran")
+
+
+@pytest.mark.parametrize("depth", [math.inf, 20.0])
+def test_elevation_engines_agree_with_kinematics(depth) -> None:
+    rng = np.random.default_rng(4)
+    x, y = rng.uniform(-500, 500, (2, 400))
+    fast = Sea(COMPS, depth=depth, engine="numba", ramp_duration=10.0)
+    ref = Sea(COMPS, depth=depth, engine="numpy", ramp_duration=10.0)
+    # written out here with numpy's own cos, one component at a time
+    k = fast.wave_numbers
+    r = 0.5 * (1 - math.cos(math.pi * 3.0 / 10.0))
+    direct = r * sum(a * np.cos(w * 3.0 - kk * (x * math.cos(b) + y * math.sin(b)) + ph)
+                     for a, w, kk, b, ph in zip(COMPS.amplitude, COMPS.omega, k,
+                                                COMPS.direction, COMPS.phase, strict=True))
+    # rounding of the ~1 m scale only (phases up to ~1e3 rad lose ~1e-13 in the product k x)
+    np.testing.assert_allclose(fast.elevation(x, y, 3.0), direct, atol=1e-12)
+    np.testing.assert_allclose(ref.elevation(x, y, 3.0), direct, atol=1e-12)
+    pts = np.column_stack([x, y, np.full_like(x, -1.0)])
+    np.testing.assert_allclose(fast.kinematics(pts, 3.0).elevation, direct, atol=1e-12)

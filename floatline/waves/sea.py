@@ -286,10 +286,21 @@ class Sea:
         xa = np.atleast_1d(np.asarray(x, dtype=float))
         ya = np.atleast_1d(np.asarray(y, dtype=float))
         xa, ya = np.broadcast_arrays(xa, ya)
-        r, _ = self.ramp(float(t))
-        theta = self._phase_matrix(xa.ravel(), ya.ravel(), float(t))
-        np.cos(theta, out=theta)
-        return (r * (theta @ self._a)).reshape(xa.shape)
+        t = float(t)
+        r, _ = self.ramp(t)
+        x1, y1 = np.ascontiguousarray(xa.ravel()), np.ascontiguousarray(ya.ravel())
+        eta = np.empty(x1.size)
+        if self.engine == "numba" and self.n_components > 0:
+            base = np.remainder(self._omega * t + self._phase, _TWO_PI)
+            _kernel.elevation_kernel(x1, y1, self._kx, self._ky, base, self._a, r, eta)
+        else:
+            rows = max(1, _BLOCK_ELEMENTS // max(1, self.n_components))
+            for i0 in range(0, x1.size, rows):
+                sl = slice(i0, min(x1.size, i0 + rows))
+                _, cos_theta = sincos(self._phase_matrix(x1[sl], y1[sl], t))
+                np.matmul(cos_theta, self._a, out=eta[sl])
+            eta *= r
+        return eta.reshape(xa.shape)
 
     def current_velocity(self, z: ArrayLike) -> NDArray[np.float64]:
         """Current velocity (n, 3) [m/s] at heights Z (n,) [m]; zeros without current."""

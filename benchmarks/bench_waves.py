@@ -1,4 +1,8 @@
-"""Wave kinematics throughput: 1,000 moving points × 200 components (η, u, ∂u/∂t, p_dyn)."""
+"""Wave kinematics throughput: 1,000 moving points × 200 components (η, u, ∂u/∂t, p_dyn).
+
+The timed call evaluates five poses (each a new set of points, a new time); ``items`` counts
+the point-components of all five.
+"""
 
 from __future__ import annotations
 
@@ -14,6 +18,7 @@ from floatline.waves import Sea, jonswap
 N_POINTS = 1_000
 N_COMPONENTS = 200
 ITEMS = N_POINTS * N_COMPONENTS
+CALLS = 5
 
 
 def _moving_points(n_sets: int = 8) -> list[np.ndarray]:
@@ -35,32 +40,36 @@ def _case(depth: float, wave_zone: str, engine: str = "auto") -> object:
     times = itertools.count(0.0, 0.1)
 
     def run() -> dict[str, float]:
-        t0 = time.perf_counter()
-        sea.kinematics(next(poses), next(times))
-        return {"M point-components/s": ITEMS / (time.perf_counter() - t0) / 1e6}
+        # CPU time beside wall time: on a shared machine it is the steadier figure.
+        c0 = time.process_time()
+        for _ in range(CALLS):
+            sea.kinematics(next(poses), next(times))
+        cpu = (time.process_time() - c0) / CALLS
+        return {"CPU-time throughput [M point-components/s]": ITEMS / cpu / 1e6}
 
     return run
 
 
-@benchmark("waves-kinematics-deep-wheeler", repeat=15, items=ITEMS, unit="point-components",
+@benchmark("waves-kinematics-deep-wheeler", repeat=15, items=CALLS * ITEMS,
+           unit="point-components",
            note="engine auto (numba if installed); target >= 2e7 point-components/s")
 def _deep() -> object:
     return _case(math.inf, "wheeler")
 
 
-@benchmark("waves-kinematics-finite-wheeler", repeat=15, items=ITEMS, unit="point-components",
-           note="h = 50 m; target >= 2e7 point-components/s")
+@benchmark("waves-kinematics-finite-wheeler", repeat=15, items=CALLS * ITEMS,
+           unit="point-components", note="h = 50 m; target >= 2e7 point-components/s")
 def _finite() -> object:
     return _case(50.0, "wheeler")
 
 
-@benchmark("waves-kinematics-finite-extrapolated", repeat=15, items=ITEMS,
+@benchmark("waves-kinematics-finite-extrapolated", repeat=15, items=CALLS * ITEMS,
            unit="point-components", note="h = 50 m, linear extrapolation above Z = 0")
 def _finite_extrapolated() -> object:
     return _case(50.0, "extrapolated")
 
 
-@benchmark("waves-kinematics-finite-wheeler-numpy", repeat=15, items=ITEMS,
+@benchmark("waves-kinematics-finite-wheeler-numpy", repeat=15, items=CALLS * ITEMS,
            unit="point-components", note="h = 50 m, the numpy reference path (no numba)")
 def _finite_numpy() -> object:
     return _case(50.0, "wheeler", engine="numpy")

@@ -121,3 +121,20 @@ def test_bad_input() -> None:
         statistics(ds, time_range=(1e3, 2e3))
     with pytest.raises(ValueError, match="'time' dimension"):
         statistics(ds.isel(time=0))
+
+
+def test_statistics_does_not_cache_a_lazy_file_in_memory(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    pytest.importorskip("h5py", reason="h5netcdf needs h5py (pyproject: h5netcdf[h5py])")
+    from floatline.results import ResultsWriter, open_results
+
+    path = tmp_path / "lazy.nc"
+    with ResultsWriter(path, coords={"element": 3},
+                       variables=[("effective_tension", ("element",), "N")]) as w:
+        for i in range(5):
+            w.append(float(i), {"effective_tension": np.full(3, float(i))})
+    with open_results(path) as ds:
+        s = statistics(ds)
+        assert not ds["effective_tension"].variable._in_memory
+    # Mean of 0..4 is 2, population std sqrt(2): exact in binary to 1 ulp.
+    np.testing.assert_allclose(s["effective_tension"].sel(statistic="mean"), 2.0, rtol=1e-15)
+    np.testing.assert_allclose(s["effective_tension"].sel(statistic="std"), np.sqrt(2), rtol=1e-15)

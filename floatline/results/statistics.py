@@ -6,11 +6,46 @@ from collections.abc import Sequence
 
 import numpy as np
 import xarray as xr
+from numpy.typing import NDArray
 
 from floatline.results.writer import TIME
 
 STATISTIC = "statistic"
 STATISTICS = ("min", "max", "mean", "std")
+
+
+Stats = tuple[NDArray[np.float64], ...]
+
+
+def _stats_finite(data: NDArray[np.float64], times: NDArray[np.float64]) -> Stats:
+    """Statistics along axis 0 of NaN-free samples (fewer passes than the NaN path)."""
+    imin = data.argmin(axis=0)
+    imax = data.argmax(axis=0)
+    vmin = np.take_along_axis(data, imin[None], axis=0)[0]
+    vmax = np.take_along_axis(data, imax[None], axis=0)[0]
+    mean = data.mean(axis=0)
+    dev = data - mean
+    np.square(dev, out=dev)
+    std = np.sqrt(dev.mean(axis=0))
+    return vmin, vmax, mean, std, times[imin], times[imax]
+
+
+def _stats_with_nan(data: NDArray[np.float64], times: NDArray[np.float64]) -> Stats:
+    """Statistics along axis 0 skipping NaN samples; all-NaN series give NaN."""
+    valid = ~np.isnan(data)
+    any_valid = valid.any(axis=0)
+    count = valid.sum(axis=0)
+    imin = np.argmin(np.where(valid, data, np.inf), axis=0)
+    imax = np.argmax(np.where(valid, data, -np.inf), axis=0)
+    vmin = np.where(any_valid, np.take_along_axis(data, imin[None], axis=0)[0], np.nan)
+    vmax = np.where(any_valid, np.take_along_axis(data, imax[None], axis=0)[0], np.nan)
+    filled = np.where(valid, data, 0.0)
+    mean = np.where(any_valid, filled.sum(axis=0) / np.maximum(count, 1), np.nan)
+    dev = np.where(valid, data - mean, 0.0)
+    std = np.where(any_valid, np.sqrt((dev**2).sum(axis=0) / np.maximum(count, 1)), np.nan)
+    tmin = np.where(any_valid, times[imin], np.nan)
+    tmax = np.where(any_valid, times[imax], np.nan)
+    return vmin, vmax, mean, std, tmin, tmax
 
 
 def statistics(
@@ -73,25 +108,17 @@ def statistics(
     times = np.asarray(ds[TIME].values)
     out = xr.Dataset(coords={STATISTIC: list(STATISTICS)})
     for name in names:
-        var = ds[name].load()
-        data = np.asarray(var.values, dtype="f8")
+        var = ds[name]
+        # A shallow copy reads the values without caching them in ``ds``: memory stays
+        # bounded by one variable however many are summarised.
+        data = np.asarray(var.variable.copy(deep=False).values, dtype="f8")
         axis = var.dims.index(TIME)
         data = np.moveaxis(data, axis, 0)
         rest = tuple(d for d in var.dims if d != TIME)
-        valid = ~np.isnan(data)
-        any_valid = valid.any(axis=0)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            vmin = np.where(any_valid, np.nanmin(np.where(valid, data, np.inf), axis=0), np.nan)
-            vmax = np.where(any_valid, np.nanmax(np.where(valid, data, -np.inf), axis=0), np.nan)
-            count = valid.sum(axis=0)
-            total = np.where(valid, data, 0.0).sum(axis=0)
-            mean = np.where(count > 0, total / np.maximum(count, 1), np.nan)
-            dev = np.where(valid, data - mean, 0.0)
-            std = np.where(count > 0, np.sqrt((dev**2).sum(axis=0) / np.maximum(count, 1)), np.nan)
-        imin = np.argmin(np.where(valid, data, np.inf), axis=0)
-        imax = np.argmax(np.where(valid, data, -np.inf), axis=0)
-        tmin = np.where(any_valid, times[imin], np.nan)
-        tmax = np.where(any_valid, times[imax], np.nan)
+        if data.size and not np.isnan(data).any():
+            vmin, vmax, mean, std, tmin, tmax = _stats_finite(data, times)
+        else:
+            vmin, vmax, mean, std, tmin, tmax = _stats_with_nan(data, times)
         attrs = dict(var.attrs)
         coords = {d: var.coords[d] for d in rest if d in var.coords}
         out[name] = xr.DataArray(

@@ -1,9 +1,19 @@
-"""The ``floatline`` command line (typer)."""
+"""The ``floatline`` command line (typer).
+
+``floatline run MODEL.yaml -o OUT.nc`` checks the model file, finds the static equilibrium,
+runs the dynamic analysis with a progress bar and prints a summary table; ``floatline plot
+OUT.nc`` draws time series, envelopes and 3D snapshots (and optionally an animation).
+"""
 
 from __future__ import annotations
 
+import math
 import platform
+import sys
+import time
 from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+from typing import Any
 
 import typer
 from rich.console import Console
@@ -32,6 +42,11 @@ _MAIN_DEPENDENCIES = (
     "dask",
     "distributed",
 )
+
+#: Exit codes of ``floatline run``.
+EXIT_INVALID_MODEL = 2
+EXIT_NOT_CONVERGED = 3
+EXIT_STOPPED = 130
 
 
 def _installed_version(name: str) -> str:
@@ -81,6 +96,178 @@ def info() -> None:
     for name, value in DEFAULTS.as_dict().items():
         defaults.add_row(name, f"{value:g}", units.get(name, ""))
     console.print(defaults)
+
+
+def _progress(console: Console, enabled: bool) -> tuple[Any, Any]:
+    """A rich progress bar (simulated time, real-time factor, time left) and its hooks."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from floatline.model.run import Progress as Hooks
+
+    if not enabled:
+        return None, Hooks(message=lambda text: console.print(text, highlight=False))
+    bar = Progress(
+        TextColumn("[bold]dynamic"),
+        BarColumn(),
+        TextColumn("t = {task.completed:.1f} / {task.total:.1f} s"),
+        TextColumn("{task.fields[rtf]}"),
+        TextColumn("left"),
+        TimeRemainingColumn(),
+        console=console,
+        transient=False,
+    )
+    state: dict[str, Any] = {"task": None, "t0": 0.0, "last": 0.0}
+
+    def start(total: float) -> None:
+        bar.start()
+        state["task"] = bar.add_task("dynamic", total=total, rtf="")
+        state["t0"] = time.perf_counter()
+
+    def update(t: float) -> None:
+        now = time.perf_counter()
+        if now - state["last"] < 0.1 and t < bar.tasks[0].total:  # type: ignore[operator]
+            return
+        state["last"] = now
+        wall = max(now - state["t0"], 1e-9)
+        bar.update(state["task"], completed=t, rtf=f"{t / wall:.3g}x real time")
+
+    def stop() -> None:
+        bar.stop()
+
+    hooks = Hooks(start=start, update=update, stop=stop,
+                  message=lambda text: console.print(text, highlight=False))
+    return bar, hooks
+
+
+@app.command()
+def run(
+    model_file: Path = typer.Argument(..., help="The model file (YAML)."),
+    output: Path | None = typer.Option(
+        None, "-o", "--output", help="Results file (netCDF4); default MODEL.nc here."
+    ),
+    duration: float | None = typer.Option(
+        None, "--duration", help="Override the dynamic duration [s] (e.g. for a quick look)."
+    ),
+    cache_dir: Path | None = typer.Option(
+        None, "--cache-dir", help="Frank table cache (default $FLOATLINE_CACHE or "
+        "~/.cache/floatline)."
+    ),
+    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+) -> None:
+    """Static equilibrium, then the dynamic run; results written as they come."""
+    from floatline.analysis import ConvergenceError
+    from floatline.model import ModelFileError, load_model
+    from floatline.model.run import run_built
+
+    console = Console(stderr=False)
+    err = Console(stderr=True)
+    try:
+        model = load_model(model_file)
+    except FileNotFoundError as exc:
+        err.print(f"[red]error:[/red] {exc}", highlight=False)
+        raise typer.Exit(EXIT_INVALID_MODEL) from None
+    except ModelFileError as exc:
+        err.print(f"[red]invalid model file[/red] {exc}", highlight=False, markup=False)
+        raise typer.Exit(EXIT_INVALID_MODEL) from None
+    if duration is not None:
+        dyn = model.spec.analysis.dynamic
+        if dyn is None or not (math.isfinite(duration) and duration >= dyn.time_step):
+            err.print(f"[red]error:[/red] --duration {duration}: expected a model with a "
+                      "dynamic analysis and a duration of at least one time step")
+            raise typer.Exit(EXIT_INVALID_MODEL)
+        dyn.duration = duration
+    out = output if output is not None else Path(f"{model_file.stem}.nc")
+    m = model.mesh
+    console.print(f"[bold]{model.name}[/bold]: {len(m.lines)} lines, {m.n_node} nodes "
+                  f"-> {out}", highlight=False)
+    built = model.build(cache_dir)
+    for name, w in built.frank_omega.items():
+        console.print(f"Frank table of {name!r} at omega = {w:.4g} rad/s "
+                      f"(T = {2 * math.pi / w:.4g} s)", highlight=False)
+    bar, hooks = _progress(console, progress and sys.stdout.isatty())
+    try:
+        result = run_built(built, out, model_text=model.text, progress=hooks)
+    except ConvergenceError as exc:
+        if bar is not None:
+            bar.stop()
+        err.print(f"[red]the analysis did not converge:[/red] {exc}", highlight=False)
+        err.print(f"the results up to that point are in {out}", highlight=False)
+        raise typer.Exit(EXIT_NOT_CONVERGED) from None
+    table = Table(title=f"{model.name}: extremes over t = 0 ... {result.t_end:.4g} s")
+    table.add_column("quantity")
+    table.add_column("min")
+    table.add_column("max")
+    table.add_column("unit")
+    for row in result.summary_rows():
+        table.add_row(*row)
+    console.print(table)
+    rtf = result.t_end / result.wall_time if result.wall_time > 0 else float("nan")
+    console.print(f"{result.steps_written} output steps in {out} "
+                  f"({result.wall_time:.1f} s wall, {rtf:.3g}x real time)", highlight=False)
+    if result.stopped:
+        console.print(f"stopped on request at t = {result.t_end:.4g} s", highlight=False)
+        raise typer.Exit(EXIT_STOPPED)
+
+
+@app.command()
+def plot(
+    results: Path = typer.Argument(..., help="A results file written by `floatline run`."),
+    out_dir: Path | None = typer.Option(
+        None, "--out-dir", help="Folder of the PNGs (default: beside the results file)."
+    ),
+    variables: list[str] | None = typer.Option(
+        None, "--var", help="Variable for time series and envelopes (repeatable)."
+    ),
+    node: int | None = typer.Option(None, "--node", help="Node of the time series."),
+    element: int | None = typer.Option(None, "--element", help="Element of the time series."),
+    times: list[float] | None = typer.Option(
+        None, "--time", help="Time of a 3D snapshot [s] (repeatable; default the last step)."
+    ),
+    animate: bool = typer.Option(False, "--animate", help="Also write an animated GIF."),
+    surface: bool = typer.Option(True, "--surface/--no-surface", help="Draw the wave surface."),
+) -> None:
+    """Time series, envelopes along the line and 3D snapshots (PNG) of a results file."""
+    from floatline.model.snapshot import animation, sea_of, snapshots
+    from floatline.results import open_results, plot_command
+
+    console = Console()
+    if not results.is_file():
+        Console(stderr=True).print(f"[red]error:[/red] results file {results} does not exist")
+        raise typer.Exit(EXIT_INVALID_MODEL)
+    target = out_dir if out_dir is not None else results.parent
+    target.mkdir(parents=True, exist_ok=True)
+    selection: dict[str, Any] = {}
+    if node is not None:
+        selection["node"] = node
+    if element is not None:
+        selection["element"] = element
+    names = list(variables) if variables else None
+    written = plot_command(results, target, kinds=("envelopes", "time_series"),
+                           variables=names, selection=selection or None)
+    with open_results(results) as ds:
+        if "position" in ds.data_vars and ds.sizes.get("time", 0) > 0:
+            sea = sea_of(ds) if surface else None
+            elev = sea.elevation if sea is not None and sea.n_components > 0 else None
+            ts = list(times) if times else [float(ds["time"].values[-1])]
+            written += snapshots(ds, ts, target, results.stem, elev)
+            if animate:
+                written.append(animation(ds, target / f"{results.stem}.gif", elev))
+    for p in written:
+        console.print(str(p), highlight=False)
+
+
+def _register_coefficients() -> None:
+    """Add ``floatline coefficients`` from :mod:`floatline.hydro2d.cli` when it exists."""
+    try:
+        from floatline.hydro2d import cli as hydro_cli  # type: ignore[attr-defined]
+    except ImportError:
+        return
+    command = getattr(hydro_cli, "coefficients_command", None)
+    if command is not None:
+        app.command(name="coefficients")(command)
+
+
+_register_coefficients()
 
 
 if __name__ == "__main__":  # pragma: no cover

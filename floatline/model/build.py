@@ -15,12 +15,9 @@ Two stages:
 from __future__ import annotations
 
 import csv
-import hashlib
-import inspect
 import logging
 import math
 import os
-import pickle
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -469,45 +466,11 @@ def default_cache_dir() -> Path:
 
 def frank_table(section: Any, omega: float, rho: float, gravity: float, n_segments: int,
                 n_immersions: int, cache_dir: Path | None) -> Any:
-    """An :class:`floatline.hydro2d.ImmersionTable`, from the disk cache when possible."""
-    try:
-        from floatline.hydro2d import ImmersionTable  # type: ignore[attr-defined]
-    except ImportError as exc:  # pragma: no cover - depends on the hydro2d package
-        raise RuntimeError(
-            "approach 'full' needs floatline.hydro2d.ImmersionTable (Frank close-fit), which "
-            "this installation does not provide; use approach: simplified"
-        ) from exc
-    outline = np.asarray(section.half_outline(), dtype=float)
-    key = hashlib.sha256(
-        repr((type(section).__name__, outline.round(12).tolist(), float(omega), float(rho),
-              float(gravity), n_segments, n_immersions, "v1")).encode()
-    ).hexdigest()[:24]
-    path = cache_dir / f"frank-{key}.pkl" if cache_dir is not None else None
-    if path is not None and path.is_file():
-        try:
-            with open(path, "rb") as fh:
-                return pickle.load(fh)
-        except Exception:  # noqa: BLE001 - a damaged cache entry is rebuilt
-            log.info("Frank cache entry %s unreadable; rebuilding", path)
-    params = inspect.signature(ImmersionTable.build).parameters
-    kwargs: dict[str, Any] = {"rho": rho}
-    if "n_segments" in params:
-        kwargs["n_segments"] = n_segments
-    if "n_immersions" in params:
-        kwargs["n_immersions"] = n_immersions
-    if "gravity" in params:
-        kwargs["gravity"] = gravity
-    table = ImmersionTable.build(section, omega, **kwargs)
-    if path is not None:
-        try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".tmp-{os.getpid()}")
-            with open(tmp, "wb") as fh:
-                pickle.dump(table, fh)
-            os.replace(tmp, path)
-        except (OSError, pickle.PicklingError, TypeError, AttributeError):
-            log.info("could not cache the Frank table in %s", path)
-    return table
+    """An :class:`floatline.hydro2d.ImmersionTable` (cached on disk by hydro2d)."""
+    from floatline.hydro2d import ImmersionTable
+
+    return ImmersionTable.build(section, omega, rho=rho, n_segments=n_segments,
+                                n_immersions=n_immersions, cache_dir=cache_dir, g=gravity)
 
 
 def wave_omega(model: ModelFile) -> float | None:

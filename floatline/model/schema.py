@@ -394,7 +394,7 @@ class FrankSettings(Strict):
     n_segments: Annotated[int, Field(ge=8, le=400)] = Field(
         40, description="Segments on the wetted contour [-]."
     )
-    n_immersions: Annotated[int, Field(ge=5, le=401)] = Field(
+    n_immersions: Annotated[int, Field(ge=8, le=401)] = Field(
         41, description="Immersion levels in the table, from just touching to just submerged [-]."
     )
 

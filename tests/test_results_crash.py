@@ -135,3 +135,35 @@ def test_sigkill_at_random_moments_keeps_every_flushed_step(tmp_path: Path) -> N
     with xr.open_dataset(fixed, engine="h5netcdf") as ds:
         assert ds.sizes["time"] == held[k]
         np.testing.assert_array_equal(ds["energy"].values, np.arange(held[k], dtype="f8") ** 2)
+
+
+TORN = r"""
+import os, signal, sys
+import numpy as np
+from floatline.results.writer import ResultsWriter
+
+w = ResultsWriter(sys.argv[1], coords={"element": 4},
+                  variables=[("a", ("element",), "N"), ("b", ("element",), "m")],
+                  flush_every=1, flush_interval=None)
+for i in range(3):
+    w.append(float(i), {"a": np.full(4, i + 1.0), "b": np.full(4, -i - 1.0)})
+# The state of a kill in the middle of a flush: "a" already extended by two rows of new data,
+# "b" and time not yet, steps_written still 3.
+w._write_rows(w._dsets["a"], 3, np.full((2, 4), 99.0))
+w._h5.flush()
+os.kill(os.getpid(), signal.SIGKILL)
+"""
+
+
+def test_a_flush_torn_between_variables_is_trimmed(tmp_path: Path) -> None:
+    script = tmp_path / "torn.py"
+    script.write_text(TORN)
+    path = tmp_path / "torn.nc"
+    done = subprocess.run([sys.executable, str(script), str(path)], timeout=60)
+    assert done.returncode == -signal.SIGKILL
+    with open_results(path) as ds:
+        assert ds.attrs["file_state"] == "open_or_interrupted"
+        assert ds.sizes["time"] == 3
+        np.testing.assert_array_equal(ds["time"].values, [0.0, 1.0, 2.0])
+        np.testing.assert_array_equal(ds["a"].values[:, 0], [1.0, 2.0, 3.0])
+        np.testing.assert_array_equal(ds["b"].values[:, 0], [-1.0, -2.0, -3.0])

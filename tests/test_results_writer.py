@@ -270,3 +270,11 @@ def test_stale_set_up_temporaries_of_dead_writers_are_removed(tmp_path: Path) ->
     stale.write_bytes(b"half a file")
     _writer(tmp_path / "s.nc").close()
     assert not stale.exists()
+
+
+def test_fsync_option_writes_the_same_file(tmp_path: Path) -> None:
+    with _writer(tmp_path / "f.nc", flush_every=1, fsync=True) as w:
+        for i in range(2):
+            w.append(float(i), _step(i))
+    with open_results(tmp_path / "f.nc") as ds:
+        np.testing.assert_array_equal(ds["energy"].values, [0.0, 0.5])

@@ -101,3 +101,23 @@ def test_segment_on_the_free_surface_has_a_finite_integral() -> None:
     pts = np.array([[1.4, 0.0], [0.2, -0.1]])
     total = rankine_influence(pts, seg)[0][:, 0] + wave_influence(pts, seg, K)[0][:, 0]
     np.testing.assert_allclose(total, _gauss_segment(pts, a, b, n=800), rtol=0, atol=1e-8)
+
+
+def test_vectorised_exponential_integral_matches_scipy_over_the_left_half_plane() -> None:
+    # F̃(w) = e^w [E1(w) + iπ sgn Im w] by series / continued fraction / asymptotic branches
+    # against scipy.special.exp1 on 60,000 points with Re w <= 0, including the imaginary
+    # axis (the free surface) and both sides of the negative real axis. 2e-7 relative: the
+    # asymptotic branch near the negative real axis at |w| = 20 (error ~e^-20 / |F̃|).
+    from floatline.hydro2d.green import _f_tilde, f_tilde_reference
+
+    rng = np.random.default_rng(1)
+    n = 60_000
+    w = -rng.uniform(0, 60, n) * rng.uniform(0, 1, n) ** 0.3 + 1j * rng.uniform(-40, 40, n) * (
+        rng.uniform(0, 1, n) ** 2
+    )
+    w = np.concatenate([w, 1j * rng.uniform(-30, 30, 500), -rng.uniform(1e-6, 50, 500) + 0j,
+                        complex(0.0, -0.0) - rng.uniform(1e-6, 50, 500)])
+    w.real = -np.abs(w.real)
+    ref = f_tilde_reference(w)
+    got = _f_tilde(w, np.exp(w), np.log(-w))
+    assert np.max(np.abs(got - ref) / np.abs(ref)) < 2e-7

@@ -16,6 +16,8 @@ from functools import cache
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.optimize import brentq
 
 from floatline.waves import Current, Sea, WaveComponents, _kernel
@@ -374,3 +376,46 @@ def test_bad_points_and_components_are_rejected() -> None:
         WaveComponents([1.0, 1.0], [1.0, 2.0], [0.0, 0.0], [0.0, 1.0, 2.0])
     with pytest.raises(ValueError, match="period"):
         Sea.regular(1.0, 0.0)
+
+
+# ----------------------------------------------------------------------------- property test
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    height=st.floats(0.01, 5.0),
+    period=st.floats(2.0, 20.0),
+    direction=st.floats(-math.pi, math.pi),
+    phase=st.floats(0.0, 2 * math.pi),
+    depth=st.floats(2.0, 400.0),
+    frac=st.floats(0.05, 1.0),
+    x=st.floats(-500.0, 500.0),
+    y=st.floats(-500.0, 500.0),
+    t=st.floats(0.0, 1000.0),
+    engine=st.sampled_from(ENGINES),
+)
+def test_property_regular_wave_closed_forms(height, period, direction, phase, depth, frac, x, y,
+                                            t, engine) -> None:
+    """Closed-form Airy values (numpy cosh/sinh, fine for kh < 300) at a point below the
+    trough, for random waves over shallow to deep water."""
+    height = min(height, 0.5 * depth)  # a trough above the seabed: a <= h/4
+    sea = Sea.regular(height, period, direction, phase, depth=depth, wave_zone="airy",
+                      water_density=RHO, engine=engine)
+    a, w = height / 2, 2 * math.pi / period
+    k = k_of(w, depth)
+    z = -a - frac * (depth - a)  # between the lowest trough and the seabed: always wet
+    th = w * t - k * (x * math.cos(direction) + y * math.sin(direction)) + phase
+    ch = math.cosh(k * (z + depth)) / math.sinh(k * depth)
+    sh = math.sinh(k * (z + depth)) / math.sinh(k * depth)
+    kin = sea.kinematics(np.array([[x, y, z]]), t)
+    uh = a * w * ch * math.cos(th)
+    expected_u = [uh * math.cos(direction), uh * math.sin(direction), -a * w * sh * math.sin(th)]
+    ah = -a * w * w * ch * math.sin(th)
+    expected_a = [ah * math.cos(direction), ah * math.sin(direction),
+                  -a * w * w * sh * math.cos(th)]
+    p = RHO * G * a * math.cosh(k * (z + depth)) / math.cosh(k * depth) * math.cos(th)
+    # Phases up to ~1e3 rad: the product k·x carries ~1e-13 rad of rounding; scales a ω <= 8 m/s.
+    np.testing.assert_allclose(kin.velocity[0], expected_u, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(kin.acceleration[0], expected_a, rtol=1e-10, atol=1e-12)
+    assert kin.dynamic_pressure[0] == pytest.approx(p, rel=1e-10, abs=1e-8)
+    assert kin.elevation[0] == pytest.approx(a * math.cos(th), rel=1e-10, abs=1e-12)

@@ -17,10 +17,18 @@ import numpy as np
 
 from floatline.waves._trig import _COS, _PIO2_HI, _PIO2_LO, _SIN
 
+
 #: numba is optional (not a declared dependency of floatline). It is imported, and the kernel
 #: compiled (or loaded from numba's on-disk cache), on the first call only, so that importing
 #: floatline stays fast.
-AVAILABLE = importlib.util.find_spec("numba") is not None
+def _numba_available() -> bool:
+    try:
+        return importlib.util.find_spec("numba") is not None
+    except (ImportError, ValueError):  # e.g. numba blocked by sys.modules["numba"] = None
+        return False
+
+
+AVAILABLE = _numba_available()
 
 #: Wave-zone codes of the kernel (same meaning as floatline.waves.WaveZone).
 WHEELER, VERTICAL, EXTRAPOLATED, AIRY = 0, 1, 2, 3

@@ -18,9 +18,6 @@ import numpy as np
 from floatline.waves._trig import _COS, _PIO2_HI, _PIO2_LO, _SIN
 
 
-#: numba is optional (not a declared dependency of floatline). It is imported, and the kernel
-#: compiled (or loaded from numba's on-disk cache), on the first call only, so that importing
-#: floatline stays fast.
 def _numba_available() -> bool:
     try:
         return importlib.util.find_spec("numba") is not None
@@ -28,6 +25,9 @@ def _numba_available() -> bool:
         return False
 
 
+#: numba is optional (not a declared dependency of floatline). It is imported, and the kernel
+#: compiled (or loaded from numba's on-disk cache), on the first call only, so that importing
+#: floatline stays fast.
 AVAILABLE = _numba_available()
 
 #: Wave-zone codes of the kernel (same meaning as floatline.waves.WaveZone).

@@ -5,6 +5,11 @@ This is the same computation as the numpy path of :meth:`floatline.waves.Sea.kin
 phase θ_j, sin/cos by the range reduction and polynomials of :mod:`floatline.waves._trig`,
 η = r Σ a_j cos θ_j, the wave-zone height, the depth ratios and the weighted sums. Nothing
 of size (n, n_components) is stored. Tests compare it with the numpy path.
+
+The inner loops over components are written branch-free, with float arithmetic only (the
+rounding to an integer by adding and subtracting 1.5·2^52, e^x as 2^n times a Taylor
+polynomial with 2^n assembled from its exponent bits), so that LLVM vectorises them with AVX2;
+libm's scalar sin, cos and exp would cost several times more.
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from floatline.results import statistics
+from floatline.results import statistics, summary_rows
 
 
 def _sine_run(n_per_period: int = 64, periods: int = 3) -> tuple[xr.Dataset, float]:
@@ -138,3 +138,19 @@ def test_statistics_does_not_cache_a_lazy_file_in_memory(tmp_path) -> None:  # t
     # Mean of 0..4 is 2, population std sqrt(2): exact in binary to 1 ulp.
     np.testing.assert_allclose(s["effective_tension"].sel(statistic="mean"), 2.0, rtol=1e-15)
     np.testing.assert_allclose(s["effective_tension"].sel(statistic="std"), np.sqrt(2), rtol=1e-15)
+
+
+def test_summary_rows_locate_the_overall_extremes() -> None:
+    ds, period = _sine_run()
+    ds = ds.assign_coords(element=["bow", "mid", "stern"])
+    rows = summary_rows(statistics(ds))
+    assert len(rows) == 1
+    row = rows[0]
+    # Largest value c + a over elements: 101 at element "bow"; smallest c - a: -5.5 at "mid".
+    assert row["variable"] == "effective_tension" and row["units"] == "N"
+    assert row["max"] == pytest.approx(101.0, rel=1e-12)  # one sin() rounding
+    assert row["where_max"] == {"element": "bow"}
+    assert row["time_of_max"] == period / 4
+    assert row["min"] == pytest.approx(-5.5, rel=1e-12)
+    assert row["where_min"] == {"element": "mid"}
+    assert row["time_of_min"] == 3 * period / 4

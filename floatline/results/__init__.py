@@ -5,7 +5,8 @@ Public API
 - :class:`ResultsWriter`, :class:`VariableSpec` -- write a run step by step (``writer``).
 - :func:`open_results`, :func:`recover` -- read finished, running or interrupted runs
   (``reader``).
-- :func:`statistics` -- min / max / mean / std over time and the times of the extremes.
+- :func:`statistics` -- min / max / mean / std over time and the times of the extremes;
+  :func:`summary_rows` -- the overall extremes per variable, for a table.
 - :func:`plot_time_series`, :func:`plot_envelopes`, :func:`plot_snapshot`,
   :func:`plot_command` -- PNG figures (``plots``, imported lazily: matplotlib is heavy).
 
@@ -17,7 +18,7 @@ from __future__ import annotations
 from typing import Any
 
 from floatline.results.reader import open_results, recover
-from floatline.results.statistics import statistics
+from floatline.results.statistics import statistics, summary_rows
 from floatline.results.writer import ResultsWriter, VariableSpec
 
 _PLOTS = ("plot_time_series", "plot_envelopes", "plot_snapshot", "plot_command")
@@ -28,6 +29,7 @@ __all__ = [
     "open_results",
     "recover",
     "statistics",
+    "summary_rows",
     *_PLOTS,
 ]
 

@@ -140,3 +140,37 @@ def statistics(
     out.attrs["time_end"] = float(times[-1])
     out.attrs["n_samples"] = int(times.size)
     return out
+
+
+def summary_rows(stats: xr.Dataset) -> list[dict[str, object]]:
+    """One row per variable of a :func:`statistics` result: the overall extremes and where.
+
+    For a terminal table (``floatline`` CLI) or a report. Each row holds ``variable``,
+    ``units``, ``min`` / ``max`` (over time and every other dimension), ``time_of_min`` /
+    ``time_of_max`` [s] and ``where_min`` / ``where_max``: the position of the extreme as a
+    mapping dimension -> label (coordinate value, or index for dimensions without one).
+    All-NaN variables give NaN values and empty positions.
+    """
+    rows: list[dict[str, object]] = []
+    for name, var in stats.data_vars.items():
+        if STATISTIC not in var.dims:
+            continue
+        row: dict[str, object] = {"variable": str(name), "units": var.attrs.get("units", "")}
+        for kind, pick in (("min", np.nanargmin), ("max", np.nanargmax)):
+            values = np.asarray(var.sel({STATISTIC: kind}).values, dtype="f8")
+            times = np.asarray(stats[f"{name}_time_of_{kind}"].values, dtype="f8")
+            rest = [str(d) for d in var.dims if d != STATISTIC]
+            if np.isnan(values).all():
+                row[kind], row[f"time_of_{kind}"], row[f"where_{kind}"] = np.nan, np.nan, {}
+                continue
+            flat = int(pick(values.ravel())) if values.ndim else 0
+            index = np.unravel_index(flat, values.shape) if values.ndim else ()
+            where: dict[str, object] = {}
+            for dim, i in zip(rest, index, strict=True):
+                label = var.coords[dim].values[i] if dim in var.coords else i
+                where[dim] = label.item() if isinstance(label, np.generic) else label
+            row[kind] = float(values[index]) if values.ndim else float(values)
+            row[f"time_of_{kind}"] = float(times[index]) if times.ndim else float(times)
+            row[f"where_{kind}"] = where
+        rows.append(row)
+    return rows

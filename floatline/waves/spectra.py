@@ -2,12 +2,12 @@
 
 Sources (formulas from the literature, code written here):
 
-- Pierson–Moskowitz and JONSWAP as in DNV-RP-C205 (2010) §3.5.5:
+- Pierson–Moskowitz and JONSWAP as in DNV-RP-C205 (2010), section on wave spectra:
   S_PM(ω) = (5/16) Hs² ωp⁴ ω⁻⁵ exp(−(5/4)(ω/ωp)⁻⁴),
   S_J(ω) = A_γ S_PM(ω) γ^exp(−(ω − ωp)² / (2 σ² ωp²)), σ = 0.07 (ω ≤ ωp), 0.09 (ω > ωp),
   with the default γ of DNV-RP-C205 from Tp/√Hs.
 - Torsethaugen (1996) two-peak spectrum, with the parameters as given in DNV-RP-C205 (2010)
-  §3.5.6 (checked against two independent public implementations, see docs/waves.md).
+  (checked against two independent public implementations, see docs/waves.md).
 
 The spectra's normalisation is selectable: ``"exact"`` (default) scales each peak numerically so
 that its zeroth moment is exactly its H²/16; ``"dnv"`` uses the closed-form approximations of
@@ -66,7 +66,7 @@ def _check_normalisation(normalisation: str) -> Normalisation:
 
 
 def dnv_gamma(hs: float, tp: float) -> float:
-    """Default JONSWAP peak enhancement γ of DNV-RP-C205 §3.5.5.5.
+    """Default JONSWAP peak enhancement γ of DNV-RP-C205 (wave spectra section).
 
     γ = 5 for Tp/√Hs <= 3.6, exp(5.75 − 1.15 Tp/√Hs) for 3.6 < Tp/√Hs < 5, 1 for Tp/√Hs >= 5,
     with Tp [s] and Hs [m].
@@ -163,7 +163,7 @@ def _shape_integral(n: float, m: float, gamma: float, sigma_a: float, sigma_b: f
 
 @dataclass(frozen=True)
 class PiersonMoskowitz(Spectrum):
-    """Pierson–Moskowitz spectrum (DNV-RP-C205 §3.5.5.1) in terms of Hs and Tp.
+    """Pierson–Moskowitz spectrum in terms of Hs and Tp.
 
     S(ω) = (5/16) Hs² ωp⁴ ω⁻⁵ exp(−(5/4)(ω/ωp)⁻⁴),  ωp = 2π/Tp;  m0 = Hs²/16 exactly.
 
@@ -194,7 +194,7 @@ class PiersonMoskowitz(Spectrum):
 
 @dataclass(frozen=True)
 class JONSWAP(Spectrum):
-    """JONSWAP spectrum (DNV-RP-C205 §3.5.5.2).
+    """JONSWAP spectrum (DNV-RP-C205).
 
     S(ω) = A_γ (5/16) Hs² ωp⁴ ω⁻⁵ exp(−(5/4)(ω/ωp)⁻⁴) γ^exp(−(ω−ωp)²/(2σ²ωp²)).
 
@@ -290,7 +290,7 @@ def _a_gamma_dnv(gamma: float, n: float, m: float) -> float:
 
 @dataclass(frozen=True)
 class Torsethaugen(Spectrum):
-    """Torsethaugen (1996) two-peak spectrum, parameters as in DNV-RP-C205 (2010) §3.5.6.
+    """Torsethaugen (1996) two-peak spectrum, parameters as in DNV-RP-C205 (2010).
 
     S(ω) = Σ_j (H_j² T_pj / (32 π)) G0 A_γj x_j^−N exp(−(N/M) x_j^−M) γ_j^exp(−(x_j−1)²/(2σ²)),
     x_j = ω T_pj / (2π), σ = 0.07 (x <= 1), 0.09 (x > 1).

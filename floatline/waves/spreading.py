@@ -1,4 +1,4 @@
-"""Directional spreading D(θ) = C(s) cos^(2s)(θ − θ̄), |θ − θ̄| <= π/2 (DNV-RP-C205 §3.5.8).
+"""Directional spreading D(θ) = C(s) cos^(2s)(θ − θ̄), |θ − θ̄| <= π/2 (DNV-RP-C205).
 
 C(s) = Γ(s + 1) / (√π Γ(s + 1/2)) makes ∫ D dθ = 1 over the half plane around the mean
 direction θ̄.

@@ -13,7 +13,7 @@ import sys
 import time
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import typer
 from rich.console import Console
@@ -141,18 +141,16 @@ def _progress(console: Console, enabled: bool) -> tuple[Any, Any]:
 
 @app.command()
 def run(
-    model_file: Path = typer.Argument(..., help="The model file (YAML)."),
-    output: Path | None = typer.Option(
-        None, "-o", "--output", help="Results file (netCDF4); default MODEL.nc here."
-    ),
-    duration: float | None = typer.Option(
-        None, "--duration", help="Override the dynamic duration [s] (e.g. for a quick look)."
-    ),
-    cache_dir: Path | None = typer.Option(
-        None, "--cache-dir", help="Frank table cache (default $FLOATLINE_CACHE or "
-        "~/.cache/floatline)."
-    ),
-    progress: bool = typer.Option(True, "--progress/--no-progress", help="Progress bar."),
+    model_file: Annotated[Path, typer.Argument(help="The model file (YAML).")],
+    output: Annotated[Path | None, typer.Option(
+        "-o", "--output", help="Results file (netCDF4); default MODEL.nc here.")] = None,
+    duration: Annotated[float | None, typer.Option(
+        "--duration", help="Override the dynamic duration, in seconds.")] = None,
+    cache_dir: Annotated[Path | None, typer.Option(
+        "--cache-dir",
+        help="Frank table cache (default $FLOATLINE_CACHE or ~/.cache/floatline).")] = None,
+    progress: Annotated[bool, typer.Option(
+        "--progress/--no-progress", help="Progress bar.")] = True,
 ) -> None:
     """Static equilibrium, then the dynamic run; results written as they come."""
     from floatline.analysis import ConvergenceError
@@ -211,20 +209,19 @@ def run(
 
 @app.command()
 def plot(
-    results: Path = typer.Argument(..., help="A results file written by `floatline run`."),
-    out_dir: Path | None = typer.Option(
-        None, "--out-dir", help="Folder of the PNGs (default: beside the results file)."
-    ),
-    variables: list[str] | None = typer.Option(
-        None, "--var", help="Variable for time series and envelopes (repeatable)."
-    ),
-    node: int | None = typer.Option(None, "--node", help="Node of the time series."),
-    element: int | None = typer.Option(None, "--element", help="Element of the time series."),
-    times: list[float] | None = typer.Option(
-        None, "--time", help="Time of a 3D snapshot [s] (repeatable; default the last step)."
-    ),
-    animate: bool = typer.Option(False, "--animate", help="Also write an animated GIF."),
-    surface: bool = typer.Option(True, "--surface/--no-surface", help="Draw the wave surface."),
+    results: Annotated[Path, typer.Argument(help="A results file written by `floatline run`.")],
+    out_dir: Annotated[Path | None, typer.Option(
+        "--out-dir", help="Folder of the PNGs (default: beside the results file).")] = None,
+    variables: Annotated[list[str] | None, typer.Option(
+        "--var", help="Variable for time series and envelopes (repeatable).")] = None,
+    node: Annotated[int | None, typer.Option("--node", help="Node of the time series.")] = None,
+    element: Annotated[int | None, typer.Option(
+        "--element", help="Element of the time series.")] = None,
+    times: Annotated[list[float] | None, typer.Option(
+        "--time", help="Time of a 3D snapshot in seconds (repeatable; default: last).")] = None,
+    animate: Annotated[bool, typer.Option("--animate", help="Also write an animated GIF.")] = False,
+    surface: Annotated[bool, typer.Option(
+        "--surface/--no-surface", help="Draw the wave surface.")] = True,
 ) -> None:
     """Time series, envelopes along the line and 3D snapshots (PNG) of a results file."""
     from floatline.model.snapshot import animation, sea_of, snapshots

@@ -599,6 +599,9 @@ class BuiltModel:
     bar_lines: list[LineMesh]
     frank_omega: dict[str, float]
     ramp: float
+    #: the system with soft start springs on cable nodes (models with bars), see
+    #: :func:`_start_springs`
+    start_system: Any = None
 
 
 def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
@@ -723,9 +726,39 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         coupling = HydroCoupling(structure, sea, props, end_pressure=model.analysis.end_pressure,
                                  **kw)
     damping = model.analysis.structural_damping
-    system = FESystem(
-        structure, supports, Gravity(env.gravity), loads, seabed, coupling,
-        mass=model.analysis.mass_matrix, rayleigh=(damping.mass, damping.stiffness),
-    )
+    common: dict[str, Any] = dict(mass=model.analysis.mass_matrix,
+                                  rayleigh=(damping.mass, damping.stiffness))
+    system = FESystem(structure, supports, Gravity(env.gravity), loads, seabed, coupling,
+                      **common)
+    start_system = None
+    if bar_lines:
+        start_system = FESystem(structure, _start_springs(structure, supports, env.gravity),
+                                Gravity(env.gravity), loads, seabed, coupling, **common)
     return BuiltModel(model, mesh, structure, system, sea, coupling, beam_lines, bar_lines,
-                      omega_used, ramp)
+                      omega_used, ramp, start_system)
+
+
+#: Sag [m] of a bar-only node under its own weight against the start springs.
+START_SPRING_SAG = 1.0
+
+
+def _start_springs(structure: Any, supports: Any, gravity: float) -> Any:
+    """Supports plus soft springs on every node that only bars reach.
+
+    A cable (bar) node has no stiffness across the line until the line carries tension, so
+    the first Newton iteration from a slack guess is singular. These springs, of stiffness
+    ``k = (weight of the node's share of line) / START_SPRING_SAG``, give the first static
+    solution; the runner then removes them and solves again from there.
+    """
+    bar_only = ~structure.rotation_free
+    bars = structure.bars
+    weight = np.zeros(structure.n_node)
+    half = np.repeat(bars.mass_per_length * bars.length0 / 2.0, 2)
+    weight += np.bincount(bars.connectivity.ravel(), weights=half * gravity,
+                          minlength=structure.n_node)
+    floor = 1e-6 * float(np.min(bars.ea / bars.length0))
+    out = supports
+    for node in np.flatnonzero(bar_only & ~supports.fixed[:, :3].all(axis=1)):
+        k = max(weight[node] / START_SPRING_SAG, floor)
+        out = out.spring(int(node), [k, k, k, 0.0, 0.0, 0.0])
+    return out

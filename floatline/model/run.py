@@ -94,7 +94,7 @@ class RunResult:
             "displacement_x": ("motion x (from static)", "m", 1.0),
             "displacement_y": ("motion y (from static)", "m", 1.0),
             "displacement_z": ("motion z (from static)", "m", 1.0),
-            "z_rel": ("immersion Z_rel", "m", 1.0),
+            "z_rel": ("immersion Z_rel (beams)", "m", 1.0),
         }
         rows = []
         for key, (label, unit, scale) in labels.items():
@@ -118,6 +118,9 @@ class Output:
         cp = built.coupling
         self.sets = list(cp.sets) if cp is not None else []
         self.n_sub = sum(s.layout.n_sub for s in self.sets)
+        self.beam_subs = np.concatenate(
+            [np.full(s.layout.n_sub, s.kind == "beam") for s in self.sets]
+        ) if self.sets else np.zeros(0, dtype=bool)
         names = list(dict.fromkeys(variables))
         if self.n_sub == 0:
             names = [v for v in names if v not in ("z_rel", "immersed_area")]
@@ -266,9 +269,12 @@ class Output:
                 return math.nan, math.nan
             return float(np.nanmin(a)), float(np.nanmax(a))
 
-        for name in ("effective_tension", "curvature", "bending_moment", "z_rel"):
+        for name in ("effective_tension", "curvature", "bending_moment"):
             if name in v:
                 ex.update(name, *rng(v[name]), t)
+        if "z_rel" in v:
+            # the immersion range of the floating (beam) lines; cables hang deep
+            ex.update("z_rel", *rng(v["z_rel"][self.beam_subs]), t)
         ref = self.static_position
         if ref is not None:
             d = state.position - ref
@@ -284,6 +290,22 @@ class Progress:
     update: Callable[[float], None] = lambda t: None
     stop: Callable[[], None] = lambda: None
     message: Callable[[str], None] = lambda text: None
+
+
+def _static(built: BuiltModel, n_steps: int, options: Any) -> Any:
+    """Static equilibrium; with cables, first against soft start springs, then without."""
+    from floatline.analysis import ConvergenceError, solve_static
+
+    if built.start_system is None:
+        return solve_static(built.system, n_steps=n_steps, t=0.0, options=options)
+    first = solve_static(built.start_system, n_steps=n_steps, t=0.0, options=options)
+    try:
+        final = solve_static(built.system, state=first.state, n_steps=1, t=0.0, options=options)
+    except ConvergenceError:
+        final = solve_static(built.system, state=first.state, n_steps=n_steps, t=0.0,
+                             options=options)
+    final.iterations = first.iterations + final.iterations
+    return final
 
 
 def run_built(
@@ -311,7 +333,7 @@ def run_built(
     handle_sigint : bool
         Turn Ctrl-C into a clean stop at the end of the step in hand (main thread only).
     """
-    from floatline.analysis import NewtonOptions, TimeScheme, solve_dynamic, solve_static
+    from floatline.analysis import NewtonOptions, TimeScheme, solve_dynamic
     from floatline.results import ResultsWriter
 
     model = built.model
@@ -350,8 +372,7 @@ def run_built(
         sopts = NewtonOptions(max_iterations=model.analysis.static.max_iterations,
                               force_tolerance=model.analysis.static.tolerance)
         prog.message("static equilibrium ...")
-        static = solve_static(built.system, n_steps=model.analysis.static.load_steps, t=0.0,
-                              options=sopts)
+        static = _static(built, model.analysis.static.load_steps, sopts)
         state = static.state
         out.static_position = state.position.copy()
         v = out.values(state, 0.0)

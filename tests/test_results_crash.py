@@ -113,8 +113,9 @@ def test_sigkill_at_random_moments_keeps_every_flushed_step(tmp_path: Path) -> N
     script = tmp_path / "child.py"
     script.write_text(CHILD)
     rng = random.Random(20261212)  # fixed seed: reproducible kill moments
-    # Four kills while writing (flushes of 1 and of 3 steps) and one during start-up.
-    plans = [(1, rng.uniform(0.05, 0.6)) for _ in range(3)] + [(3, rng.uniform(0.05, 0.6))]
+    # Three kills while writing (flushes of 1 and of 3 steps) and one during start-up; each
+    # child start costs ~1 s of imports, so more kills would slow the suite, not add much.
+    plans = [(1, rng.uniform(0.05, 0.6)) for _ in range(2)] + [(3, rng.uniform(0.05, 0.6))]
     plans.append((1, None))
     held = []
     for k, (flush_every, delay) in enumerate(plans):

@@ -221,11 +221,38 @@ def test_pitch_only_rescales_the_water_line_distance(
     level = section.immersion(z / c, math.sin(phi), math.cos(phi))
     # d = −Z_rel/c is the same in both; only the derivative w.r.t. Z_rel and the moment
     # arm of the normal buoyancy component carry c. Tolerances: round-off of z/c·c.
-    for name in ("area", "wetted_perimeter", "waterline"):
+    # z/c·c differs from z by an ulp, so d moves by ~1e-16 size; A_S responds with slope
+    # b_w, but near a circle's tangency L_W and b_w respond with slope ~2 size/b_w.
+    sens = 1.0 + size / max(float(level.waterline), 1e-6 * size)
+    assert np.allclose(pitched.area, level.area, rtol=1e-12, atol=1e-12 * size**2)
+    for name in ("wetted_perimeter", "waterline"):
         assert np.allclose(
-            getattr(pitched, name), getattr(level, name), rtol=1e-12, atol=1e-12 * size**2
+            getattr(pitched, name), getattr(level, name), rtol=1e-12, atol=1e-13 * size * sens
         )
-    assert np.allclose(pitched.darea_dzrel, level.darea_dzrel / c, rtol=1e-12, atol=1e-11 * size)
+    assert np.allclose(
+        pitched.darea_dzrel, level.darea_dzrel / c, rtol=1e-12, atol=1e-12 * size * sens / c
+    )
     assert np.allclose(
         pitched.roll_stiffness, c * level.roll_stiffness, rtol=1e-10, atol=1e-11 * size**3
     )
+
+
+@SETTINGS
+@given(shapes, st.floats(-math.pi, math.pi), st.floats(0.1, 1.0), st.floats(1.0001, 50.0))
+def test_exact_dry_and_submerged_limits(
+    section: Section, phi: float, c: float, beyond: float
+) -> None:
+    size = extent(section)
+    t23, t33 = c * math.sin(phi), c * math.cos(phi)
+    dry = section.immersion(beyond * size * c, t23, t33)
+    for name in ("area", "wetted_perimeter", "y_b", "z_b", "waterline", "darea_dzrel"):
+        assert float(getattr(dry, name)) == 0.0, name
+    assert float(dry.roll_stiffness) == 0.0
+    wet = section.immersion(-beyond * size * c, t23, t33)
+    z_c = 0.0 if isinstance(section, Circle) else section.centroid[1]  # type: ignore[attr-defined]
+    assert float(wet.area) == section.area
+    assert float(wet.wetted_perimeter) == section.perimeter
+    assert float(wet.waterline) == 0.0 and float(wet.darea_dzrel) == 0.0
+    # r_B is the centroid; the circle's comes out of its formula as ±0 (or ~1e-16 R)
+    assert abs(float(wet.y_b)) <= 1e-15 * size
+    assert abs(float(wet.z_b) - z_c) <= 1e-15 * size

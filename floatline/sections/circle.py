@@ -147,7 +147,7 @@ class Circle:
         inv_c = np.sqrt(np.atleast_1d(c2))
         np.divide(1.0, inv_c, out=inv_c)
         s = np.multiply(z, inv_c)
-        s *= -1.0 / r
+        s /= -r  # a division, so that Z_rel = ±R with c = 1 gives s = ∓1 exactly (tangency)
         np.clip(s, -1.0, 1.0, out=s)  # d/R; beyond ±1 the circle is wholly wet or dry
         sin_a = np.subtract(1.0, s, out=waterline)
         sin_a *= 1.0 + s
@@ -160,6 +160,7 @@ class Circle:
         if small.any():
             area[small] = _segment_area_factor(alpha[small], s[small], sin_a[small])
         area *= r * r
+        np.minimum(area, self.area, out=area)  # α + s sin α may pass π by an ulp
         u_b = np.multiply(sin_a, sin_a, out=s)
         u_b *= sin_a
         u_b *= -2.0 / 3.0 * r**3
@@ -177,11 +178,12 @@ class Circle:
         self, c: FloatArray, n_y: FloatArray, n_z: FloatArray, d: FloatArray
     ) -> tuple[FloatArray | float, ...]:
         r = self.radius
-        s = np.clip(d * (1.0 / r), -1.0, 1.0)
+        s = np.clip(d / r, -1.0, 1.0)
         sin_a = np.sqrt((1.0 - s) * (1.0 + s))
         alpha = np.arccos(-s)
         area = _segment_area_factor(alpha, s, sin_a)
         area *= r * r
+        np.minimum(area, self.area, out=area)  # α + s sin α may pass π by an ulp
         # u_B = ∫u dA / A_S; where A_S = 0 the first moment is 0 too, and so is r_B.
         u_b = sin_a * sin_a
         u_b *= sin_a

@@ -128,7 +128,8 @@ class Rectangle:
         qz = 0.5 * length * ((g1 * g1 + g1 * g2 + g2 * g2) / 3.0 - e * e)
         g_left = np.clip(lam + mu * a, -e, e)
         g_right = np.clip(lam - mu * a, -e, e)
-        wetted = (y1 + a) + (y2 + a) + (g_left + e) + (g_right + e)
+        # grouped so that a submerged box gives exactly 4a + 4e = 2 (b + h), one rounding
+        wetted = ((y1 + a) + (y2 + a)) + ((g_left + e) + (g_right + e))
         waterline = length * inv_q
         v1 = (y1 - p * d) * inv_q
         v2 = (y2 - p * d) * inv_q

@@ -450,7 +450,9 @@ class ResultsWriter:
         if data.dtype.kind in "USO":
             values = np.asarray(data, dtype=object)
             var = nc.create_variable(name, dims, h5py.string_dtype(), data=values)
-        elif data.dtype.kind in "iufb":
+        elif data.dtype.kind == "b":  # netCDF has no boolean type
+            var = nc.create_variable(name, dims, "i1", data=data.astype("i1"))
+        elif data.dtype.kind in "iuf":
             var = nc.create_variable(name, dims, data.dtype, data=data)
         else:
             raise ValueError(f"static variable {name!r}: unsupported dtype {data.dtype}")

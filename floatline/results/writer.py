@@ -429,6 +429,12 @@ class ResultsWriter:
             h5.swmr_mode = True
             h5.flush()
             os.replace(tmp, self.path)
+            if fsync:  # make the rename itself survive a power loss
+                dir_fd = os.open(self.path.parent, os.O_RDONLY)
+                try:
+                    os.fsync(dir_fd)
+                finally:
+                    os.close(dir_fd)
         except BaseException:
             h5.close()
             tmp.unlink(missing_ok=True)

@@ -1,0 +1,123 @@
+"""Building models: catenary guess, ring, ramped motion, and a floating pipe's static draft."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from floatline.model import loads_model
+from floatline.model.geometry import catenary, ring
+from floatline.model.motion import RampedMotion
+
+
+def test_catenary_has_its_length_and_satisfies_the_catenary_equation() -> None:
+    a, b = np.array([0.0, 0.0, 0.0]), np.array([60.0, 80.0, -20.0])
+    pts = catenary(a, b, 130.0, 400, None)
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    # chords of 400 equal arcs: shorter than the arc by O(h^2) (1e-4 relative)
+    assert seg.sum() == pytest.approx(130.0, rel=1e-4)
+    assert np.allclose(pts[0], a) and np.allclose(pts[-1], b)
+    # planar: every point in the vertical plane through the ends
+    e = (b - a)[:2] / np.linalg.norm((b - a)[:2])
+    normal = np.array([-e[1], e[0]])
+    assert np.max(np.abs((pts[:, :2] - a[:2]) @ normal)) < 1e-9
+    # the standard catenary through both ends: sqrt(L^2 - dz^2) = 2 A sinh(X / (2 A)), then
+    # z(x) = A cosh((x - x0)/A) + c with x0, c from the two end conditions
+    span, dz, length = 100.0, -20.0, 130.0
+    big_a = brentq(lambda q: 2 * q * math.sinh(span / (2 * q)) - math.sqrt(length**2 - dz**2),
+                   1.0, 1e4)
+    x0 = brentq(lambda q: big_a * (math.cosh((span - q) / big_a) - math.cosh(-q / big_a)) - dz,
+                -1e3, 1e3)
+    c = -big_a * math.cosh(-x0 / big_a)
+    x = (pts[:, :2] - a[:2]) @ e
+    z_exact = big_a * np.cosh((x - x0) / big_a) + c
+    # the nodes come from a 2001-point sampling, linearly interpolated: error ~1e-5 m
+    assert np.allclose(pts[:, 2], z_exact, atol=1e-4)
+
+
+def test_catenary_lies_on_the_seabed_where_it_would_dip_below() -> None:
+    pts = catenary(np.array([0.0, 0, 0]), np.array([100.0, 0, -40]), 130.0, 130, -40.0)
+    assert pts[:, 2].min() >= -40.0 - 1e-9
+    on_bed = np.isclose(pts[:, 2], -40.0)
+    # touch-down with zero slope: the grounded part is a contiguous run at the anchor end
+    assert on_bed[-1] and on_bed.sum() > 10
+    assert np.all(np.diff(on_bed.astype(int)) >= 0)
+    seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    assert seg.sum() == pytest.approx(130.0, rel=2e-3)  # chords of a resampled curve
+
+
+def test_catenary_shorter_than_its_span_is_refused() -> None:
+    with pytest.raises(ValueError, match="at least the distance"):
+        catenary(np.zeros(3), np.array([10.0, 0, 0]), 9.0, 5, None)
+
+
+def test_ring_nodes_are_on_the_circle() -> None:
+    pts = ring(np.array([1.0, 2.0, 0.0]), 25.0, 32, 0.0)
+    assert np.allclose(np.hypot(pts[:, 0] - 1.0, pts[:, 1] - 2.0), 25.0)
+    assert np.allclose(pts[:, 2], 0.0)
+
+
+class _Sine:
+    def displacement(self, t: float) -> np.ndarray:
+        return np.full(6, math.sin(t))
+
+    def velocity(self, t: float) -> np.ndarray:
+        return np.full(6, math.cos(t))
+
+    def acceleration(self, t: float) -> np.ndarray:
+        return np.full(6, -math.sin(t))
+
+
+@pytest.mark.parametrize("t", [0.7, 2.3, 4.9, 6.0])
+def test_ramped_motion_derivatives_match_finite_differences(t: float) -> None:
+    m = RampedMotion(_Sine(), 5.0)
+    h = 1e-5
+    v_fd = (m.displacement(t + h) - m.displacement(t - h)) / (2 * h)
+    a_fd = (m.velocity(t + h) - m.velocity(t - h)) / (2 * h)
+    # central differences with h = 1e-5: error ~ h^2 |x'''| ~ 1e-10, round-off ~ 1e-11/h
+    assert np.allclose(m.velocity(t), v_fd, atol=1e-6)
+    assert np.allclose(m.acceleration(t), a_fd, atol=1e-6)
+    assert np.allclose(RampedMotion(_Sine(), 5.0).displacement(0.0), 0.0)
+
+
+FLOATING_PIPE = """\
+name: draft
+environment: {depth: 50}
+section_types:
+  pipe:
+    structure: {type: pipe, outer_diameter: 0.5, wall_thickness: 0.03, density: 950,
+                youngs_modulus: 1.0e9}
+    hydrodynamics: {shape: {type: circle, diameter: 0.5}, approach: simplified}
+lines:
+  - {name: pipe, section: pipe, elements: 6,
+     geometry: {type: straight, start: [0, 0, 0], end: [30, 0, 0]}}
+supports:
+  - {node: pipe.start, dofs: [ux, uy, rx, rz]}
+  - {node: pipe.end, dofs: [uy]}
+output:
+  variables: [position, z_rel, immersed_area, effective_tension]
+"""
+
+
+def _segment_area(z_centre: float, radius: float) -> float:
+    """Immersed area of a circle whose centre is z_centre above the water line (closed form)."""
+    c = np.clip(z_centre / radius, -1.0, 1.0)
+    return float(radius**2 * math.acos(c) - z_centre * math.sqrt(max(radius**2 - z_centre**2,
+                                                                         0.0)))
+
+
+def test_static_draft_of_a_floating_pipe_matches_the_closed_form() -> None:
+    ds = loads_model(FLOATING_PIPE, "draft.yaml").run()
+    r_o, r_i = 0.25, 0.22
+    mass = 950.0 * math.pi * (r_o**2 - r_i**2)  # kg/m, empty pipe
+    # Archimedes: rho A_S(z) = m, solved for the centre height with an independent formula
+    z_expected = brentq(lambda z: 1025.0 * _segment_area(z, r_o) - mass, -r_o, r_o)
+    z = ds["position"].isel(time=0).values[:, 2]
+    # Newton tolerance 1e-7 of the weight: draft error far below a micrometre
+    assert np.allclose(z, z_expected, atol=1e-6)
+    assert np.allclose(ds["z_rel"].isel(time=0).values, z_expected, atol=1e-6)
+    assert np.allclose(ds["immersed_area"].isel(time=0).values, mass / 1025.0, rtol=1e-5)
+    assert ds.sizes["time"] == 1  # static only

@@ -55,7 +55,7 @@ attachments:
 analysis:
   static: {load_steps: 5}
   dynamic:
-    duration: 120
+    duration: 60
     time_step: 0.1
     integrator: {type: hht, alpha: -0.1}
     output_interval: 0.5

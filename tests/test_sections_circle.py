@@ -155,3 +155,13 @@ def test_vertical_element_is_all_or_nothing() -> None:
     np.testing.assert_array_equal(got.area, [CIRCLE.area, 0.0, 0.0])
     np.testing.assert_array_equal(got.darea_dzrel, [0.0, 0.0, 0.0])
     assert np.all(np.isfinite(got.z_b))
+
+
+def test_size_one_inputs_still_broadcast_like_numpy() -> None:
+    for args in (
+        (np.zeros((1, 1)), np.zeros(3)),
+        (0.0, [0.1]),
+        (np.zeros(4), 0.0, np.ones((2, 1))),
+    ):
+        expected = np.broadcast_shapes(*(np.shape(a) for a in args))
+        assert CIRCLE.immersion(*args).area.shape == expected

@@ -18,6 +18,7 @@ distance of the water line from the section centre, ``d = −Z_rel/c``: the imme
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
@@ -26,6 +27,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
+
+#: Smallest positive normal double, used to guard divisions by an area or a norm.
+TINY = float(np.finfo(np.float64).tiny)
+
+
+def clamp(x: ArrayLike, lo: ArrayLike, hi: ArrayLike, out: FloatArray | None = None) -> FloatArray:
+    """min(max(x, lo), hi) with two ufunc calls (``np.clip`` costs several times more per
+    call, which matters for the short arrays of a small model)."""
+    res = np.maximum(x, lo, out=out)
+    return np.minimum(res, hi, out=res)
 
 
 @dataclass(frozen=True)
@@ -168,21 +179,21 @@ def broadcast_poses(z_rel: ArrayLike, t23: ArrayLike, t33: ArrayLike) -> Poses:
         Global-Z components of the local axes i2 and i3 [-]; must be finite.
     """
     arrays = [np.asarray(a, dtype=np.float64) for a in (z_rel, t23, t33)]
+    shapes = {a.shape for a in arrays if a.ndim}
     try:
-        shape = np.broadcast_shapes(*(a.shape for a in arrays))
+        if len(shapes) <= 1:  # the usual case: arrays of one shape, and 0-d scalars
+            shape = shapes.pop() if shapes else ()
+        else:
+            shape = np.broadcast_shapes(*(a.shape for a in arrays))
     except ValueError as exc:
         raise ValueError(
             f"z_rel, t23, t33 have shapes {arrays[0].shape}, {arrays[1].shape}, "
             f"{arrays[2].shape}: expected shapes that broadcast together"
         ) from exc
-    size = int(np.prod(shape, dtype=np.int64))
+    size = math.prod(shape)
     flat: list[FloatArray] = []
     for a, name in zip(arrays, ("z_rel", "t23", "t33"), strict=True):
-        # One pass over the data in the usual case: a sum is finite iff no value is NaN/inf
-        # (barring overflow, which the exact test below then sorts out).
-        with np.errstate(invalid="ignore", over="ignore"):
-            total = a.sum()
-        if not np.isfinite(total):
+        if not np.isfinite(a).all():
             if name == "z_rel":
                 bad, expected = np.isnan(a), "a number [m], not NaN"
             else:
@@ -241,7 +252,7 @@ def normalise(
         n_y = t23 * inv
         n_z = t33 * inv
         d = -z_rel * inv
-    d = np.clip(d, -lim, lim)
+    clamp(d, -lim, lim, out=d)
     return c, n_y, n_z, d
 
 
@@ -277,7 +288,7 @@ def evaluate(
 
 def darea_from_waterline(waterline: FloatArray, c: FloatArray) -> FloatArray:
     """dA_S/dZ_rel = −b_w/c [m]; zero for a vertical element (c = 0, where b_w = 0)."""
-    return -waterline / np.maximum(c, np.finfo(np.float64).tiny)
+    return -waterline / np.maximum(c, TINY)
 
 
 def buoyancy_moment(immersion: Immersion, t23: ArrayLike = 0.0, t33: ArrayLike = 1.0) -> FloatArray:

@@ -21,9 +21,11 @@ from numpy.typing import ArrayLike
 
 from floatline.sections.base import (
     BLOCK_VALUES,
+    TINY,
     FloatArray,
     Immersion,
     broadcast_poses,
+    clamp,
     darea_from_waterline,
     evaluate,
     normalise,
@@ -138,7 +140,7 @@ class Circle:
         """The closed form on raw poses, in place in ``out`` (the hot path)."""
         area, wetted, y_b, z_b, waterline, darea, roll = out
         c2 = t23 * t23 + t33 * t33
-        if np.any(c2 == 0.0):  # a vertical element somewhere in the block: general path
+        if (c2 == 0.0).any():  # a vertical element somewhere in the block: general path
             values = self._kernel(*normalise(z, t23, t33, self.radius))
             for o, v in zip(out, values, strict=True):
                 o[...] = v
@@ -148,7 +150,7 @@ class Circle:
         np.divide(1.0, inv_c, out=inv_c)
         s = np.multiply(z, inv_c)
         s /= -r  # a division, so that Z_rel = ±R with c = 1 gives s = ∓1 exactly (tangency)
-        np.clip(s, -1.0, 1.0, out=s)  # d/R; beyond ±1 the circle is wholly wet or dry
+        clamp(s, -1.0, 1.0, out=s)  # d/R; beyond ±1 the circle is wholly wet or dry
         sin_a = np.subtract(1.0, s, out=waterline)
         sin_a *= 1.0 + s
         np.sqrt(sin_a, out=sin_a)
@@ -164,7 +166,7 @@ class Circle:
         u_b = np.multiply(sin_a, sin_a, out=s)
         u_b *= sin_a
         u_b *= -2.0 / 3.0 * r**3
-        u_b /= np.maximum(area, np.finfo(np.float64).tiny)
+        u_b /= np.maximum(area, TINY)
         u_b *= inv_c
         np.multiply(u_b, t23, out=y_b)
         np.multiply(u_b, t33, out=z_b)
@@ -178,7 +180,7 @@ class Circle:
         self, c: FloatArray, n_y: FloatArray, n_z: FloatArray, d: FloatArray
     ) -> tuple[FloatArray | float, ...]:
         r = self.radius
-        s = np.clip(d / r, -1.0, 1.0)
+        s = clamp(d / r, -1.0, 1.0)
         sin_a = np.sqrt((1.0 - s) * (1.0 + s))
         alpha = np.arccos(-s)
         area = _segment_area_factor(alpha, s, sin_a)
@@ -188,7 +190,7 @@ class Circle:
         u_b = sin_a * sin_a
         u_b *= sin_a
         u_b *= -2.0 / 3.0 * r**3
-        u_b /= np.maximum(area, np.finfo(np.float64).tiny)
+        u_b /= np.maximum(area, TINY)
         waterline = (2.0 * r) * sin_a
         alpha *= 2.0 * r
         return (

@@ -18,9 +18,11 @@ from numpy.typing import ArrayLike
 
 from floatline.sections.base import (
     BLOCK_VALUES,
+    TINY,
     FloatArray,
     Immersion,
     broadcast_poses,
+    clamp,
     darea_from_waterline,
     evaluate,
 )
@@ -206,9 +208,9 @@ class SymmetricPolygon:
         cl = self._clipper.clip(n_y, n_z, d)
         # Round-off can leave a sliver of −1e−16 A or A (1 + 1e−16); keep 0 <= A_S <= A,
         # and return the section's own A, centroid and perimeter when it is wholly submerged.
-        area = np.clip(cl.area, 0.0, self.area)
+        area = clamp(cl.area, 0.0, self.area, out=cl.area)
         area[cl.submerged] = self.area
-        inv_area = 1.0 / np.maximum(area, np.finfo(np.float64).tiny)
+        inv_area = 1.0 / np.maximum(area, TINY)
         y_b = cl.q_y * inv_area
         z_b = cl.q_z * inv_area
         y_b[cl.submerged] = 0.0

@@ -34,9 +34,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from floatline.sections.base import (
+    TINY,
     FloatArray,
     Immersion,
     broadcast_poses,
+    clamp,
     darea_from_waterline,
     evaluate,
 )
@@ -114,10 +116,11 @@ class Rectangle:
         with np.errstate(over="ignore"):
             y1 = np.divide(lam - e, mu, out=np.where(lam > e, a, -a), where=steep)
             y2 = np.divide(lam + e, mu, out=np.where(lam > -e, a, -a), where=steep)
-        np.clip(y1, -a, a, out=y1)
-        np.clip(y2, -a, a, out=y2)
-        g1 = np.clip(lam - mu * y1, -e, e)
-        g2 = np.clip(lam - mu * y2, -e, e)
+        neg_a, neg_e = -a, -e
+        clamp(y1, neg_a, a, out=y1)
+        clamp(y2, neg_a, a, out=y2)
+        g1 = clamp(lam - mu * y1, neg_e, e)
+        g2 = clamp(lam - mu * y2, neg_e, e)
         length = y2 - y1
         big_g1 = g1 + e
         big_g2 = g2 + e
@@ -126,8 +129,8 @@ class Rectangle:
             y1 * (2.0 * big_g1 + big_g2) + y2 * (big_g1 + 2.0 * big_g2)
         )
         qz = 0.5 * length * ((g1 * g1 + g1 * g2 + g2 * g2) / 3.0 - e * e)
-        g_left = np.clip(lam + mu * a, -e, e)
-        g_right = np.clip(lam - mu * a, -e, e)
+        g_left = clamp(lam + mu * a, neg_e, e)
+        g_right = clamp(lam - mu * a, neg_e, e)
         # grouped so that a submerged box gives exactly 4a + 4e = 2 (b + h), one rounding
         wetted = ((y1 + a) + (y2 + a)) + ((g_left + e) + (g_right + e))
         waterline = length * inv_q
@@ -141,7 +144,7 @@ class Rectangle:
         # first moment is exactly 0 by symmetry, so the sign given to it does not matter)
         np.copysign(qy_out, qy_out * n_y, out=qy_out)
         np.copysign(qz_out, qz_out * n_z, out=qz_out)
-        inv_area = 1.0 / np.maximum(area, np.finfo(np.float64).tiny)
+        inv_area = 1.0 / np.maximum(area, TINY)
         return (
             area,
             wetted,

@@ -60,14 +60,17 @@ def test_regular_polygon_converges_to_the_circle_at_second_order() -> None:
     phi = rng.uniform(-np.pi, np.pi, 400)
     exact = circle.immersion(z, np.sin(phi), np.cos(phi))
     sizes = np.array([16, 32, 64, 128, 256])
-    errors = {name: [] for name in ("area", "wetted_perimeter", "waterline", "z_b")}
+    errors = {
+        name: [] for name in ("area", "wetted_perimeter", "waterline", "z_b", "roll_stiffness")
+    }
     for n in sizes:
         poly = SymmetricPolygon(circle_offsets(n // 2 + 1))  # n vertices in all
         got = poly.immersion(z, np.sin(phi), np.cos(phi))
         for name, errs in errors.items():
             errs.append(np.max(np.abs(getattr(got, name) - getattr(exact, name))))
     # Inscribed polygon: the gap between chord and arc is R(1 − cos(π/n)) ~ π²R/(2n²), so
-    # every quantity's worst error over many water lines falls as n⁻²; the fitted slope
+    # every quantity's worst error over many water lines falls as n⁻² (the roll stiffness
+    # of the circle is exactly 0, the polygon's is a small residual); the fitted slope
     # of log error on log n should be −2 (±0.25 for the scatter of where the cuts fall).
     for name, errs in errors.items():
         slope = np.polyfit(np.log(sizes), np.log(errs), 1)[0]

@@ -165,3 +165,26 @@ def test_curves_are_smooth_through_the_first_irregular_frequency(shape) -> None:
     lid = second_difference(True)
     assert np.all(lid < 2e-3), lid
     assert plain.max() > 10 * lid.max(), (plain, lid)
+
+
+def test_rectangle_limits_match_published_infinite_fluid_coefficients() -> None:
+    # Wendel (1956), as tabulated in DNV-RP-C205 Table A-1: a rectangle 2a x 2b moving
+    # along b in unbounded fluid has A = C_A ρπa², C_A = 1.36 (a/b = 2), 1.70 (a/b = 0.5),
+    # 1.51 (a/b = 1, Sedov's 4.754 ρa² for the square). Checked here:
+    # * a 2:1 rectangle 20 heights below the surface (free surface negligible) in heave
+    #   and sway;
+    # * the half-immersed B/T = 2 rectangle, whose double body is the square: heave at high
+    #   frequency (φ = 0 on the surface, Richardson in 1/K from KB/2 = 20, 40) and sway at
+    #   low frequency (rigid-wall image, KB/2 = 1e-3) tend to half the square's value.
+    # 1 %: the tabulated values have three digits; 80 segments resolve the corners to ~0.3 %.
+    b = rectangle(2.0, 1.0)
+    c = frank_coefficients(b, -20.0, np.sqrt(5 * G), RHO, G, 80)
+    assert float(c.a33) / (RHO * np.pi * 1.0**2) == pytest.approx(1.36, rel=0.01)
+    assert float(c.a22) / (RHO * np.pi * 0.5**2) == pytest.approx(1.70, rel=0.01)
+    box = rectangle(2.0, 2.0)
+    half_square = 0.5 * 1.51 * RHO * np.pi
+    a = [float(frank_coefficients(box, 0.0, np.sqrt(kb * G), RHO, G, 80).a33)
+         for kb in (20.0, 40.0)]
+    assert 2 * a[1] - a[0] == pytest.approx(half_square, rel=0.01)
+    sway = float(frank_coefficients(box, 0.0, np.sqrt(1e-3 * G), RHO, G, 80).a22)
+    assert sway == pytest.approx(half_square, rel=0.01)

@@ -1,5 +1,10 @@
 """SymmetricPolygon: convergence to the circle, an independent Sutherland–Hodgman clip,
-hand-worked non-convex and rectangular cases, and the validation of the offsets."""
+hand-worked non-convex and rectangular cases, and the validation of the offsets.
+
+Tolerances: where no comment says otherwise, 1e-15 to 1e-13 relative (or absolute on O(1)
+numbers) is the round-off of the few dozen double-precision operations on each side; the
+expected values are exact closed forms, so nothing larger should be needed.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,9 @@
-"""Rectangle: upright box formulas and rolled cases worked out by hand (trapezoid, triangle)."""
+"""Rectangle: upright box formulas and rolled cases worked out by hand (trapezoid, triangle).
+
+Tolerances: where no comment says otherwise, 1e-15 to 1e-13 relative (or absolute on O(1)
+numbers) is the round-off of the few dozen double-precision operations on each side; the
+expected values are exact closed forms, so nothing larger should be needed.
+"""
 
 from __future__ import annotations
 

@@ -25,7 +25,9 @@ LENGTH, EI, M = 10.0, 2.0, 3.0
 def _beam(n: int = 20) -> Structure:
     x = line_nodes([0, 0, 0], [LENGTH, 0, 0], n)
     # no rotary inertia for bending: the Euler-Bernoulli closed forms have none
-    return Structure.build(x, chain(n + 1), BeamSection.from_stiffness(M, 1e6, EI, EI, EI, inertia_x=1e-3))
+    return Structure.build(
+        x, chain(n + 1), BeamSection.from_stiffness(M, 1e6, EI, EI, EI, inertia_x=1e-3)
+    )
 
 
 def test_simply_supported_beam_frequencies():
@@ -73,8 +75,12 @@ class UniformAddedMass:
         for xi in self.xi:  # a loop over sub-element positions, vectorised over elements
             nv = n_v(xi, kin.length0)
             nw = n_w(xi, kin.length0)
-            m_loc[:, V_DOFS[:, None], V_DOFS[None, :]] += np.einsum("na,nb->nab", nv, nv) * (self.ma * dx)[:, None, None]
-            m_loc[:, W_DOFS[:, None], W_DOFS[None, :]] += np.einsum("na,nb->nab", nw, nw) * (self.ma * dx)[:, None, None]
+            m_loc[:, V_DOFS[:, None], V_DOFS[None, :]] += (
+                np.einsum("na,nb->nab", nv, nv) * (self.ma * dx)[:, None, None]
+            )
+            m_loc[:, W_DOFS[:, None], W_DOFS[None, :]] += (
+                np.einsum("na,nb->nab", nw, nw) * (self.ma * dx)[:, None, None]
+            )
         return Contribution(
             force=np.zeros(6 * (n + 1)),
             mass=ElementMatrices(beam=local_to_global(m_loc, kin.frame)),

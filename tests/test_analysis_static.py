@@ -66,8 +66,12 @@ def _elastica_reference(k: float) -> tuple[float, float]:
 
 
 #: Mattiasson (1981), Table 1: tip (u/L, w/L) for P L^2 / EI = k (5 digits as published).
-MATTIASSON = {1.0: (0.05643, 0.30172), 2.0: (0.16064, 0.49346), 5.0: (0.38763, 0.71379),
-              10.0: (0.55500, 0.81061)}
+MATTIASSON = {
+    1.0: (0.05643, 0.30172),
+    2.0: (0.16064, 0.49346),
+    5.0: (0.38763, 0.71379),
+    10.0: (0.55500, 0.81061),
+}
 
 
 @pytest.mark.parametrize("k", sorted(MATTIASSON))
@@ -82,7 +86,9 @@ def test_elastica_matches_mattiasson_and_the_ode(k):
     assert u_ref == pytest.approx(u_tab, abs=1e-5)
     assert w_ref == pytest.approx(w_tab, abs=1e-5)
     st, sup = _cantilever(20)
-    res = solve_static(FESystem(st, sup, loads=[NodalLoads.single(20, force=(0, 0, -k))]), n_steps=5)
+    res = solve_static(
+        FESystem(st, sup, loads=[NodalLoads.single(20, force=(0, 0, -k))]), n_steps=5
+    )
     tip = res.state.position[-1]
     assert 1.0 - tip[0] == pytest.approx(u_tab, rel=5e-3)
     assert -tip[2] == pytest.approx(w_tab, rel=5e-3)
@@ -91,7 +97,9 @@ def test_elastica_matches_mattiasson_and_the_ode(k):
 def test_newton_converges_quadratically_near_the_solution():
     """With the exact tangent the residual falls quadratically: few iterations per step."""
     st, sup = _cantilever(20)
-    res = solve_static(FESystem(st, sup, loads=[NodalLoads.single(20, force=(0, 0, -2.0))]), n_steps=5)
+    res = solve_static(
+        FESystem(st, sup, loads=[NodalLoads.single(20, force=(0, 0, -2.0))]), n_steps=5
+    )
     assert max(res.iterations) <= 7
 
 
@@ -110,7 +118,9 @@ def test_bathe_bolourchi_45_degree_bend():
     sec = BeamSection.from_stiffness(0.0, e * 1.0, e / 12, e / 12, g * 0.141)
     st = Structure.build(x, chain(n + 1), sec)
     sup = Supports(st.n_node).fix(0)
-    res = solve_static(FESystem(st, sup, loads=[NodalLoads.single(n, force=(0, 0, 600.0))]), n_steps=6)
+    res = solve_static(
+        FESystem(st, sup, loads=[NodalLoads.single(n, force=(0, 0, 600.0))]), n_steps=6
+    )
     assert res.state.position[-1] == pytest.approx(np.array([47.23, 15.79, 53.37]), abs=0.6)
 
 
@@ -118,8 +128,9 @@ def test_prescribed_offset_gives_the_linear_reaction():
     """Prescribed tip offset d on a cantilever: reaction 3 EI d / L^3 (small d, 1e-5 rel)."""
     length, ei, d = 2.0, 3.0, 1e-4
     st, sup = _cantilever(4, length, ei)
-    sup = sup.prescribe(4, HarmonicMotion(amplitude=0.0, omega=0.0, offset=[0, 0, d, 0, 0, 0]),
-                        dofs=["uz"])
+    sup = sup.prescribe(
+        4, HarmonicMotion(amplitude=0.0, omega=0.0, offset=[0, 0, d, 0, 0, 0]), dofs=["uz"]
+    )
     sysm = FESystem(st, sup)
     res = solve_static(sysm, n_steps=2)
     assert res.state.position[-1, 2] == pytest.approx(d, rel=1e-12)

@@ -18,7 +18,9 @@ def test_bar_tangent_equals_finite_differences():
         p1, p2 = pos.copy(), pos.copy()
         p1[j // 3, j % 3] += 1e-6
         p2[j // 3, j % 3] -= 1e-6
-        kfd[:, j] = (bars.internal_force(p1, False)[1][0] - bars.internal_force(p2, False)[1][0]) / 2e-6
+        kfd[:, j] = (
+            bars.internal_force(p1, False)[1][0] - bars.internal_force(p2, False)[1][0]
+        ) / 2e-6
     assert np.abs(k[0] - kfd).max() <= 1e-6 * np.abs(kfd).max()
 
 
@@ -28,7 +30,9 @@ def test_slack_bar_carries_no_compression():
     assert kin.slack[0] and kin.tension[0] == 0.0 and np.all(f == 0.0)
     assert k[0, 0, 0] == pytest.approx(1e-6 * 1e4 / 2.0)  # the residual slack stiffness
     stiff = BarElements(np.array([[0, 1]]), 1e4, 1.0, 2.0)
-    assert stiff.internal_force(np.array([[0.0, 0, 0], [1.5, 0, 0]]))[0].tension[0] == pytest.approx(-2500.0)
+    assert stiff.internal_force(np.array([[0.0, 0, 0], [1.5, 0, 0]]))[0].tension[
+        0
+    ] == pytest.approx(-2500.0)
 
 
 def _elastic_catenary(s, h, v0, w, ea):
@@ -53,8 +57,9 @@ def test_elastic_catenary_shape_and_end_forces():
     l0, mass, g, ea, n = 100.0, 10.0, 9.81, 1e5, 50
     span = np.array([80.0, 30.0])
     w = mass * g
-    h, v0 = fsolve(lambda p: np.array(_elastic_catenary(l0, *p, w, ea)) - span, [100.0, -200.0],
-                   xtol=1e-13)
+    h, v0 = fsolve(
+        lambda p: np.array(_elastic_catenary(l0, *p, w, ea)) - span, [100.0, -200.0], xtol=1e-13
+    )
     # start: a parabola through the anchors, nodes equally spaced in arc length, 3 % longer
     # than l0 so that every bar starts in tension
     xi = np.linspace(0, 1, n + 1)
@@ -70,8 +75,14 @@ def test_elastic_catenary_shape_and_end_forces():
     sd = np.concatenate([[0], np.cumsum(np.hypot(np.diff(span[0] * xd), np.diff(parabola(f, xd))))])
     xs = np.interp(xi * sd[-1], sd, xd)
     nodes = np.stack([span[0] * xs, 0 * xs, parabola(f, xs)], 1)
-    st = Structure.build(nodes, bar_connectivity=chain(n + 1), bar_ea=ea, bar_mass_per_length=mass,
-                         bar_unstretched_length=l0 / n, bar_no_compression=True)
+    st = Structure.build(
+        nodes,
+        bar_connectivity=chain(n + 1),
+        bar_ea=ea,
+        bar_mass_per_length=mass,
+        bar_unstretched_length=l0 / n,
+        bar_no_compression=True,
+    )
     sup = Supports(st.n_node).fix(0, "translations").fix(n, "translations")
     sysm = FESystem(st, sup, gravity=Gravity(g=g))
     res = solve_static(sysm, n_steps=1)

@@ -27,7 +27,12 @@ def _element(timoshenko: bool = False) -> BeamElements:
     nodes = np.array([[0.0, 0.0, 0.0], [1.0, 0.2, 0.1]])
     conn = np.array([[0, 1]])
     sec = BeamSection.from_stiffness(
-        2.0, 100.0, 2.0, 3.0, 1.5, shear_y=40.0 if timoshenko else None,
+        2.0,
+        100.0,
+        2.0,
+        3.0,
+        1.5,
+        shear_y=40.0 if timoshenko else None,
         shear_z=50.0 if timoshenko else None,
     )
     return BeamElements(conn, nodes, sec, element_frames(nodes, conn))
@@ -109,7 +114,9 @@ def test_consistent_mass_is_the_textbook_matrix():
     l, m = 3.0, 2.5
     nodes = np.array([[0.0, 0.0, 0.0], [l, 0.0, 0.0]])
     conn = np.array([[0, 1]])
-    b = BeamElements(conn, nodes, BeamSection.from_stiffness(m, 1.0, 1.0), element_frames(nodes, conn))
+    b = BeamElements(
+        conn, nodes, BeamSection.from_stiffness(m, 1.0, 1.0), element_frames(nodes, conn)
+    )
     mm = b.local_mass()[0]
     c = m * l / 420.0
     assert mm[1, 1] == pytest.approx(156 * c)
@@ -171,7 +178,9 @@ def test_rotation_maps_and_operators():
     def f(x):
         return inverse_tangent_operator(x[None])[0].T @ m
 
-    jac = np.array([(f(t + e * np.eye(3)[k]) - f(t - e * np.eye(3)[k])) / (2 * e) for k in range(3)]).T
+    jac = np.array(
+        [(f(t + e * np.eye(3)[k]) - f(t - e * np.eye(3)[k])) / (2 * e) for k in range(3)]
+    ).T
     assert np.allclose(moment_correction(t[None], m[None])[0], jac, atol=1e-8)
 
 
@@ -180,7 +189,9 @@ def test_section_forces_of_pure_bending():
     l, ei = 2.0, 5.0
     nodes = np.array([[0.0, 0.0, 0.0], [l, 0.0, 0.0]])
     conn = np.array([[0, 1]])
-    b = BeamElements(conn, nodes, BeamSection.from_stiffness(1.0, 1e3, ei, ei, ei), element_frames(nodes, conn))
+    b = BeamElements(
+        conn, nodes, BeamSection.from_stiffness(1.0, 1e3, ei, ei, ei), element_frames(nodes, conn)
+    )
     kappa = 1e-3
     rot = exp_so3(np.array([[0, 0, -kappa * l / 2], [0, 0, kappa * l / 2]]))
     kin = b.kinematics(nodes, rot)
@@ -197,7 +208,9 @@ def test_bad_input_is_rejected():
         BeamSection.pipe(0.5, 0.3, 7850.0, 2.1e11)
     nodes = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
     with pytest.raises(ValueError, match="zero length"):
-        BeamElements(np.array([[0, 1]]), nodes, BeamSection.from_stiffness(1, 1, 1), np.eye(3)[None])
+        BeamElements(
+            np.array([[0, 1]]), nodes, BeamSection.from_stiffness(1, 1, 1), np.eye(3)[None]
+        )
 
 
 def test_pipe_section_properties():

@@ -32,7 +32,13 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from floatline.analysis.newton import ConvergenceError, NewtonOptions, Norms, correction_norms
+from floatline.analysis.newton import (
+    ConvergenceError,
+    NewtonOptions,
+    Norms,
+    correction_norms,
+    norm,
+)
 from floatline.fem.assembly import Factorization, SingularMatrixError
 from floatline.fem.structure import State
 from floatline.fem.system import Evaluation, FESystem
@@ -112,8 +118,19 @@ class TimeHistory:
     state: State | None = None
 
 
+#: Start of the Newton iterations of a step: the last displacement ("displacement",
+#: robust when high frequencies are not resolved), constant velocity ("velocity"), or
+#: constant acceleration ("acceleration").
+PREDICTORS = ("displacement", "velocity", "acceleration")
+
+
 class _Stepper:
-    def __init__(self, system: FESystem, scheme: TimeScheme, options: NewtonOptions) -> None:
+    def __init__(
+        self, system: FESystem, scheme: TimeScheme, options: NewtonOptions, predictor: str
+    ) -> None:
+        if predictor not in PREDICTORS:
+            raise ValueError(f"predictor = {predictor!r}: expected one of {PREDICTORS}")
+        self.predictor = predictor
         self.system = system
         self.scheme = scheme
         self.opts = options
@@ -134,7 +151,12 @@ class _Stepper:
         acc_n = state_n.acceleration.reshape(-1).copy()
         t1 = t_n + dt
         s = state_n.copy()
-        dd = np.where(free, dt * v_n + 0.5 * dt * dt * acc_n, 0.0)
+        if self.predictor == "displacement":
+            dd = np.zeros_like(v_n)
+        elif self.predictor == "velocity":
+            dd = np.where(free, dt * v_n, 0.0)
+        else:
+            dd = np.where(free, dt * v_n + 0.5 * dt * dt * acc_n, 0.0)
         sysm.apply_increment(s, dd)
         sysm.apply_prescribed(s, t1)
         norms = Norms(np.inf, 0.0, np.inf, np.inf)
@@ -143,25 +165,24 @@ class _Stepper:
         c_c = (1.0 + a_) * c_ / (b_ * dt)
         c_k = 1.0 + a_
         du_t, du_r = np.inf, np.inf
+        freef = sysm.free_float
+        acc0 = -(dt * v_n + dt * dt * (0.5 - b_) * acc_n) * c_m  # acc1 = acc0 + c_m dd
+        vel0 = v_n + dt * (1.0 - c_) * acc_n  # vel1 = vel0 + dt c_ acc1
+        sv = s.velocity.reshape(-1)
+        sa = s.acceleration.reshape(-1)
         for it in range(1, self.opts.max_iterations + 1):
-            acc1 = (dd - dt * v_n - dt * dt * (0.5 - b_) * acc_n) * c_m
-            vel1 = v_n + dt * ((1.0 - c_) * acc_n + c_ * acc1)
-            sv = s.velocity.reshape(-1)
-            sa = s.acceleration.reshape(-1)
-            sv[free] = vel1[free]
-            sa[free] = acc1[free]
+            acc1 = acc0 + c_m * dd
+            np.copyto(sa, acc1, where=free)
+            np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
             ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True)
             inertia = sysm.matvec(ev.mass, sa)
-            g = ev.f_int - ev.f_ext + sysm.matvec(ev.damping, sv)
-            r = -(inertia + (1.0 + a_) * g - a_ * g_n)
-            r[~free] = 0.0
-            ref = max(
-                float(np.linalg.norm(ev.f_ext)),
-                float(np.linalg.norm(ev.f_int)),
-                float(np.linalg.norm(inertia)),
-                ev.load_norm,
-            )
-            norms = Norms(float(np.linalg.norm(r)), ref, du_t, du_r)
+            g = ev.f_int - ev.f_ext
+            if ev.damping:
+                g += sysm.matvec(ev.damping, sv)
+            r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
+            ref = max(norm(ev.f_ext), norm(ev.f_int), norm(inertia), ev.load_norm)
+            norms = Norms(norm(r), ref, du_t, du_r)
+
             if not np.isfinite(norms.residual):
                 return False, s, g, it, norms
             if it > 1 and norms.converged(self.opts, sysm.length_scale):
@@ -188,12 +209,13 @@ class _Stepper:
                 self.factor_dt = dt
             last_res = norms.residual
             assert self.factor is not None
-            delta = np.where(free, self.factor.solve(r), 0.0)
-            if not np.all(np.isfinite(delta)):
+            delta = self.factor.solve(r) * freef
+            du_t, du_r = correction_norms(delta, free)
+            if not (np.isfinite(du_t) and np.isfinite(du_r)):
                 return False, s, g, it, norms
             dd += delta
             sysm.apply_increment(s, delta)
-            du_t, du_r = correction_norms(delta, free)
+
         return False, s, g, self.opts.max_iterations, norms
 
 
@@ -229,6 +251,7 @@ def solve_dynamic(
     output_every: int = 1,
     solve_initial_acceleration: bool = True,
     callback: Callable[[State], None] | None = None,
+    predictor: str = "displacement",
 ) -> TimeHistory:
     """Integrate from ``t_start`` to ``t_end`` with steps ``dt`` [s].
 
@@ -252,6 +275,8 @@ def solve_dynamic(
         Start from the acceleration in equilibrium with the initial state.
     callback : callable or None
         Called with the state after every stored step.
+    predictor : str
+        Start of each step's iterations, one of :data:`PREDICTORS`.
     """
     if not (np.isfinite(dt) and dt > 0.0):
         raise ValueError(f"dt = {dt!r}: expected a positive time step [s]")
@@ -265,7 +290,7 @@ def solve_dynamic(
     system.apply_prescribed(st, t_start)
     if solve_initial_acceleration:
         initial_acceleration(system, st, t_start)
-    stepper = _Stepper(system, scheme, opts)
+    stepper = _Stepper(system, scheme, opts, predictor)
     ev0 = system.evaluate(st, t_start, 1.0, matrices=True, dynamic=True)
     g = stepper.g_vector(ev0, st)
     n_steps = int(np.ceil((t_end - t_start) / dt - 1e-9))

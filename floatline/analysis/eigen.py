@@ -70,7 +70,7 @@ def natural_modes(
     if n_modes < 1:
         raise ValueError(f"n_modes = {n_modes!r}: expected at least 1")
     st = state.copy() if state is not None else system.initial_state()
-    ev = system.evaluate(st, t, 1.0, matrices=True)
+    ev = system.evaluate(st, t, 1.0, matrices=True, mass=True)
     asm = system.assembler
     k = asm.to_csc(ev.stiffness)
     m = asm.to_csc(ev.mass)

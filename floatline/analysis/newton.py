@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -88,5 +89,13 @@ class Norms:
 
 def correction_norms(du: FloatArray, free: NDArray[np.bool_]) -> tuple[float, float]:
     """Norms of the translational and rotational parts of a correction (free DOF)."""
-    d = np.where(free, du, 0.0).reshape(-1, 6)
-    return float(np.linalg.norm(d[:, :3])), float(np.linalg.norm(d[:, 3:]))
+    d = du.reshape(-1, 6)  # constrained entries of a correction are zero already
+
+    t = d[:, :3].ravel()
+    r = d[:, 3:].ravel()
+    return math.sqrt(float(t @ t)), math.sqrt(float(r @ r))
+
+
+def norm(v: FloatArray) -> float:
+    """Euclidean norm (a cheaper call than numpy.linalg.norm for 1-D arrays)."""
+    return math.sqrt(float(v @ v))

@@ -19,6 +19,7 @@ putting a scaled 1 on the diagonal; the right-hand side is zero there.
 
 from __future__ import annotations
 
+import importlib.util
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal, cast
@@ -34,6 +35,9 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 SolverKind = Literal["auto", "banded", "sparse"]
+
+#: numba is optional; with it the scatter and the element mat-vec are compiled loops.
+NUMBA_AVAILABLE = importlib.util.find_spec("numba") is not None
 
 
 class SingularMatrixError(RuntimeError):
@@ -109,6 +113,8 @@ class Assembler:
         if solver == "auto":
             solver = "banded" if band <= max_band else "sparse"
         self.kind = solver
+        #: compiled scatter when numba is installed (same sums as the bincount path)
+        self.use_numba = NUMBA_AVAILABLE
         self._build_positions()
 
     def _coo(self) -> tuple[IntArray, IntArray]:
@@ -181,6 +187,11 @@ class Assembler:
         ``scales`` multiplies each part (e.g. ``1/(beta dt^2)`` for the mass).
         """
         out = np.zeros(self.size)
+        scatter = None
+        if self.use_numba:
+            from floatline.fem._fem_kernels import scatter_add
+
+            scatter = scatter_add
         for i, (name, mats) in enumerate(parts):
             if mats is None:
                 continue
@@ -188,12 +199,15 @@ class Assembler:
             pos = self._pos.get(name)
             if pos is None:
                 raise ValueError(f"group {name!r}: expected one of {sorted(self._pos)}")
-            w = np.asarray(mats, dtype=float).reshape(-1)
+            w = np.ascontiguousarray(mats, dtype=float).reshape(-1)
             if w.size != pos.size:
                 raise ValueError(
                     f"group {name!r} matrices have {w.size} entries: expected {pos.size}"
                 )
-            out += np.bincount(pos, weights=w * (self._keep[name] * scale), minlength=self.size)
+            if scatter is not None:
+                scatter(pos, w, self._keep[name], scale, out)
+            else:
+                out += np.bincount(pos, weights=w * (self._keep[name] * scale), minlength=self.size)
         dpos = self._dpos_constrained
         if dpos.size:
             dfree = out[self._dpos_free]
@@ -267,9 +281,18 @@ def matvec(
     groups: Mapping[str, IntArray],
     parts: Sequence[tuple[str, FloatArray | None]],
     x: FloatArray,
+    use_numba: bool = NUMBA_AVAILABLE,
 ) -> FloatArray:
     """``A x`` for a sum of batched element matrices, without assembling A."""
     out = np.zeros(n_dof)
+    if use_numba:
+        from floatline.fem._fem_kernels import element_matvec
+
+        xc = np.ascontiguousarray(x, dtype=float)
+        for name, mats in parts:
+            if mats is not None:
+                element_matvec(np.ascontiguousarray(mats), groups[name], xc, 1.0, out)
+        return out
     for name, mats in parts:
         if mats is None:
             continue

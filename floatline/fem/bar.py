@@ -13,6 +13,7 @@ stiffness that keeps a fully slack line solvable.
 
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,6 +104,8 @@ class BarElements:
         self.dofs = np.concatenate(
             [6 * conn[:, :1] + np.arange(3), 6 * conn[:, 1:] + np.arange(3)], 1
         )
+        #: 'numba' when numba is installed, else 'numpy'
+        self.engine = "numba" if importlib.util.find_spec("numba") is not None else "numpy"
 
     def kinematics(self, position: FloatArray) -> BarKinematics:
         """Direction, length, axial force from nodal positions (n_node, 3)."""
@@ -117,9 +120,44 @@ class BarElements:
         return BarKinematics(e, l, self.length0, tension, slack)
 
     def internal_force(
-        self, position: FloatArray, tangent: bool = True
+        self, position: FloatArray, tangent: bool = True, engine: str | None = None
     ) -> tuple[BarKinematics, FloatArray, FloatArray | None]:
-        """Resisting force (n_bar, 6) and tangent (n_bar, 6, 6) on (u1, u2)."""
+        """Resisting force (n_bar, 6) and tangent (n_bar, 6, 6) on (u1, u2).
+
+        ``engine``: 'numpy' (reference), 'numba' (compiled loop) or None for the default.
+        """
+        eng = self.engine if engine is None else engine
+        if eng == "numba":
+            from floatline.fem._fem_kernels import bar_kernel
+
+            n = self.n
+            direction = np.empty((n, 3))
+            length = np.empty(n)
+            tension = np.empty(n)
+            slack = np.empty(n, dtype=np.bool_)
+            f = np.empty((n, 6))
+            k = np.empty((n, 6, 6)) if tangent else np.empty((1, 6, 6))
+            bar_kernel(
+                np.ascontiguousarray(position, dtype=float),
+                self.connectivity,
+                self.ea,
+                self.length0,
+                self.no_compression,
+                self.slack_ratio,
+                tangent,
+                direction,
+                length,
+                tension,
+                slack,
+                f,
+                k,
+            )
+            if np.any(length <= 0.0):
+                raise ValueError("a bar element has collapsed to zero length")
+            kin_n = BarKinematics(direction, length, self.length0, tension, slack)
+            return kin_n, f, (k if tangent else None)
+        if eng != "numpy":
+            raise ValueError(f"engine = {eng!r}: expected 'numpy' or 'numba'")
         kin = self.kinematics(position)
         fe = kin.tension[:, None] * kin.direction
         f = np.concatenate([-fe, fe], axis=1)

@@ -20,6 +20,7 @@ updated by ``R <- exp(skew(dw)) R``. The frame exposed to other layers is ``T = 
 
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import dataclass
 
 import numpy as np
@@ -30,6 +31,9 @@ from floatline.fem.rotations import inverse_tangent_operator, log_so3, moment_co
 from floatline.fem.shape_functions import hermite, hermite_dx, n_u
 
 FloatArray = NDArray[np.float64]
+
+#: numba is optional (not a declared dependency); with it the element loop is compiled.
+NUMBA_AVAILABLE = importlib.util.find_spec("numba") is not None
 
 
 @dataclass(frozen=True)
@@ -128,6 +132,8 @@ class BeamElements:
         self.k_local = self._local_stiffness()
         dofs = np.concatenate([6 * conn[:, :1] + np.arange(6), 6 * conn[:, 1:] + np.arange(6)], 1)
         self.dofs = dofs
+        #: 'numba' when numba is installed (compiled kernel), else 'numpy'
+        self.engine = "numba" if NUMBA_AVAILABLE else "numpy"
 
     # ------------------------------------------------------------------ local model
     def _local_stiffness(self) -> FloatArray:
@@ -208,13 +214,67 @@ class BeamElements:
         return np.einsum("nij,nj->ni", self.k_local, pl)
 
     def internal_force(
-        self, position: FloatArray, rotation: FloatArray, tangent: bool = True
+        self,
+        position: FloatArray,
+        rotation: FloatArray,
+        tangent: bool = True,
+        engine: str | None = None,
     ) -> tuple[BeamKinematics, FloatArray, FloatArray | None]:
         """Internal force vectors (n_el, 12) and tangent stiffness (n_el, 12, 12), global.
 
         The force is the force the element exerts on its nodes, reversed (the resisting
         force): equilibrium is ``f_int = f_ext``.
+
+        ``engine`` is ``'numpy'`` (the reference), ``'numba'`` (the compiled kernel of
+        :mod:`floatline.fem._beam_kernel`, same results) or None for :attr:`engine`.
         """
+        eng = self.engine if engine is None else engine
+        if eng == "numba":
+            return self._internal_force_numba(position, rotation, tangent)
+        if eng != "numpy":
+            raise ValueError(f"engine = {eng!r}: expected 'numpy' or 'numba'")
+        return self._internal_force_numpy(position, rotation, tangent)
+
+    def _internal_force_numba(
+        self, position: FloatArray, rotation: FloatArray, tangent: bool
+    ) -> tuple[BeamKinematics, FloatArray, FloatArray | None]:
+        from floatline.fem._beam_kernel import beam_kernel
+
+        c = self.connectivity
+        n = self.n
+        frame = np.empty((n, 3, 3))
+        length = np.empty(n)
+        theta = np.empty((n, 2, 3))
+        fl = np.empty((n, 7))
+        fg = np.empty((n, 12))
+        k = np.empty((n, 12, 12)) if tangent else np.empty((1, 12, 12))
+        beam_kernel(
+            np.ascontiguousarray(position),
+            np.ascontiguousarray(rotation),
+            c,
+            self.r0,
+            self.length0,
+            self.k_local,
+            tangent,
+            frame,
+            length,
+            theta,
+            fl,
+            fg,
+            k,
+        )
+        kin = BeamKinematics(
+            frame=frame,
+            length=length,
+            length0=self.length0,
+            extension=length - self.length0,
+            local_rotation=theta,
+        )
+        return kin, fg, (k if tangent else None)
+
+    def _internal_force_numpy(
+        self, position: FloatArray, rotation: FloatArray, tangent: bool
+    ) -> tuple[BeamKinematics, FloatArray, FloatArray | None]:
         kin, w = self._kinematics(position, rotation)
         fl = self.local_forces(kin)
         n = self.n

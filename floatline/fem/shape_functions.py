@@ -21,10 +21,15 @@ coordinates goes to global as ``K_glob = L^T K_loc L`` (:func:`local_to_global`)
 
 from __future__ import annotations
 
+import importlib.util
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
+
+#: numba is optional; with it :func:`local_to_global` is a compiled block-wise loop.
+NUMBA_AVAILABLE = importlib.util.find_spec("numba") is not None
 
 #: Local DOF indices of the axial displacement (u1, u2).
 U_DOFS = np.array([0, 6])
@@ -147,6 +152,12 @@ def local_to_global(matrices: ArrayLike, frames: ArrayLike) -> FloatArray:
         raise ValueError(
             f"matrices {a.shape} and frames {t.shape}: expected (n, 12, 12) and (n, 3, 3)"
         )
+    if NUMBA_AVAILABLE:
+        from floatline.fem._fem_kernels import rotate_to_global
+
+        out = np.empty_like(a)
+        rotate_to_global(np.ascontiguousarray(a), np.ascontiguousarray(t), out)
+        return out
     lam = frame_transformation(t)
     return np.matmul(np.matmul(lam.transpose(0, 2, 1), a), lam)
 

@@ -16,12 +16,12 @@ from typing import Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from floatline.fem.assembly import Assembler, SolverKind, matvec, scatter_vector
+from floatline.fem.assembly import NUMBA_AVAILABLE, Assembler, SolverKind, matvec, scatter_vector
 from floatline.fem.extra_terms import Contribution, ElementMatrices, ExtraTerms
 from floatline.fem.loads import Gravity, NodalLoads
 from floatline.fem.rotations import exp_so3
 from floatline.fem.seabed import FlatSeabed
-from floatline.fem.shape_functions import frame_transformation
+from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import State, Structure
 from floatline.fem.supports import Supports
 
@@ -105,6 +105,8 @@ class FESystem:
         cons[~structure.rotation_free, 3:] = True  # bar-only nodes: no rotational stiffness
         self.constrained = cons.reshape(-1)
         self.free = ~self.constrained
+        self.free_float = self.free.astype(float)
+
         groups: dict[str, NDArray[np.int64]] = {}
         if structure.beams is not None:
             groups["beam"] = structure.beams.dofs
@@ -131,6 +133,13 @@ class FESystem:
         self.spring_matrix = springs
         self.has_springs = bool(np.any(self.supports.springs > 0.0))
         self.tributary = structure.tributary_length()
+        self._weight: FloatArray | None = None
+        self._rotate_nodes = None
+
+        if NUMBA_AVAILABLE:
+            from floatline.fem._beam_kernel import rotate_nodes
+
+            self._rotate_nodes = rotate_nodes
         span = np.asarray(structure.nodes.max(axis=0) - structure.nodes.min(axis=0), dtype=float)
         self.length_scale = max(float(np.linalg.norm(span)), 1e-3)
 
@@ -144,6 +153,9 @@ class FESystem:
         d = du.reshape(-1, 6)
         state.position += d[:, :3]
         rot = d[:, 3:]
+        if self._rotate_nodes is not None:
+            self._rotate_nodes(state.rotation, np.ascontiguousarray(rot))
+            return
         moving = np.any(rot != 0.0, axis=1)
         if np.any(moving):
             state.rotation[moving] = exp_so3(rot[moving]) @ state.rotation[moving]
@@ -173,11 +185,16 @@ class FESystem:
         load_factor: float = 1.0,
         matrices: bool = True,
         dynamic: bool = False,
+        mass: bool | None = None,
     ) -> Evaluation:
         """Forces (and with ``matrices`` the batched K, M, C) at ``state``.
 
-        Sets ``state.beam`` and ``state.bar`` (the element kinematics) and ``state.time``.
+        ``dynamic`` adds the velocity-dependent seabed friction; ``mass`` (default: as
+        ``dynamic``) the mass (and Rayleigh mass-proportional damping) matrices, which a
+        static iteration does not need. Sets ``state.beam``, ``state.bar`` (the element
+        kinematics) and ``state.time``.
         """
+        need_mass = matrices and (dynamic if mass is None else mass)
         st = self.structure
         n_dof = self.n_dof
         f_int = np.zeros(n_dof)
@@ -192,17 +209,17 @@ class FESystem:
             if matrices:
                 ev.stiffness.append(("beam", kb))
                 assert self.beam_mass_local is not None
-                lam = frame_transformation(kin.frame)
-                mb = lam.transpose(0, 2, 1) @ self.beam_mass_local @ lam
-                ev.mass.append(("beam", mb))
+                if need_mass:
+                    ev.mass.append(("beam", local_to_global(self.beam_mass_local, kin.frame)))
         if st.bars is not None:
             kin_b, fr, kr = st.bars.internal_force(state.position, tangent=matrices)
             state.bar = kin_b
             f_int += scatter_vector(n_dof, st.bars.dofs, fr)
             if matrices:
                 ev.stiffness.append(("bar", kr))
-                ev.mass.append(("bar", self.bar_mass))
-        if matrices:
+                if need_mass:
+                    ev.mass.append(("bar", self.bar_mass))
+        if need_mass:
             ev.mass.append(("node", self.node_mass))
         # Rayleigh damping of the structure (before springs, seabed and extra terms)
         a0, a1 = self.rayleigh
@@ -277,31 +294,34 @@ class FESystem:
         assert self.gravity is not None
         st = self.structure
         gvec = self.gravity.vector
-        out = np.zeros(self.n_dof)
-        if st.beams is not None:
+        if self._weight is None:
+            # the part that does not depend on the state: nodal weights
+            w = np.zeros(self.n_dof)
+            if st.beams is not None:
+                b = st.beams
+                half = (b.section.mass_per_length * b.length0 / 2.0)[:, None] * gvec
+                w += scatter_vector(
+                    self.n_dof, b.dofs[:, [0, 1, 2, 6, 7, 8]], np.concatenate([half, half], axis=1)
+                )
+            if st.bars is not None:
+                r = st.bars
+                half = (r.mass_per_length * r.length0 / 2.0)[:, None] * gvec
+                w += scatter_vector(self.n_dof, r.dofs, np.concatenate([half, half], axis=1))
+            w.reshape(-1, 6)[:, :3] += st.point_mass[:, :3] * gvec
+            self._weight = w
+        out = self._weight.copy()
+        if st.beams is not None and self.gravity.consistent_moments:
             b = st.beams
             q = (b.section.mass_per_length)[:, None] * gvec  # (n, 3) N/m
-            fe = np.zeros((b.n, 12))
-            half = q * (b.length0 / 2.0)[:, None]
-            fe[:, 0:3] = half
-            fe[:, 6:9] = half
-            if self.gravity.consistent_moments:
-                kin = (
-                    state.beam
-                    if state.beam is not None
-                    else b.kinematics(state.position, state.rotation)
-                )
-                i1 = kin.frame[:, 0]
-                mom = np.cross(i1, q) * (b.length0**2 / 12.0)[:, None]
-                fe[:, 3:6] = mom
-                fe[:, 9:12] = -mom
-            out += scatter_vector(self.n_dof, b.dofs, fe)
-        if st.bars is not None:
-            r = st.bars
-            half = (r.mass_per_length * r.length0 / 2.0)[:, None] * gvec
-            out += scatter_vector(self.n_dof, r.dofs, np.concatenate([half, half], axis=1))
-        pm = st.point_mass[:, :3] * gvec
-        out.reshape(-1, 6)[:, :3] += pm
+            kin = (
+                state.beam
+                if state.beam is not None
+                else b.kinematics(state.position, state.rotation)
+            )
+            mom = np.cross(kin.frame[:, 0], q) * (b.length0**2 / 12.0)[:, None]
+            out += scatter_vector(
+                self.n_dof, b.dofs[:, [3, 4, 5, 9, 10, 11]], np.concatenate([mom, -mom], axis=1)
+            )
         return out
 
     # ------------------------------------------------------------------ helpers
@@ -309,8 +329,10 @@ class FESystem:
         """``A x`` for a list of batched matrices (no assembly)."""
         return matvec(self.n_dof, self.groups, parts, x)
 
-    def kinetic_energy(self, state: State, ev: Evaluation) -> float:
-        """``1/2 v^T M v`` with the mass matrices of ``ev`` [J]."""
+    def kinetic_energy(self, state: State, ev: Evaluation | None = None) -> float:
+        """``1/2 v^T M v`` with the mass matrices of ``ev`` (evaluated here if None) [J]."""
+        if ev is None or not ev.mass:
+            ev = self.evaluate(state.copy(), state.time, 1.0, matrices=True, mass=True)
         v = state.velocity.reshape(-1)
         return 0.5 * float(v @ self.matvec(ev.mass, v))
 

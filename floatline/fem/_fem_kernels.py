@@ -1,0 +1,103 @@
+"""Compiled (numba) helpers of the assembly and of frame rotations; numpy paths are the reference.
+
+* :func:`scatter_add`: ``out[pos[i]] += w[i] * keep[i] * scale`` (one pass, no temporary);
+* :func:`rotate_to_global`: ``L^T A L`` per element with ``L = blockdiag(T, T, T, T)``,
+  done block by block (3x3), 16 small products per element instead of two 12x12 ones;
+* :func:`element_matvec`: ``y[dofs] += A_e x[dofs]`` for batched element matrices.
+
+This module imports numba; callers import it only when numba is installed.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from numba import njit
+
+
+@njit(cache=True)
+def scatter_add(pos: Any, w: Any, keep: Any, scale: float, out: Any) -> None:  # pragma: no cover
+    for i in range(pos.shape[0]):
+        out[pos[i]] += w[i] * keep[i] * scale
+
+
+@njit(cache=True)
+def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - compiled
+    n = a.shape[0]
+    nb = a.shape[1] // 3
+    for e in range(n):
+        for bi in range(nb):
+            for bj in range(nb):
+                # out_block = T^T A_block T
+                for i in range(3):
+                    for j in range(3):
+                        s = 0.0
+                        for p in range(3):
+                            tp = t[e, p, i]
+                            if tp == 0.0:
+                                continue
+                            for q in range(3):
+                                s += tp * a[e, 3 * bi + p, 3 * bj + q] * t[e, q, j]
+                        out[e, 3 * bi + i, 3 * bj + j] = s
+
+
+@njit(cache=True)
+def element_matvec(a: Any, dofs: Any, x: Any, scale: float, y: Any) -> None:  # pragma: no cover
+    n, k = dofs.shape
+    for e in range(n):
+        for i in range(k):
+            s = 0.0
+            for j in range(k):
+                s += a[e, i, j] * x[dofs[e, j]]
+            y[dofs[e, i]] += scale * s
+
+
+@njit(cache=True)
+def bar_kernel(
+    pos: Any,
+    conn: Any,
+    ea: Any,
+    l0: Any,
+    no_comp: Any,
+    slack_ratio: float,
+    tangent: bool,
+    direction: Any,
+    length: Any,
+    tension: Any,
+    slack: Any,
+    f: Any,
+    k: Any,
+) -> None:  # pragma: no cover - compiled
+    """Bar forces and tangents (see floatline.fem.bar); same results as the numpy path."""
+    for e in range(conn.shape[0]):
+        a = conn[e, 0]
+        b = conn[e, 1]
+        d0 = pos[b, 0] - pos[a, 0]
+        d1 = pos[b, 1] - pos[a, 1]
+        d2 = pos[b, 2] - pos[a, 2]
+        ln = (d0 * d0 + d1 * d1 + d2 * d2) ** 0.5
+        length[e] = ln
+        ev = (d0 / ln, d1 / ln, d2 / ln)
+        for i in range(3):
+            direction[e, i] = ev[i]
+        t = ea[e] * (ln / l0[e] - 1.0)
+        sl = no_comp[e] and t < 0.0
+        slack[e] = sl
+        if sl:
+            t = 0.0
+        tension[e] = t
+        for i in range(3):
+            f[e, i] = -t * ev[i]
+            f[e, 3 + i] = t * ev[i]
+        if tangent:
+            km = ea[e] / l0[e] * (slack_ratio if sl else 1.0)
+            kg = t / ln
+            for i in range(3):
+                for j in range(3):
+                    v = (km - kg) * ev[i] * ev[j]
+                    if i == j:
+                        v += kg
+                    k[e, i, j] = v
+                    k[e, 3 + i, 3 + j] = v
+                    k[e, i, 3 + j] = -v
+                    k[e, 3 + i, j] = -v

@@ -30,7 +30,7 @@ from floatline.model.build import BuiltModel
 FloatArray = NDArray[np.float64]
 
 #: Bytes of solver history per chunk of steps (the solver keeps a chunk's states).
-CHUNK_BYTES = 8 * 2**20
+CHUNK_BYTES = 2 * 2**20
 
 VARIABLE_INFO: dict[str, tuple[tuple[str, ...], str, str]] = {
     "position": (("node", "component"), "m", "node position"),

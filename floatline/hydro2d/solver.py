@@ -14,11 +14,22 @@ equations; the self-influence of a segment on its own mid-point is π σ_k (flui
 
 Irregular frequencies (``remove_irregular=True``, the default): when the section pierces
 the surface, M further source segments are put on the interior water line (the lid between
-the two water-line points) and the collocation condition φ = 0 is imposed at their
-mid-points (the extended boundary condition of Ohmatsu 1975 / Kleinman 1982 in its
-Dirichlet form). The potential inside the body is then forced to vanish on the lid as well
-as matching the exterior on the hull, so it is zero: the homogeneous interior problem has
-no eigen-solutions left, and the exterior solution is unchanged.
+the two water-line points, an extended boundary condition in the spirit of Ohmatsu 1975 and
+Kleinman 1982) and at their mid-points the interior potential must satisfy the impedance
+condition
+
+    ∂φ/∂z − (K + iα w(y)) φ = 0,     α = 2/b_w,  w = 1 − (2y/b_w)²
+
+(equivalently σ_lid = −iαwφ/2π, since (∂/∂z − K)G = −2πδ for a source on z = 0). Green's
+identity for a homogeneous interior solution ψ gives ∫|∇ψ|² = ∫_lid (K + iαw)|ψ|²; its
+imaginary part forces ψ = 0 and then ∂ψ/∂z = 0 on the lid, so ψ ≡ 0: no interior
+eigenvalues remain and the exterior solution is unchanged. w vanishes at the water line,
+where the condition therefore matches the hull data and the sources stay regular (a
+Dirichlet lid φ = 0 or a rigid lid ∂φ/∂z = 0 do not, and converge badly; docs/hydro2d.md).
+
+The curvature correction of :func:`floatline.hydro2d.influence.curvature_correction` is
+added to the hull–hull normal-derivative block; it makes the method second order on smooth
+contours.
 
 Pressure ``p = −ρ ∂Φ/∂t = Re[iωρ φ e^{−iωt}]``; the force on the structure in direction i
 from mode j is ``F_ij = −∫ p n_i dl = −iωρ ∫ φ_j n_i dl`` (integral over the whole wetted

@@ -31,10 +31,11 @@ edge changes state only between a wet and a dry vertex, where s = n·P − d cha
 and the crossing parameter s_i/(s_i − s_{i+1}) is well defined and in [0, 1].
 
 Implementation: the vertex heights u = n·P for all (pose, vertex) pairs come from one
-matrix product, the wet flags from one comparison; wholly wet edges are summed by a
-second matrix product with per-edge constants, and only the few partly wet edges (two per
-pose for a convex section) are gathered and accumulated with ``bincount``. There is no
-Python loop over poses or vertices.
+matrix product, the wet flags from one comparison; every edge whose first vertex is wet is
+counted whole by a second matrix product with per-edge constants, and only the few partly
+wet edges (two per pose for a convex section) are gathered, corrected (exits: f − 1) or
+added (entries), and accumulated with ``bincount``. There is no Python loop over poses or
+vertices.
 """
 
 from __future__ import annotations
@@ -105,6 +106,12 @@ class PolygonClipper:
             [c, 2.0 * c * y[:-1], 2.0 * c * z[:-1], np.hypot(dy, dz), c * dy, c * dz]
         )
         self.weights_t = np.ascontiguousarray(self.weights.T)
+        #: (N + 1, 4) constants of whole edges, indexed by their first vertex (the repeated
+        #: last vertex starts no edge): c, c(Y_i + Y_{i+1}), c(Z_i + Z_{i+1}), |Δ|.
+        w = self.weights
+        self.full_weights = np.vstack(
+            [np.column_stack([w[:, 0], w[:, 1] + w[:, 4], w[:, 2] + w[:, 5], w[:, 3]]), np.zeros(4)]
+        )
 
     def clip(self, n_y: FloatArray, n_z: FloatArray, d: FloatArray) -> HalfPlaneClip:
         """Clip by the half-planes n·p < d, one per pose.
@@ -120,12 +127,13 @@ class PolygonClipper:
         n_edges = self.n_vertices
         u = np.column_stack([n_y, n_z]) @ self.yz  # (P, N+1) heights above the centre
         wet = u < d[:, None]
+        # Sum of the edge constants over every edge whose first vertex is wet; the exits
+        # among them (wet → dry) are corrected below to their wet fraction.
+        sums = wet.astype(np.float64) @ self.full_weights  # (P, 4)
         w0 = wet[:, :-1]
-        w1 = wet[:, 1:]
-        sums = (w0 & w1).astype(np.float64) @ self.weights  # wholly wet edges, (P, 6)
         # Partly wet edges, one crossing each: flat index k = row·N + edge in (P, N), and
         # k + row in the (P, N+1) vertex arrays.
-        k = np.flatnonzero(w0 != w1)
+        k = np.flatnonzero(w0 != wet[:, 1:])
         rows = k // n_edges
         cols = k - rows * n_edges
         kv = k + rows
@@ -134,8 +142,10 @@ class PolygonClipper:
         s_j = u.ravel().take(kv + 1) - d_r
         exits = wet.ravel().take(kv)
         t_x = s_i / (s_i - s_j)
-        f = np.where(exits, t_x, 1.0 - t_x)
-        h = np.where(exits, t_x * t_x, 1.0 - t_x * t_x)
+        # f, h of the wet piece, minus 1 for exits (already counted as whole edges above)
+        f = np.where(exits, t_x - 1.0, 1.0 - t_x)
+        t2 = t_x * t_x
+        h = np.where(exits, t2 - 1.0, 1.0 - t2)
         w = self.weights_t
         v_x = n_z.take(rows) * (self.y0.take(cols) + t_x * self.dy.take(cols)) - n_y.take(rows) * (
             self.z0.take(cols) + t_x * self.dz.take(cols)
@@ -154,13 +164,14 @@ class PolygonClipper:
         j2 = acc(sv2)
         j3 = acc(sv2 * v_x)
         area = 0.5 * (sums[:, 0] + p_area + d * j1)
-        q_y = (sums[:, 1] + sums[:, 4] + p_y + d * (2.0 * d * n_y * j1 + n_z * j2)) / 6.0
-        q_z = (sums[:, 2] + sums[:, 5] + p_z + d * (2.0 * d * n_z * j1 - n_y * j2)) / 6.0
+        q_y = (sums[:, 1] + p_y + d * (2.0 * d * n_y * j1 + n_z * j2)) / 6.0
+        q_z = (sums[:, 2] + p_z + d * (2.0 * d * n_z * j1 - n_y * j2)) / 6.0
+        wetted = sums[:, 3] + p_len
         return HalfPlaneClip(
             area=area,
             q_y=q_y,
             q_z=q_z,
-            wetted=sums[:, 3] + p_len,
+            wetted=wetted,
             waterline=j1,
             i_w=j3 / 3.0,
             submerged=np.asarray(wet.all(axis=1)),

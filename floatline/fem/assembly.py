@@ -19,7 +19,6 @@ putting a scaled 1 on the diagonal; the right-hand side is zero there.
 
 from __future__ import annotations
 
-import importlib.util
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal, cast
@@ -31,13 +30,15 @@ from scipy.linalg import lapack
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 from scipy.sparse.linalg import splu
 
+from floatline.fem.engine import NUMBA_AVAILABLE as ENGINE_NUMBA
+
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 SolverKind = Literal["auto", "banded", "sparse"]
 
 #: numba is optional; with it the scatter and the element mat-vec are compiled loops.
-NUMBA_AVAILABLE = importlib.util.find_spec("numba") is not None
+NUMBA_AVAILABLE = ENGINE_NUMBA
 
 
 class SingularMatrixError(RuntimeError):

@@ -13,11 +13,12 @@ stiffness that keeps a fully slack line solvable.
 
 from __future__ import annotations
 
-import importlib.util
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from floatline.fem.engine import NUMBA_AVAILABLE
 
 FloatArray = NDArray[np.float64]
 
@@ -105,7 +106,7 @@ class BarElements:
             [6 * conn[:, :1] + np.arange(3), 6 * conn[:, 1:] + np.arange(3)], 1
         )
         #: 'numba' when numba is installed, else 'numpy'
-        self.engine = "numba" if importlib.util.find_spec("numba") is not None else "numpy"
+        self.engine = "numba" if NUMBA_AVAILABLE else "numpy"
 
     def kinematics(self, position: FloatArray) -> BarKinematics:
         """Direction, length, axial force from nodal positions (n_node, 3)."""

@@ -20,12 +20,12 @@ updated by ``R <- exp(skew(dw)) R``. The frame exposed to other layers is ``T = 
 
 from __future__ import annotations
 
-import importlib.util
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from floatline.fem.engine import NUMBA_AVAILABLE as ENGINE_NUMBA
 from floatline.fem.properties import BeamSection
 from floatline.fem.rotations import inverse_tangent_operator, log_so3, moment_correction, skew
 from floatline.fem.shape_functions import hermite, hermite_dx, n_u
@@ -33,7 +33,7 @@ from floatline.fem.shape_functions import hermite, hermite_dx, n_u
 FloatArray = NDArray[np.float64]
 
 #: numba is optional (not a declared dependency); with it the element loop is compiled.
-NUMBA_AVAILABLE = importlib.util.find_spec("numba") is not None
+NUMBA_AVAILABLE = ENGINE_NUMBA
 
 
 @dataclass(frozen=True)

@@ -3,7 +3,7 @@
 Per node ``i`` with tributary length ``l_i`` (half the adjacent element lengths) and
 penetration ``p_i = -depth + offset - Z_i`` (positive into the seabed)::
 
-    F_n = k_n l_i p_i                              (upward, only where p_i > 0)
+    F_n = k_n l_i p_i                              (upward, where p_i >= 0)
     F_t = -mu F_n v_t / sqrt(|v_t|^2 + v_s^2)      (horizontal, opposing the sliding velocity)
 
 ``k_n`` is a stiffness per unit length of line [N/m/m]; ``v_s`` [m/s] regularises the
@@ -82,7 +82,8 @@ class FlatSeabed:
         """Contact forces for nodes at ``position`` (n, 3) moving at ``velocity`` (n, 3)."""
         n = position.shape[0]
         pen = -self.depth + self.offset - position[:, 2]
-        contact = pen > 0.0
+        contact = pen >= 0.0  # touching counts: the normal stiffness is there from the start
+
         kn = self.normal_stiffness * tributary_length * contact
         fn = kn * pen
         force = np.zeros((n, 3))

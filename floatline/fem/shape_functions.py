@@ -21,15 +21,15 @@ coordinates goes to global as ``K_glob = L^T K_loc L`` (:func:`local_to_global`)
 
 from __future__ import annotations
 
-import importlib.util
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from floatline.fem.engine import NUMBA_AVAILABLE as ENGINE_NUMBA
 
 FloatArray = NDArray[np.float64]
 
 #: numba is optional; with it :func:`local_to_global` is a compiled block-wise loop.
-NUMBA_AVAILABLE = importlib.util.find_spec("numba") is not None
+NUMBA_AVAILABLE = ENGINE_NUMBA
 
 #: Local DOF indices of the axial displacement (u1, u2).
 U_DOFS = np.array([0, 6])

@@ -1,0 +1,111 @@
+"""Assembly on a precomputed pattern, banded and sparse factorisation, compiled kernels."""
+
+import numpy as np
+import pytest
+
+from floatline.fem import (
+    Assembler,
+    BarElements,
+    BeamSection,
+    FESystem,
+    Structure,
+    Supports,
+    chain,
+    exp_so3,
+    line_nodes,
+)
+from floatline.fem.assembly import matvec
+from floatline.fem.engine import NUMBA_AVAILABLE
+
+
+def _ring_groups(n_node: int):
+    conn = np.stack([np.arange(n_node), (np.arange(n_node) + 1) % n_node], 1)  # a closed ring
+    dofs = np.concatenate([6 * conn[:, :1] + np.arange(6), 6 * conn[:, 1:] + np.arange(6)], 1)
+    nodes = 6 * np.arange(n_node)[:, None] + np.arange(6)
+    return {"beam": dofs, "node": nodes}
+
+
+@pytest.mark.parametrize("kind", ["banded", "sparse"])
+def test_assembled_solve_matches_a_dense_solve(kind):
+    """Random element matrices on a ring (renumbered by RCM) vs a dense solve on free DOF.
+
+    Tolerance 1e-8 relative: random non-symmetric matrices have condition numbers ~1e3-1e5.
+    """
+    rng = np.random.default_rng(0)
+    n_node = 30
+    groups = _ring_groups(n_node)
+    cons = np.zeros(6 * n_node, bool)
+    cons[:6] = True
+    cons[40] = True
+    a = rng.normal(size=(n_node, 12, 12)) + 12 * np.eye(12)
+    d = rng.normal(size=(n_node, 6, 6))
+    asm = Assembler(6 * n_node, groups, cons, solver=kind)
+    assert asm.kind == kind
+    assert asm.band < 6 * 4  # RCM keeps the closed ring narrow (ring order would give ~180)
+    parts = [("beam", a), ("node", d), ("beam", a)]
+    x = asm.factorize(asm.assemble(parts, scales=[1.0, 2.0, 0.5])).solve(b := rng.normal(size=6 * n_node) * ~cons)
+    dense = np.zeros((6 * n_node, 6 * n_node))
+    for e in range(n_node):
+        for s, mats in ((1.5, a), (2.0, d)):
+            idx = groups["beam"][e] if mats is a else groups["node"][e]
+            dense[np.ix_(idx, idx)] += s * mats[e]
+    free = ~cons
+    ref = np.zeros_like(b)
+    ref[free] = np.linalg.solve(dense[np.ix_(free, free)], b[free])
+    assert np.abs(x - ref).max() < 1e-8 * np.abs(ref).max()
+    assert np.all(x[cons] == 0.0)
+    # the plain sum as CSC (for eigen analysis) agrees with the dense sum
+    csc = asm.to_csc([("beam", 1.5 * a), ("node", 2.0 * d)]).toarray()
+    assert np.allclose(csc, dense)
+
+
+def test_matvec_equals_the_assembled_product():
+    rng = np.random.default_rng(1)
+    groups = _ring_groups(10)
+    a = rng.normal(size=(10, 12, 12))
+    x = rng.normal(size=60)
+    asm = Assembler(60, groups, np.zeros(60, bool), solver="sparse")
+    dense = asm.to_csc([("beam", a)]).toarray()
+    for use_numba in {False, NUMBA_AVAILABLE}:
+        assert np.allclose(matvec(60, groups, [("beam", a)], x, use_numba=use_numba), dense @ x)
+
+
+def test_bad_group_and_solver_are_rejected():
+    groups = _ring_groups(4)
+    with pytest.raises(ValueError, match="solver"):
+        Assembler(24, groups, np.zeros(24, bool), solver="magic")  # type: ignore[arg-type]
+    asm = Assembler(24, groups, np.zeros(24, bool))
+    with pytest.raises(ValueError, match="group"):
+        asm.assemble([("bars", np.zeros((4, 6, 6)))])
+
+
+@pytest.mark.skipif(not NUMBA_AVAILABLE, reason="numba not installed: only the numpy path exists")
+def test_compiled_kernels_equal_the_numpy_reference():
+    """Beam and bar kernels, block rotation and scatter against the numpy paths (1e-12)."""
+    rng = np.random.default_rng(4)
+    n = 12
+    x = line_nodes([0, 0, 0], [6.0, 1.0, -0.5], n)
+    sec = BeamSection.from_stiffness(2.0, 300.0, 5.0, 7.0, 3.0, shear_y=80.0, shear_z=90.0)
+    st = Structure.build(x, chain(n + 1), sec)
+    pos = x + rng.normal(size=x.shape) * 0.1
+    rot = exp_so3(rng.normal(size=(n + 1, 3)) * 0.9)
+    kin_a, fa, ka = st.beams.internal_force(pos, rot, engine="numba")
+    kin_b, fb, kb = st.beams.internal_force(pos, rot, engine="numpy")
+    assert np.allclose(fa, fb, rtol=0, atol=1e-12 * np.abs(fb).max())
+    assert np.allclose(ka, kb, rtol=0, atol=1e-12 * np.abs(kb).max())
+    assert np.allclose(kin_a.frame, kin_b.frame, atol=1e-13)
+    assert np.allclose(kin_a.local_rotation, kin_b.local_rotation, atol=1e-12)
+    bars = BarElements(chain(n + 1), 1e4, 1.0, 0.45, no_compression=True)
+    ra = bars.internal_force(pos, engine="numba")
+    rb = bars.internal_force(pos, engine="numpy")
+    assert np.allclose(ra[1], rb[1]) and np.allclose(ra[2], rb[2])
+    assert np.array_equal(ra[0].slack, rb[0].slack)
+
+
+def test_solver_choice_on_a_line_and_system_assembly():
+    """A line numbered along its length has a band of 11: 'auto' picks the banded LU."""
+    x = line_nodes([0, 0, 0], [10.0, 0, 0], 20)
+    st = Structure.build(x, chain(21), BeamSection.from_stiffness(1.0, 1e3, 1.0))
+    sysm = FESystem(st, Supports(21).fix(0))
+    assert sysm.assembler.kind == "banded"
+    assert sysm.assembler.band == 11

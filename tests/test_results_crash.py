@@ -168,3 +168,10 @@ def test_a_flush_torn_between_variables_is_trimmed(tmp_path: Path) -> None:
         np.testing.assert_array_equal(ds["time"].values, [0.0, 1.0, 2.0])
         np.testing.assert_array_equal(ds["a"].values[:, 0], [1.0, 2.0, 3.0])
         np.testing.assert_array_equal(ds["b"].values[:, 0], [-1.0, -2.0, -3.0])
+    # Repaired in place: a plain netCDF4 file with the three complete steps only.
+    assert recover(path) == path
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        assert ds.sizes["time"] == 3
+        np.testing.assert_array_equal(ds["a"].values[:, 0], [1.0, 2.0, 3.0])
+        assert ds.attrs["recovered_steps"] == 3
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["torn.nc", "torn.py"]

@@ -182,6 +182,8 @@ def run(
     for name, w in built.frank_omega.items():
         console.print(f"Frank table of {name!r} at omega = {w:.4g} rad/s "
                       f"(T = {2 * math.pi / w:.4g} s)", highlight=False)
+    for note in built.notes:
+        err.print(f"[yellow]warning:[/yellow] {note}", highlight=False)
     bar, hooks = _progress(console, progress and sys.stdout.isatty())
     try:
         result = run_built(built, out, model_text=model.text, progress=hooks)
@@ -201,7 +203,7 @@ def run(
     console.print(table)
     rtf = result.t_end / result.wall_time if result.wall_time > 0 else float("nan")
     console.print(f"{result.steps_written} output steps in {out} "
-                  f"({result.wall_time:.1f} s wall, {rtf:.3g}x real time)", highlight=False)
+                  f"({result.wall_time:.1f} s wall in all, {rtf:.3g}x real time)", highlight=False)
     if result.stopped:
         console.print(f"stopped on request at t = {result.t_end:.4g} s", highlight=False)
         raise typer.Exit(EXIT_STOPPED)

@@ -133,6 +133,15 @@ def test_sigint_stops_cleanly_at_the_end_of_a_step(tmp_path: Path) -> None:
         assert ds["time"].values[-1] < 600.0
 
 
+def test_coefficients_command_is_registered_when_hydro2d_has_it() -> None:
+    import importlib.util
+
+    result = runner.invoke(app, ["--help"])
+    has = importlib.util.find_spec("floatline.hydro2d.cli") is not None
+    assert ("coefficients" in result.output) == has
+    assert "run" in result.output and "plot" in result.output
+
+
 @pytest.mark.parametrize("args", [["--version"], ["info"]])
 def test_the_old_commands_still_work(args: list[str]) -> None:
     assert runner.invoke(app, args).exit_code == 0

@@ -66,6 +66,12 @@ CASES = [
      "    motion: {type: harmonic, ux: {amplitude: 1, period: 8}}", "forced_motions[0].dofs",
      17, "all three rotation DOF"),
     ("name: t", "name: t\nname: u", "name", 2, "key given twice"),
+    ("elements: 8", "elements: 8\nforced_motions:\n  - node: pipe.start\n"
+     "    motion: {type: table, csv: no-such-file.csv}", "forced_motions[0].motion.csv", 17,
+     "does not exist"),
+    ("elements: 8", "elements: 8\nmooring_lines:\n  - {name: m, fairlead: pipe.end, "
+     "anchor: [100, 0, -50], length: 20, section: pipe}", "mooring_lines[0].length", 16,
+     "at least the distance between the ends"),
 ]
 
 

@@ -18,6 +18,7 @@ import csv
 import logging
 import math
 import os
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -602,6 +603,8 @@ class BuiltModel:
     #: the system with soft start springs on cable nodes (models with bars), see
     #: :func:`_start_springs`
     start_system: Any = None
+    #: validity warnings found while building (seed section 5 limits)
+    notes: list[str] = field(default_factory=list)
 
 
 def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
@@ -618,7 +621,12 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         Supports,
         element_frames,
     )
-    from floatline.loads import ConstantAddedMass, FrankRadiation, HydroProperties
+    from floatline.loads import (
+        ConstantAddedMass,
+        FrankRadiation,
+        HydroProperties,
+        check_long_wave,
+    )
 
     env = model.environment
     beam_lines = [ln for ln in mesh.lines if ln.kind == "beam"]
@@ -686,6 +694,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
     sea = make_sea(model, ramp)
     # hydrodynamic properties per section type that has them
     props: list[Any] = []
+    notes: list[str] = []
     type_index: dict[str, int] = {}
     omega_used: dict[str, float] = {}
     w_sea = wave_omega(model)
@@ -709,6 +718,12 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         type_index[name] = len(props)
         props.append(HydroProperties(shape, radiation, h.cd_y, h.cd_z, h.cd_x,
                                      env.water_density, env.gravity))
+        if sea.components is not None:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                check_long_wave(shape.breadth, sea.wave_numbers, sea.components.amplitude,
+                                name=f"section type {name!r}")
+            notes.extend(str(w.message) for w in caught)
 
     def types_of(group: list[LineMesh]) -> tuple[IntArray, IntArray]:
         t = np.concatenate([np.full(len(ln.elements), type_index.get(ln.section, -1))
@@ -735,7 +750,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         start_system = FESystem(structure, _start_springs(structure, supports, env.gravity),
                                 Gravity(env.gravity), loads, seabed, coupling, **common)
     return BuiltModel(model, mesh, structure, system, sea, coupling, beam_lines, bar_lines,
-                      omega_used, ramp, start_system)
+                      omega_used, ramp, start_system, notes)
 
 
 #: Sag [m] of a bar-only node under its own weight against the start springs.

@@ -94,7 +94,7 @@ class RunResult:
             "displacement_x": ("motion x (from static)", "m", 1.0),
             "displacement_y": ("motion y (from static)", "m", 1.0),
             "displacement_z": ("motion z (from static)", "m", 1.0),
-            "z_rel": ("immersion Z_rel (beams)", "m", 1.0),
+            "z_rel": ("Z_rel, floating lines", "m", 1.0),
         }
         rows = []
         for key, (label, unit, scale) in labels.items():

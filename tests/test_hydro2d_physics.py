@@ -188,3 +188,22 @@ def test_rectangle_limits_match_published_infinite_fluid_coefficients() -> None:
     assert 2 * a[1] - a[0] == pytest.approx(half_square, rel=0.01)
     sway = float(frank_coefficients(box, 0.0, np.sqrt(1e-3 * G), RHO, G, 80).a22)
     assert sway == pytest.approx(half_square, rel=0.01)
+
+
+def test_roll_about_the_section_centre_transfers_like_a_rigid_body() -> None:
+    # Rotation θ about the section centre = rotation about the body's centroid C = (0, z_c)
+    # plus a sway of −z_c θ. For a doubly symmetric body far below the surface (unbounded
+    # fluid) the coupling about C vanishes, so exactly A24 = A42 = −z_c A22 and
+    # A44 = A44(C) + z_c² A22. Here a 2 x 1 rectangle hangs 1.5 m below its section centre
+    # (z_c = −1.5 m) and the same rectangle centred (A44(C)); 1 % for the discretisation.
+    z_c = -1.5
+    body = rectangle(2.0, 1.0)
+    offset = body + np.array([0.0, z_c])
+    w = np.sqrt(5 * G)
+    c = frank_coefficients(offset, -30.0, w, RHO, G, 80)
+    centred = frank_coefficients(body, -30.0 + z_c, w, RHO, G, 80)
+    a22 = float(c.a22)
+    assert float(c.a24) == pytest.approx(-z_c * a22, rel=0.01)
+    assert float(c.a42) == pytest.approx(-z_c * a22, rel=0.01)
+    assert float(c.a44) == pytest.approx(float(centred.a44) + z_c**2 * a22, rel=0.01)
+    assert abs(float(centred.a24)) < 1e-3 * a22

@@ -164,3 +164,17 @@ def test_files_round_trip(tmp_path) -> None:
     tab.save(tmp_path / "t.npz")
     back = ImmersionTable.load(tmp_path / "t.npz")
     np.testing.assert_array_equal(back.values, tab.values)
+
+
+def test_interpolant_is_scipys_pchip(circle_table) -> None:
+    # The vectorised per-interval cubics reproduce scipy.interpolate.PchipInterpolator on
+    # the same knots (an independent implementation of Fritsch-Carlson) to round-off.
+    from scipy.interpolate import PchipInterpolator
+
+    ref = PchipInterpolator(circle_table.z_rel, circle_table.values[0], axis=0)
+    z = np.linspace(circle_table.z_rel[0], circle_table.z_rel[-1], 1777)
+    got = circle_table(z).stack()
+    np.testing.assert_allclose(got, ref(z), rtol=1e-9, atol=1e-9 * np.abs(ref(z)).max())
+    dgot = circle_table.derivative(z[1:-1]).stack()
+    np.testing.assert_allclose(dgot, ref(z[1:-1], 1), rtol=1e-7,
+                               atol=1e-7 * np.abs(ref(z, 1)).max())

@@ -30,6 +30,7 @@ import os
 import tempfile
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
@@ -215,16 +216,37 @@ class ImmersionTable:
         return table
 
     # ------------------------------------------------------------------ evaluation
+    @cached_property
+    def _cubics(self) -> FloatArray:
+        """Per-interval cubic coefficients (n_z − 1, 4, n_w, 8) in t = (Z − Z_i)/h_i.
+
+        From the PCHIP knots: p(t) = y0 + h d0 t + (3Δ − h(2d0 + d1)) t² + (h(d0 + d1) − 2Δ) t³,
+        Δ = y1 − y0; computed once so that a lookup is one gather and a Horner step.
+        """
+        y = np.moveaxis(self.values, 1, 0)  # (n_z, n_w, 8)
+        d = pchip_slopes(self.z_rel, y)
+        h = np.diff(self.z_rel)[:, None, None]
+        y0, y1, d0, d1 = y[:-1], y[1:], d[:-1], d[1:]
+        delta = y1 - y0
+        return np.stack(
+            [y0, h * d0, 3.0 * delta - h * (2.0 * d0 + d1), h * (d0 + d1) - 2.0 * delta], axis=1
+        )
+
     def _rows(self, z: FloatArray, derivative: bool) -> FloatArray:
         """Values (n_w, z.size, 8) interpolated in Z_rel for every frequency row."""
         x = self.z_rel
-        y = np.moveaxis(self.values, 1, 0)  # (n_z, n_w, 8)
-        d = pchip_slopes(x, y)
-        flat = z.reshape(-1)
-        out = hermite(x, y, d, flat, derivative=derivative)  # (m, n_w, 8)
+        flat = np.clip(z.reshape(-1), x[0], x[-1])
+        i = np.clip(np.searchsorted(x, flat, side="right") - 1, 0, len(x) - 2)
+        h = x[i + 1] - x[i]
+        t = ((flat - x[i]) / h)[:, None, None]
+        c = self._cubics[i]  # (m, 4, n_w, 8)
         if derivative:
-            outside = (flat < x[0]) | (flat > x[-1])
+            out = (c[:, 1] + t * (2.0 * c[:, 2] + t * 3.0 * c[:, 3])) / h[:, None, None]
+            outside = (z.reshape(-1) < x[0]) | (z.reshape(-1) > x[-1])
             out[outside] = 0.0
+        else:
+            out = c[:, 0] + t * (c[:, 1] + t * (c[:, 2] + t * c[:, 3]))
+            out[flat >= x[-1]] = self.values[:, -1]  # exactly the dry row (zeros)
         return np.moveaxis(out, 1, 0)
 
     def _evaluate(

@@ -207,3 +207,29 @@ def test_roll_about_the_section_centre_transfers_like_a_rigid_body() -> None:
     assert float(c.a42) == pytest.approx(-z_c * a22, rel=0.01)
     assert float(c.a44) == pytest.approx(float(centred.a44) + z_c**2 * a22, rel=0.01)
     assert abs(float(centred.a24)) < 1e-3 * a22
+
+
+def lewis_outline(a1: float, a3: float, scale: float = 1.0, n: int = 400) -> np.ndarray:
+    """Half outline of the Lewis double body y + iz = M(ζ + a1/ζ + a3/ζ³), |ζ| = 1."""
+    th = np.linspace(0.0, np.pi / 2, n + 1)
+    y = scale * ((1 + a1) * np.sin(th) - a3 * np.sin(3 * th))
+    z = -scale * ((1 - a1) * np.cos(th) + a3 * np.cos(3 * th))
+    lower = np.column_stack([y, z])
+    upper = np.column_stack([y[::-1][1:], -z[::-1][1:]])
+    return np.vstack([lower, upper])
+
+
+@pytest.mark.parametrize(("a1", "a3"), [(0.3, 0.0), (0.2, -0.1), (0.1, 0.15), (-0.2, 0.05)])
+def test_lewis_sections_match_lewis_closed_form(a1, a3) -> None:
+    # Lewis (1929), as in Journée & Massie, Offshore Hydromechanics: the half-immersed Lewis
+    # section has the high-frequency heave added mass (ρπ/2) M² ((1 + a1)² + 3 a3²), and its
+    # double body twice that in unbounded fluid. Richardson in 1/K from KM = 20 and 40 for
+    # the first, 30 M below the surface for the second; 0.5 % (discretisation at 80
+    # segments and the O(1/K²) remainder).
+    outline = lewis_outline(a1, a3)
+    ref = 0.5 * RHO * np.pi * ((1 + a1) ** 2 + 3 * a3**2)
+    a = [float(frank_coefficients(outline, 0.0, np.sqrt(k * G), RHO, G, 80).a33)
+         for k in (20.0, 40.0)]
+    assert 2 * a[1] - a[0] == pytest.approx(ref, rel=5e-3)
+    deep = float(frank_coefficients(outline, -30.0, np.sqrt(5 * G), RHO, G, 80).a33)
+    assert deep == pytest.approx(2 * ref, rel=5e-3)

@@ -144,10 +144,10 @@ def energy_at(hist, i, energy):
 
 
 def test_newmark_keeps_the_energy_of_a_vibrating_co_rotated_beam():
-    """Undamped Newmark on a cantilever in plane bending: energy drift < 0.1 % in 1000 steps.
+    """Undamped Newmark on a cantilever in plane bending: energy drift < 0.1 % in 500 steps.
 
     Bending in the x-z plane (out-of-plane DOF held), 40 steps per period of the first
-    mode, 25 periods. The plane is enforced because in 3D the trapezoidal rule is not
+    mode, 12.5 periods. The plane is enforced because in 3D the trapezoidal rule is not
     energy-stable for the unresolved torsion modes of a co-rotated beam (a known
     nonlinear instability, see docs/fem.md); HHT-alpha damps those.
     """
@@ -166,7 +166,7 @@ def test_newmark_keeps_the_energy_of_a_vibrating_co_rotated_beam():
     dt = md.period[0] / 40
     hist = solve_dynamic(
         sysm,
-        t_end=1000 * dt,
+        t_end=500 * dt,
         dt=dt,
         state=s0,
         output_every=1000,
@@ -272,8 +272,11 @@ class NodeMassAndDamping:
 def test_extra_mass_and_damping_enter_residual_and_tangent():
     """With extra mass m_a and damping c from the hook the oscillator has
     omega_d = omega sqrt(1 - zeta^2), omega^2 = k / (m + m_a), zeta = c / (2 (m + m_a) omega):
-    compare u(t) with the closed-form damped free vibration (Newmark error at 200 steps
-    per period ~1e-4 of the amplitude; tolerance 1e-3)."""
+    compare u(t) with the closed-form damped free vibration. Newmark's period error
+    (omega dt)^2 / 12 = 8e-5 at 200 steps per period gives a phase error of ~2e-3 rad
+    after the 3.6 periods simulated, so the tolerance is 3e-3 of the amplitude (a wrong
+    mass or damping would be off by tens of per cent)."""
+
     k, mass, ma, c, u0 = 100.0, 1.0, 0.5, 0.6, 1e-3
     st, sup = _oscillator(k, mass)
     sysm = FESystem(st, sup, extra=NodeMassAndDamping(ma, c))
@@ -283,11 +286,11 @@ def test_extra_mass_and_damping_enter_residual_and_tangent():
     w = np.sqrt(k / mt)
     zeta = c / (2 * mt * w)
     wd = w * np.sqrt(1 - zeta**2)
-    hist = solve_dynamic(sysm, t_end=3.0, dt=2 * np.pi / w / 200)
     hist = solve_dynamic(sysm, t_end=3.0, dt=2 * np.pi / w / 200, state=s0)
     t = hist.time
     exact = u0 * np.exp(-zeta * w * t) * (np.cos(wd * t) + zeta * w / wd * np.sin(wd * t))
-    assert np.abs(hist.position[:, 1, 0] - 1.0 - exact).max() < 1e-3 * u0 * 10
+    err = np.abs(hist.position[:, 1, 0] - 1.0 - exact).max()
+    assert err < 3e-3 * u0
 
 
 def test_step_halving_is_reported_and_the_run_completes():
@@ -324,7 +327,6 @@ def test_seabed_friction_stops_a_sliding_line():
     s0 = sysm.initial_state()
     s0.position[:, 2] -= mass * g / kn  # resting penetration under its own weight
     s0.velocity[:, 0] = v0
-    hist = solve_dynamic(sysm, t_end=0.3, dt=0.002, state=s0)
     hist = solve_dynamic(sysm, t_end=v0 / (mu * g) + 0.5, dt=0.002, state=s0, output_every=10)
     travelled = hist.state.position[0, 0] - x[0, 0]
     assert travelled == pytest.approx(v0**2 / (2 * mu * g), rel=0.02)

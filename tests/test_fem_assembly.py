@@ -43,7 +43,9 @@ def test_assembled_solve_matches_a_dense_solve(kind):
     assert asm.kind == kind
     assert asm.band < 6 * 4  # RCM keeps the closed ring narrow (ring order would give ~180)
     parts = [("beam", a), ("node", d), ("beam", a)]
-    x = asm.factorize(asm.assemble(parts, scales=[1.0, 2.0, 0.5])).solve(b := rng.normal(size=6 * n_node) * ~cons)
+    x = asm.factorize(asm.assemble(parts, scales=[1.0, 2.0, 0.5])).solve(
+        b := rng.normal(size=6 * n_node) * ~cons
+    )
     dense = np.zeros((6 * n_node, 6 * n_node))
     for e in range(n_node):
         for s, mats in ((1.5, a), (2.0, d)):

@@ -45,8 +45,11 @@ def test_springs_to_ground():
     d = res.state.displacement(st)[1]
     # the very stiff beam adds its own stiffness on top of the springs: compare the
     # displacement of a spring-only system: a free node with springs (no beam)
-    st2 = Structure.build(np.array([[0.0, 0, 0], [1.0, 0, 0]]), chain(2),
-                          BeamSection.from_stiffness(1.0, 1e-6, 1e-6, 1e-6, 1e-6))
+    st2 = Structure.build(
+        np.array([[0.0, 0, 0], [1.0, 0, 0]]),
+        chain(2),
+        BeamSection.from_stiffness(1.0, 1e-6, 1e-6, 1e-6, 1e-6),
+    )
     sup2 = Supports(2).fix(0).spring(1, k)
     res2 = solve_static(FESystem(st2, sup2, loads=[NodalLoads(np.array([1]), f[None])]), n_steps=1)
     d2 = res2.state.displacement(st2)[1]
@@ -62,10 +65,17 @@ def test_line_resting_on_the_seabed():
     sup = Supports(11).fix(0, ["ux", "uy"]).fix(5, ["uy"])
     for i in range(11):
         sup = sup.fix(i, ["uy"])
-    sysm = FESystem(st, sup, gravity=Gravity(g=g), seabed=FlatSeabed(depth=depth, normal_stiffness=kn))
+    sysm = FESystem(
+        st, sup, gravity=Gravity(g=g), seabed=FlatSeabed(depth=depth, normal_stiffness=kn)
+    )
     res = solve_static(sysm, n_steps=1)
     assert res.state.position[:, 2] == pytest.approx(-depth - mass * g / kn, rel=1e-9)
-    assert FlatSeabed(depth=1.0, normal_stiffness=1.0).response(np.zeros((1, 3)), None, np.ones(1)).force[0, 2] == 0.0
+    assert (
+        FlatSeabed(depth=1.0, normal_stiffness=1.0)
+        .response(np.zeros((1, 3)), None, np.ones(1))
+        .force[0, 2]
+        == 0.0
+    )
 
 
 class BuoyancySpring:
@@ -104,7 +114,6 @@ def test_hook_with_load_correction_stiffness_finds_the_floating_equilibrium():
     assert max(res.iterations) <= 3
 
 
-
 def test_supports_input_checks():
     sup = Supports(3)
     with pytest.raises(ValueError, match="dof"):
@@ -117,8 +126,12 @@ def test_supports_input_checks():
         sup.prescribe(0, object())  # type: ignore[arg-type]
     m = HarmonicMotion(amplitude=[1, 0, 0, 0, 0, 0], omega=2.0, phase=[0.3, 0, 0, 0, 0, 0])
     t, e = 0.7, 1e-6
-    assert m.velocity(t)[0] == pytest.approx((m.displacement(t + e)[0] - m.displacement(t - e)[0]) / (2 * e))
-    assert m.acceleration(t)[0] == pytest.approx((m.velocity(t + e)[0] - m.velocity(t - e)[0]) / (2 * e))
+    assert m.velocity(t)[0] == pytest.approx(
+        (m.displacement(t + e)[0] - m.displacement(t - e)[0]) / (2 * e)
+    )
+    assert m.acceleration(t)[0] == pytest.approx(
+        (m.velocity(t + e)[0] - m.velocity(t - e)[0]) / (2 * e)
+    )
 
 
 def test_prescribed_rotation_turns_a_free_cantilever_rigidly():

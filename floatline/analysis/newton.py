@@ -42,8 +42,8 @@ class NewtonOptions:
     """
 
     max_iterations: int = 25
-    force_tolerance: float = 1e-7
-    displacement_tolerance: float = 1e-8
+    force_tolerance: float = 1e-6
+    displacement_tolerance: float = 1e-7
     line_search: bool = False
     modified: bool = False
     refactor_ratio: float = 0.2

@@ -36,6 +36,18 @@ FloatArray = NDArray[np.float64]
 NUMBA_AVAILABLE = ENGINE_NUMBA
 
 
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Row-wise cross product of (n, 3) arrays (cheaper than numpy.cross for small n)."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
 @dataclass(frozen=True)
 class BeamKinematics:
     """The co-rotated description of every beam element in the current state.
@@ -167,9 +179,9 @@ class BeamElements:
         q1 = q1m[:, :, 1]
         q2 = q2m[:, :, 1]
         q = 0.5 * (q1 + q2)
-        r3 = np.cross(r1, q)
+        r3 = _cross(r1, q)
         r3 /= np.linalg.norm(r3, axis=1)[:, None]
-        r2 = np.cross(r3, r1)
+        r2 = _cross(r3, r1)
         rr = np.stack([r1, r2, r3], axis=2)
         rrt = rr.transpose(0, 2, 1)
         th = np.stack([log_so3(rrt @ q1m), log_so3(rrt @ q2m)], axis=1)

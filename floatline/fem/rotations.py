@@ -70,6 +70,18 @@ def log_so3(r: FloatArray) -> FloatArray:
     shape = r.shape[:-2]
     m = r.reshape(-1, 3, 3)
     tr = m[:, 0, 0] + m[:, 1, 1] + m[:, 2, 2]
+    c = 0.5 * (tr - 1.0)
+    if np.all(c > -0.99):
+        # fast path away from pi: theta = a / (2 sin a) axial(R - R^T), series near 0
+        ax = np.stack(
+            [m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], 1
+        )
+        a = np.arccos(np.clip(c, -1.0, 1.0))
+        small = a < 1e-4
+        a_s = np.where(small, 1.0, a)
+        f = np.where(small, 0.5 + a * a / 12.0, a_s / (2.0 * np.sin(a_s)))
+        return (ax * f[:, None]).reshape(shape + (3,))
+
     cand = np.stack([tr, m[:, 0, 0], m[:, 1, 1], m[:, 2, 2]], axis=1)
     k = np.argmax(cand, axis=1)
     q = np.empty((m.shape[0], 4))  # w, x, y, z

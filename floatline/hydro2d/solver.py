@@ -77,7 +77,7 @@ COEFFICIENT_NAMES: tuple[str, ...] = (
 LID_RATIO = 0.5
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Coefficients:
     """2D added mass and potential damping per unit length (seed §1.3, §1.4).
 
@@ -198,7 +198,7 @@ def _rankine(disc: Discretisation) -> _Geometry:
     return _Geometry(disc, pot_d, gn_d, pot_m, gn_m)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class RadiationSolution:
     """Source strengths and hull potentials of the three modes at one frequency.
 

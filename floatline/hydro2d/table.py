@@ -111,7 +111,7 @@ def _cache_key(payload: dict[str, Any], outline: FloatArray) -> str:
     return h.hexdigest()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ImmersionTable:
     """A_ij and B_ij per unit length against Z_rel (and ω) for one section.
 

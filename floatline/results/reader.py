@@ -14,9 +14,39 @@ COMPLETE = "complete"
 OPEN_OR_INTERRUPTED = "open_or_interrupted"
 
 
-def _is_swmr_locked(exc: OSError) -> bool:
-    text = str(exc)
-    return "already open for write" in text or "consistency flags" in text
+def _open_swmr(path: Path) -> tuple[xr.Dataset, int | None]:
+    """Open a file that is (or was, until killed) open for SWMR writing.
+
+    The count ``steps_written`` is read *before* any dataset's shape. The writer raises the
+    count only after every dataset has been extended and flushed, so every shape read later
+    covers at least that many rows, even while the writer goes on.
+    """
+    import h5netcdf
+    import h5py
+
+    h5 = h5py.File(path, "r", swmr=True)
+    try:
+        n = int(h5[STEPS_WRITTEN][()]) if STEPS_WRITTEN in h5 else None
+        nc = h5netcdf.File(h5, "r")
+        ds = xr.open_dataset(xr.backends.H5NetCDFStore(nc))
+    except BaseException:
+        h5.close()
+        raise
+    if n is not None:
+        # Defensive: never trust a count larger than the shortest time-dependent variable.
+        lengths = [
+            h5[name].shape[0]
+            for name, var in ds.variables.items()
+            if var.dims[:1] == (TIME,) and name in h5
+        ]
+        n = min([n, *lengths])
+
+    def close() -> None:
+        nc.close()
+        h5.close()
+
+    ds.set_close(close)
+    return ds, n
 
 
 def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
@@ -42,25 +72,23 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"results file {path} does not exist")
+    n: int | None = None
     try:
         ds = xr.open_dataset(path, engine="h5netcdf")
         state = OPEN_OR_INTERRUPTED if str(path.resolve()) in OPEN_PATHS else COMPLETE
-    except OSError as exc:
-        if not _is_swmr_locked(exc):
-            raise
-        # Still open for SWMR writing, or the writer died: HDF5 lets a SWMR reader in.
-        import h5netcdf
-
-        nc = h5netcdf.File(str(path), "r", swmr=True)
+    except OSError as plain_error:
+        # A file open for SWMR writing (or left so by a killed writer) is refused by a plain
+        # open: "already open for write", or "truncated file" while the writer has reserved
+        # space it has not filled yet. A SWMR reader is let in.
         try:
-            ds = xr.open_dataset(xr.backends.H5NetCDFStore(nc))
-        except BaseException:
-            nc.close()
-            raise
+            ds, n = _open_swmr(path)
+        except OSError:
+            raise plain_error from None
         state = OPEN_OR_INTERRUPTED
     raw = ds
     if STEPS_WRITTEN in ds.variables:
-        n = int(ds[STEPS_WRITTEN].values)
+        if n is None:
+            n = int(ds[STEPS_WRITTEN].values)
         ds = ds.drop_vars(STEPS_WRITTEN)
         if TIME in ds.dims and ds.sizes[TIME] != n:
             ds = ds.isel({TIME: slice(0, n)})

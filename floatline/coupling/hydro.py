@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
 from floatline.fem.extra_terms import Contribution, ElementMatrices
 from floatline.fem.structure import NDOF, State, Structure
@@ -144,6 +145,10 @@ class HydroCoupling:
     integration : {"exact", "midpoint"}
         How the shape functions are integrated over a sub-element
         (:class:`~floatline.coupling.SubElementLayout`).
+    reuse_kinematics : float or None
+        Reuse wave kinematics within a time step while no point has moved more than this
+        [m] (:class:`~floatline.coupling.sea_cache.StepCachedSea`); None: a thousandth of
+        the shortest wave length; 0: evaluate at every iteration.
     """
 
     def __init__(
@@ -157,9 +162,10 @@ class HydroCoupling:
         bar_n_sub: ArrayLike = 1,
         end_pressure: bool = True,
         integration: str = "exact",
+        reuse_kinematics: float | None = None,
     ) -> None:
         self.structure = structure
-        self.sea = sea
+        self.sea = StepCachedSea(sea, reuse_kinematics)
         self.properties = tuple(properties)
         self.end_pressure = end_pressure
         self.sets: list[_ElementSet] = []

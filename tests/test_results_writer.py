@@ -159,6 +159,7 @@ def test_another_process_reads_every_flushed_step_while_the_run_goes_on(tmp_path
     finally:
         reader.stdin.close()
         reader.wait(timeout=30)
+        reader.stdout.close()
 
 
 def test_memory_does_not_grow_with_the_number_of_steps(tmp_path: Path) -> None:

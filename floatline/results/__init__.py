@@ -2,7 +2,8 @@
 
 Public API
 ----------
-- :class:`ResultsWriter`, :class:`VariableSpec` -- write a run step by step (``writer``).
+- :class:`ResultsWriter`, :class:`VariableSpec` -- write a run step by step (``writer``);
+  :data:`STANDARD_VARIABLES`, :func:`run_coords` -- the standard run layout.
 - :func:`open_results`, :func:`recover` -- read finished, running or interrupted runs
   (``reader``).
 - :func:`statistics` -- min / max / mean / std over time and the times of the extremes;
@@ -19,15 +20,22 @@ from typing import Any
 
 from floatline.results.reader import open_results, recover
 from floatline.results.statistics import statistics, summary_rows
-from floatline.results.writer import ResultsWriter, VariableSpec
+from floatline.results.writer import (
+    STANDARD_VARIABLES,
+    ResultsWriter,
+    VariableSpec,
+    run_coords,
+)
 
 _PLOTS = ("plot_time_series", "plot_envelopes", "plot_snapshot", "plot_command")
 
 __all__ = [
+    "STANDARD_VARIABLES",
     "ResultsWriter",
     "VariableSpec",
     "open_results",
     "recover",
+    "run_coords",
     "statistics",
     "summary_rows",
     *_PLOTS,

@@ -585,3 +585,59 @@ class ResultsWriter:
     def __repr__(self) -> str:
         state = "closed" if self._closed else "open"
         return f"<ResultsWriter {self.path} {state}, {self.n_steps} steps>"
+
+
+# ---- the run layout that the solver layer writes (docs/results.md) ---------------------
+COMPONENTS = ("x", "y", "z")
+DOFS = ("ux", "uy", "uz", "rx", "ry", "rz")
+TERMS = ("froude_krylov", "diffraction", "radiation", "drag", "end_pressure")
+BENDING_AXES = ("y", "z")
+
+#: Declarations of the standard run variables, so that every writer names and units them
+#: alike. ``bending_moment`` is about the local i2 (``y``) and i3 (``z``) axes.
+STANDARD_VARIABLES: dict[str, VariableSpec] = {
+    s.name: s
+    for s in (
+        VariableSpec("position", ("node", "component"), "m", "node position"),
+        VariableSpec("velocity", ("node", "component"), "m/s", "node velocity"),
+        VariableSpec("displacement", ("node", "dof"), "1", "node displacements and rotations",
+                     attrs={"units_by_dof": "m m m rad rad rad"}),
+        VariableSpec("effective_tension", ("element",), "N", "effective axial force"),
+        VariableSpec("curvature", ("element",), "1/m", "curvature"),
+        VariableSpec("bending_moment", ("element", "bending_axis"), "N m",
+                     "bending moment about the local axes"),
+        VariableSpec("z_rel", ("sub_element",), "m", "relative immersion Z_centre - eta"),
+        VariableSpec("hydro_force", ("element", "term", "component"), "N",
+                     "hydrodynamic force per load term"),
+    )
+}
+
+
+def run_coords(
+    n_node: int, n_element: int, n_sub_element: int | None = None
+) -> dict[str, CoordInput]:
+    """Coordinates of the standard run layout.
+
+    Parameters
+    ----------
+    n_node, n_element : int
+        Numbers of FE nodes and elements.
+    n_sub_element : int, optional
+        Number of load sub-elements (adds the ``sub_element`` dimension).
+    """
+    for name, value in (("n_node", n_node), ("n_element", n_element)):
+        if not isinstance(value, int | np.integer) or value < 1:
+            raise ValueError(f"{name}={value!r}: expected a positive int")
+    coords: dict[str, CoordInput] = {
+        "node": np.arange(n_node),
+        "element": np.arange(n_element),
+        "component": list(COMPONENTS),
+        "dof": list(DOFS),
+        "term": list(TERMS),
+        "bending_axis": list(BENDING_AXES),
+    }
+    if n_sub_element is not None:
+        if not isinstance(n_sub_element, int | np.integer) or n_sub_element < 1:
+            raise ValueError(f"n_sub_element={n_sub_element!r}: expected a positive int")
+        coords["sub_element"] = np.arange(n_sub_element)
+    return coords

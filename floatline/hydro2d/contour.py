@@ -207,28 +207,59 @@ def _split_at_corners(points: FloatArray) -> list[FloatArray]:
     return [points[i0 : i1 + 1] for i0, i1 in zip(bounds[:-1], bounds[1:], strict=True)]
 
 
-def _resample(piece: FloatArray, n: int, cluster: float) -> FloatArray:
-    """n + 1 points along a polyline, by arc length, graded toward both ends.
+def _resample(piece: FloatArray, n: int, cluster: float, end_power: float = 1.0) -> FloatArray:
+    """n + 1 points along a polyline, by arc length.
 
-    ``cluster`` in [0, 1] blends uniform spacing (0) with cosine spacing (1).
+    ``cluster`` in [0, 1] blends uniform spacing (0) with cosine spacing toward both ends
+    (1); ``end_power`` p > 1 grades toward the end of the piece, u → 1 − (1 − u)^p.
     """
     d = np.diff(piece, axis=0)
     arc = np.concatenate([[0.0], np.cumsum(np.hypot(d[:, 0], d[:, 1]))])
     u = np.linspace(0.0, 1.0, n + 1)
     u = (1.0 - cluster) * u + cluster * 0.5 * (1.0 - np.cos(np.pi * u))
+    if end_power != 1.0:
+        u = 1.0 - (1.0 - u) ** end_power
     target = u * arc[-1]
     return np.column_stack(
         [np.interp(target, arc, piece[:, 0]), np.interp(target, arc, piece[:, 1])]
     )
 
 
-def discretise(points: FloatArray, n_segments: int, cluster: float = 0.0) -> FloatArray:
+def waterline_angle(contour: WetContour) -> float:
+    """Fluid angle α [rad] at the water line between the free surface and the hull.
+
+    π/2 for a wall-sided hull, < π/2 where the hull leans in above the widest point
+    (tumblehome: an acute fluid wedge), > π/2 for flare; π/2 when not piercing.
+    """
+    if contour.wetting is not Wetting.PIERCING or len(contour.points) < 2:
+        return 0.5 * np.pi
+    d = contour.points[-2] - contour.points[-1]  # from the water line down the hull
+    return float(np.arctan2(-d[1], d[0]))
+
+
+def end_grading(alpha: float) -> float:
+    """Grading power toward the water line for a fluid wedge of angle α [rad].
+
+    With an acute wedge the source density (the jump between the exterior potential and
+    the fictitious interior one, whose corner is re-entrant) is singular at the water line
+    and uniform segments converge slowly; grading u → 1 − (1 − u)^p with
+    p = min(4, 1 + 4 (π/2 − α)/(π/2)) for α < π/2 (continuous in the immersion, 1 for
+    wall-sided and flared hulls) was the best measured choice for circles at α = 34° … 84°
+    (docs/hydro2d.md).
+    """
+    return float(min(4.0, 1.0 + 4.0 * max(0.0, (0.5 * np.pi - alpha) / (0.5 * np.pi))))
+
+
+def discretise(
+    points: FloatArray, n_segments: int, cluster: float = 0.0, end_power: float = 1.0
+) -> FloatArray:
     """Nodes (n_segments + 1, 2) [m] splitting a polyline into ``n_segments`` segments.
 
     Corners of the polyline are kept as nodes; the smooth pieces between them get segments
     in proportion to their length (at least one each), equally spaced by arc length
     (``cluster`` > 0 grades them toward the piece ends; uniform spacing was the most
     accurate with the curvature correction for circles and rectangles alike).
+    ``end_power`` grades the last piece toward the end of the polyline (the water line).
     """
     if n_segments < MIN_SEGMENTS:
         raise ValueError(
@@ -250,7 +281,11 @@ def discretise(points: FloatArray, n_segments: int, cluster: float = 0.0) -> Flo
     while counts.sum() > n_segments:
         j = int(np.argmax(np.where(counts > 1, counts - share, -np.inf)))
         counts[j] -= 1
-    parts = [_resample(p, int(c), cluster) for p, c in zip(pieces, counts, strict=True)]
+    last = len(pieces) - 1
+    parts = [
+        _resample(p, int(c), cluster, end_power if i == last else 1.0)
+        for i, (p, c) in enumerate(zip(pieces, counts, strict=True))
+    ]
     nodes = np.vstack([parts[0]] + [p[1:] for p in parts[1:]])
     return nodes
 

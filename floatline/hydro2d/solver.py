@@ -55,7 +55,9 @@ from floatline.hydro2d.contour import (
     Wetting,
     check_half_outline,
     discretise,
+    end_grading,
     lid_nodes,
+    waterline_angle,
     wet_contour,
 )
 from floatline.hydro2d.influence import (
@@ -151,7 +153,8 @@ def discretise_contour(
     contour: WetContour, n_segments: int, remove_irregular: bool = True
 ) -> Discretisation:
     """Split an immersed contour into ``n_segments`` hull segments (and a lid if piercing)."""
-    hull = discretise(contour.points, n_segments)
+    hull = discretise(contour.points, n_segments,
+                      end_power=end_grading(waterline_angle(contour)))
     if contour.wetting is Wetting.PIERCING:
         hull[-1, 1] = 0.0
     n_hull = len(hull) - 1

@@ -233,3 +233,20 @@ def test_lewis_sections_match_lewis_closed_form(a1, a3) -> None:
     assert 2 * a[1] - a[0] == pytest.approx(ref, rel=5e-3)
     deep = float(frank_coefficients(outline, -30.0, np.sqrt(5 * G), RHO, G, 80).a33)
     assert deep == pytest.approx(2 * ref, rel=5e-3)
+
+
+def test_tumblehome_immersion_converges() -> None:
+    # Circle immersed to 0.8 R above its centre: the fluid wedge at the water line is 37°,
+    # where the source density is singular and the segments are graded toward it. The
+    # change from N to 2N must shrink at every doubling, and 40 segments must be within
+    # 3 % of ρπR² of 160 (the largest change is in A22, which is small here).
+    circ = circle(800)
+    w = omega_of(1.0)
+    vals = []
+    for n in (20, 40, 80, 160):
+        c = frank_coefficients(circ, -0.8, w, RHO, G, n)
+        vals.append([float(c.a22), float(c.b22) / w, float(c.a33), float(c.b33) / w])
+    vals = np.array(vals) / (2 * HALF)
+    steps = np.abs(np.diff(vals, axis=0)).max(axis=1)
+    assert np.all(np.diff(steps) < 0), steps
+    assert np.abs(vals[1] - vals[3]).max() < 0.03

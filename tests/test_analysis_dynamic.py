@@ -93,9 +93,18 @@ def test_hht_spectral_radius_at_high_frequency():
     s0 = FESystem(st, sup).initial_state()
     s0.position[1, 0] += u0
     tight = NewtonOptions(force_tolerance=1e-13, displacement_tolerance=1e-15)
+    # predictor "displacement": continuing the large velocity of an unresolved mode over
+    # omega dt = 1000 would throw the first iterate through the anchor
     hist = solve_dynamic(
-        FESystem(st, sup), t_end=30 * dt, dt=dt, state=s0, scheme=TimeScheme(alpha), options=tight
+        FESystem(st, sup),
+        t_end=30 * dt,
+        dt=dt,
+        state=s0,
+        scheme=TimeScheme(alpha),
+        options=tight,
+        predictor="displacement",
     )
+
     u = hist.position[:, 1, 0] - 1.0
     ref = _hht_recurrence(omega, dt, alpha, u0, 30)
     assert np.abs(u - ref).max() < 1e-9 * u0
@@ -353,3 +362,23 @@ def test_bad_time_step_is_rejected():
         solve_dynamic(FESystem(st, sup), t_end=1.0, dt=-0.1)
     with pytest.raises(ValueError, match="alpha"):
         TimeScheme(0.2)
+
+
+def test_rayleigh_mass_proportional_damping_gives_its_damping_ratio():
+    """C = a0 M on an oscillator: zeta = a0 / (2 omega); the amplitude after N periods
+    falls by exp(-2 pi N zeta / sqrt(1 - zeta^2)) (200 steps per period: 1 % tolerance
+    on the decay exponent)."""
+    k, mass, u0 = 100.0, 1.0, 1e-3
+    omega = np.sqrt(k / mass)
+    zeta = 0.02
+    st, sup = _oscillator(k, mass)
+    sysm = FESystem(st, sup, rayleigh=(2 * zeta * omega, 0.0))
+    s0 = sysm.initial_state()
+    s0.position[1, 0] += u0
+    period = 2 * np.pi / omega
+    hist = solve_dynamic(sysm, t_end=5 * period, dt=period / 200, state=s0)
+    u = hist.position[:, 1, 0] - 1.0
+    peak_first = np.abs(u[:200]).max()
+    peak_last = np.abs(u[-200:]).max()
+    decay = np.log(peak_first / peak_last) / (2 * np.pi * 4)
+    assert decay == pytest.approx(zeta / np.sqrt(1 - zeta**2), rel=0.01)

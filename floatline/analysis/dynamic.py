@@ -118,9 +118,12 @@ class TimeHistory:
     state: State | None = None
 
 
-#: Start of the Newton iterations of a step: the last displacement ("displacement",
-#: robust when high frequencies are not resolved), constant velocity ("velocity"), or
-#: constant acceleration ("acceleration").
+#: Start of the Newton iterations of a step: the last displacement ("displacement"), the
+#: last velocity continued ("velocity", the default: fewest iterations on a 100-element
+#: hose with a moving end), or constant acceleration ("acceleration", which can jump to a
+#: wrong root when unresolved stiff modes carry large accelerations). "displacement" is
+#: the most robust when unresolved modes also carry large velocities.
+
 PREDICTORS = ("displacement", "velocity", "acceleration")
 
 
@@ -251,7 +254,7 @@ def solve_dynamic(
     output_every: int = 1,
     solve_initial_acceleration: bool = True,
     callback: Callable[[State], None] | None = None,
-    predictor: str = "displacement",
+    predictor: str = "velocity",
 ) -> TimeHistory:
     """Integrate from ``t_start`` to ``t_end`` with steps ``dt`` [s].
 

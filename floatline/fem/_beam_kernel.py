@@ -15,8 +15,15 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+#: Full fast-math (about 2x faster here; reassociation changes results at the 1e-15
+#: level). It assumes finite inputs: the solvers reject a non-finite correction before it
+#: reaches the state, so positions and rotations given to the kernel are finite.
+_FAST = True
 
-@njit(cache=True)
+
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _log3(r: Any, out: Any) -> None:  # pragma: no cover - compiled
     """Rotation vector of a 3x3 rotation matrix (quaternion route near pi)."""
     tr = r[0, 0] + r[1, 1] + r[2, 2]
@@ -74,7 +81,7 @@ def _log3(r: Any, out: Any) -> None:  # pragma: no cover - compiled
     out[2] = z * f
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _tinv(th: Any, out: Any) -> None:  # pragma: no cover - compiled
     """T_s^{-1}(theta) (see floatline.fem.rotations.inverse_tangent_operator)."""
     a2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2]
@@ -98,7 +105,7 @@ def _tinv(th: Any, out: Any) -> None:  # pragma: no cover - compiled
     out[2, 1] -= 0.5 * th[0]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _moment_correction(th: Any, m: Any, out: Any) -> None:  # pragma: no cover - compiled
     """d(T_s^{-T} m)/d(theta) (see floatline.fem.rotations.moment_correction)."""
     a2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2]
@@ -130,7 +137,7 @@ def _moment_correction(th: Any, m: Any, out: Any) -> None:  # pragma: no cover -
     out[2, 1] -= 0.5 * m[0]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def rotate_nodes(rot: Any, dtheta: Any) -> None:  # pragma: no cover - compiled
     """``R_i <- exp(skew(dtheta_i)) R_i`` in place (Rodrigues), skipping zero increments."""
     r = np.empty((3, 3))
@@ -164,7 +171,7 @@ def rotate_nodes(rot: Any, dtheta: Any) -> None:  # pragma: no cover - compiled
                 rot[i, k, j] = r[k, 0] * c0 + r[k, 1] * cc1 + r[k, 2] * cc2
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def beam_kernel(
     pos: Any,
     rot: Any,

@@ -8,7 +8,9 @@ At every Newton iteration, static and dynamic, the solvers call
   the displacements, added to K;
 * ``mass``, ``damping``: extra mass and damping matrices; the dynamic solver puts them in the
   residual (``-M a``, ``-C v``) and in the effective tangent, and they may change every
-  iteration (immersion-dependent added mass).
+  iteration (immersion-dependent added mass);
+* ``damping_tangent``: the tangent of ``-force`` with respect to the velocities, for
+  velocity-dependent loads already in ``force`` (drag): tangent only, not in the residual.
 
 Element matrices are batched in *global* axes and the element's global DOF order: beam
 matrices (n_beam, 12, 12), bar matrices (n_bar, 6, 6) on the bars' translational DOF. Build
@@ -55,12 +57,15 @@ class Contribution:
         Global force on the structure [N, N m].
     stiffness, mass, damping : ElementMatrices or None
         Load-correction stiffness (tangent of ``-force``) [N/m], mass [kg], damping [N s/m].
+    damping_tangent : ElementMatrices or None
+        Tangent of ``-force`` with respect to the velocities [N s/m] (tangent only).
     """
 
     force: FloatArray
     stiffness: ElementMatrices | None = None
     mass: ElementMatrices | None = None
     damping: ElementMatrices | None = None
+    damping_tangent: ElementMatrices | None = None
 
     @classmethod
     def zero(cls, n_dof: int) -> Contribution:

@@ -273,7 +273,13 @@ class FESystem:
         ev.load_norm += float(np.linalg.norm(f))
         if not matrices:
             return
-        for target, em in ((ev.stiffness, c.stiffness), (ev.mass, c.mass), (ev.damping, c.damping)):
+        pairs = (
+            (ev.stiffness, c.stiffness),
+            (ev.mass, c.mass),
+            (ev.damping, c.damping),
+            (ev.damping_tangent, c.damping_tangent),
+        )
+        for target, em in pairs:
             if em is None:
                 continue
             if not isinstance(em, ElementMatrices):

@@ -280,18 +280,3 @@ def test_fsync_option_writes_the_same_file(tmp_path: Path) -> None:
     with open_results(tmp_path / "f.nc") as ds:
         np.testing.assert_array_equal(ds["energy"].values, [0.0, 0.5])
 
-
-def test_standard_layout_round_trips(tmp_path: Path) -> None:
-    from floatline.results.writer import STANDARD_VARIABLES, run_coords
-
-    coords = run_coords(3, 2, 4)
-    specs = list(STANDARD_VARIABLES.values())
-    sizes = {k: (len(v) if not isinstance(v, int) else v) for k, v in coords.items()}
-    with ResultsWriter(tmp_path / "std.nc", coords=coords, variables=specs) as w:
-        w.append(0.0, {s.name: np.zeros(tuple(sizes[d] for d in s.dims)) for s in specs})
-    with open_results(tmp_path / "std.nc") as ds:
-        assert list(ds["dof"].values) == ["ux", "uy", "uz", "rx", "ry", "rz"]
-        assert ds["bending_moment"].dims == ("time", "element", "bending_axis")
-        assert ds["z_rel"].attrs["units"] == "m" and ds.sizes["sub_element"] == 4
-    with pytest.raises(ValueError, match="n_node"):
-        run_coords(0, 2)

@@ -2,8 +2,7 @@
 
 Public API
 ----------
-- :class:`ResultsWriter`, :class:`VariableSpec` -- write a run step by step (``writer``);
-  :data:`STANDARD_VARIABLES`, :func:`run_coords` -- the standard run layout.
+- :class:`ResultsWriter`, :class:`VariableSpec` -- write a run step by step (``writer``).
 - :func:`open_results`, :func:`recover` -- read finished, running or interrupted runs
   (``reader``).
 - :func:`statistics` -- min / max / mean / std over time and the times of the extremes;
@@ -20,22 +19,15 @@ from typing import Any
 
 from floatline.results.reader import open_results, recover
 from floatline.results.statistics import statistics, summary_rows
-from floatline.results.writer import (
-    STANDARD_VARIABLES,
-    ResultsWriter,
-    VariableSpec,
-    run_coords,
-)
+from floatline.results.writer import ResultsWriter, VariableSpec
 
 _PLOTS = ("plot_time_series", "plot_envelopes", "plot_snapshot", "plot_command")
 
 __all__ = [
-    "STANDARD_VARIABLES",
     "ResultsWriter",
     "VariableSpec",
     "open_results",
     "recover",
-    "run_coords",
     "statistics",
     "summary_rows",
     *_PLOTS,

@@ -11,6 +11,7 @@ Public surface:
 See ``docs/hydro2d.md`` for the method and its validation.
 """
 
+from floatline.hydro2d.irregular import IrregularFrequency, irregular_frequencies
 from floatline.hydro2d.solver import (
     COEFFICIENT_NAMES,
     Coefficients,
@@ -24,7 +25,9 @@ __all__ = [
     "COEFFICIENT_NAMES",
     "Coefficients",
     "ImmersionTable",
+    "IrregularFrequency",
     "RadiationSolution",
     "frank_coefficients",
+    "irregular_frequencies",
     "solve_radiation",
 ]

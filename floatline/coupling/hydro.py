@@ -210,8 +210,10 @@ class HydroCoupling:
     # ------------------------------------------------------------------ evaluation
     def _set_terms(
         self, es: _ElementSet, state: State, t: float
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, HydroState]:
-        """Local element load vectors, local mass, damping, torsion stiffness, Z-stiffness."""
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+               HydroState]:
+        """Local element load vectors; local mass, damping and drag tangent; the torsion and
+        Z water-plane stiffness terms per sub-element; the state for output."""
         lay = es.layout
         frame, sub_frame = self._frames(es, state)
         centre, velocity = self._sub_points(es, state)
@@ -219,6 +221,7 @@ class HydroCoupling:
         f4 = np.zeros((n_sub, 4))  # (f_x^D, f_y^h, f_z^h, f_θx^h) in the sub-element frame
         m4 = np.zeros((n_sub, 4, 4))
         b4 = np.zeros((n_sub, 4, 4))
+        d4 = np.zeros((n_sub, 4, 4))  # drag tangent on (u, v, w)
         k_z = np.zeros(n_sub)
         k_roll = np.zeros(n_sub)
         z_rel = np.full(n_sub, np.nan)
@@ -236,6 +239,7 @@ class HydroCoupling:
             f4[sub_mask, 3] = loads.moment
             m4[sub_mask, 1:, 1:] = loads.radiation.mass_matrix()
             b4[sub_mask, 1:, 1:] = loads.radiation.damping_matrix()
+            d4[sub_mask, :3, :3] = loads.drag_damping
             k_z[sub_mask] = loads.water_plane_stiffness
             k_roll[sub_mask] = loads.roll_stiffness
             z_rel[sub_mask] = loads.z_rel
@@ -256,12 +260,13 @@ class HydroCoupling:
         q4[:, 3, 3] = 1.0
         f4_el = (q4 @ f4[:, :, None])[:, :, 0]
         q4t = q4.transpose(0, 2, 1)
-        mb_el = q4 @ np.stack([m4, b4]) @ q4t  # mass and damping, element frame
+        mbd_el = q4 @ np.stack([m4, b4, d4]) @ q4t  # mass, damping, drag tangent (element)
 
         s_local = lay.integrate_vector(f4_el)
         s_local[:, 0] += 0.5 * end_force
         s_local[:, s_local.shape[1] // 2] += 0.5 * end_force
-        m_local, c_local = lay.integrate_matrix(mb_el)
+        m_local, c_local = lay.integrate_matrix(mbd_el[:2])
+        d_local = lay.integrate_matrix(mbd_el[2], rows=(0, 1, 2))
 
         # Per-term resultants (global) for output.
         dx0 = lay.dx0[:, None]
@@ -273,7 +278,7 @@ class HydroCoupling:
         resultants["end_pressure"] = end_force[:, None] * frame[:, 0]
         resultants["radiation"] = self._radiation_resultant(es, state, sub_frame, m4, b4)
         hydro_state = HydroState(z_rel=z_rel, area=area, term_forces=resultants)
-        return s_local, m_local, c_local, k_roll, k_z, hydro_state
+        return s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state
 
     def _radiation_resultant(
         self, es: _ElementSet, state: State, sub_frame: FloatArray, m4: FloatArray, b4: FloatArray
@@ -300,9 +305,13 @@ class HydroCoupling:
     def evaluate(self, state: State, t: float, load_factor: float = 1.0) -> Contribution:
         """The hook: global force, load-correction stiffness, hydrodynamic mass and damping."""
         force = np.zeros(self.structure.n_dof)
-        mats: dict[str, dict[str, FloatArray]] = {"stiffness": {}, "mass": {}, "damping": {}}
+        mats: dict[str, dict[str, FloatArray]] = {
+            "stiffness": {}, "mass": {}, "damping": {}, "damping_tangent": {},
+        }
         for es, dofs in zip(self.sets, self._dofs, strict=True):
-            s_local, m_local, c_local, k_roll, k_z, hydro_state = self._set_terms(es, state, t)
+            s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state = self._set_terms(
+                es, state, t
+            )
             self.last[es.kind] = hydro_state
             frame, _ = self._frames(es, state)
             rot = _block_rotation(frame, s_local.shape[1] // 3)
@@ -311,16 +320,19 @@ class HydroCoupling:
             force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
                                  minlength=force.size)
             k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z)
-            local = np.stack([m_local, c_local, load_factor * k_roll_local])
-            mass, damping, k_roll_global = rot_t @ local @ rot
+            local = np.stack([m_local, c_local, load_factor * d_local,
+                              load_factor * k_roll_local])
+            mass, damping, drag_tangent, k_roll_global = rot_t @ local @ rot
             mats["mass"][es.kind] = mass
             mats["damping"][es.kind] = damping
+            mats["damping_tangent"][es.kind] = drag_tangent
             mats["stiffness"][es.kind] = load_factor * k_z_global + k_roll_global
         return Contribution(
             force=force,
             stiffness=ElementMatrices(**mats["stiffness"]),
             mass=ElementMatrices(**mats["mass"]),
             damping=ElementMatrices(**mats["damping"]),
+            damping_tangent=ElementMatrices(**mats["damping_tangent"]),
         )
 
     def _water_plane(

@@ -31,7 +31,6 @@ over a sub-element, as the seed assumes:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -140,27 +139,37 @@ class SubElementLayout:
         contrib = np.einsum("sri,sr->si", self.vector_shape, f_local)
         return np.asarray(self.summation @ contrib)
 
-    @cached_property
-    def _pair_basis(self) -> FloatArray:
-        """Σ_g N_r^T N_q over the quadrature points for r, q in (v, w, θx): (n_sub, 9, d²)."""
-        n = self.matrix_shape[:, :, 1:4, :]
-        d = n.shape[-1]
-        basis = np.einsum("sgri,sgqj->srqij", n, n)
-        return np.ascontiguousarray(basis.reshape(self.n_sub, 9, d * d))
+    def _pair_basis(self, rows: tuple[int, int, int]) -> FloatArray:
+        """Σ_g N_r^T N_q over the quadrature points for r, q in ``rows``: (n_sub, 9, d²)."""
+        cache = self.__dict__.setdefault("_basis_cache", {})
+        if rows not in cache:
+            n = self.matrix_shape[:, :, list(rows), :]
+            d = n.shape[-1]
+            basis = np.einsum("sgri,sgqj->srqij", n, n)
+            cache[rows] = np.ascontiguousarray(basis.reshape(self.n_sub, 9, d * d))
+        return cache[rows]  # type: ignore[no-any-return]
 
-    def integrate_matrix(self, m_local: FloatArray) -> FloatArray:
+    def integrate_matrix(
+        self, m_local: FloatArray, rows: tuple[int, int, int] = (1, 2, 3)
+    ) -> FloatArray:
         """Σ_i ∫ N^T m N dx per element: (..., n_sub, 4, 4) -> (..., n_el, d, d).
 
-        The coefficient matrices act on (v, w, θx) only (rows and columns 1–3 of the
-        (u, v, w, θx) order): added mass and potential damping have no axial part. Leading
-        axes (e.g. mass and damping stacked) are evaluated in one product.
+        Only the rows and columns ``rows`` of the (u, v, w, θx) order enter: (v, w, θx) for
+        added mass and potential damping (no axial part), (u, v, w) for the drag tangent.
+        Leading axes (e.g. mass and damping stacked) are evaluated in one product.
         """
         m = np.asarray(m_local, dtype=float)
         lead = m.shape[:-3]
-        coeff = m[..., 1:4, 1:4].reshape(-1, self.n_sub, 9)  # (k, n_sub, 9)
-        per_sub = np.matmul(coeff.transpose(1, 0, 2), self._pair_basis)  # (n_sub, k, d²)
-        d = self.shape.shape[2]
+        idx = np.array(rows)
+        coeff = m[..., idx[:, None], idx[None, :]].reshape(-1, self.n_sub, 9)
+        basis = self._pair_basis(rows)  # (n_sub, 9, d²)
         k = coeff.shape[0]
+        d = self.shape.shape[2]
+        per_sub = np.zeros((self.n_sub, k, d * d))
+        for c in range(9):
+            weights = coeff[:, :, c]
+            if np.any(weights):
+                per_sub += weights.T[:, :, None] * basis[:, c, None, :]
         per_el = self.summation @ per_sub.reshape(self.n_sub, k * d * d)
         out = np.asarray(per_el).reshape(-1, k, d, d).transpose(1, 0, 2, 3)
         return out.reshape(*lead, -1, d, d)

@@ -232,13 +232,14 @@ class RadiationSolution:
         pts = np.atleast_2d(np.asarray(points, dtype=float))
         segs = self.disc.segments
         out = np.empty((3, len(pts)), dtype=complex)
+        mirror = segs.mirrored()
+        w_d = wave_influence(pts, segs, self.k, gradient=False)[0]
+        w_m = wave_influence(pts, mirror, self.k, gradient=False)[0]
+        assert w_d is not None and w_m is not None
+        p_d = rankine_influence(pts, segs)[0] + w_d
+        p_m = rankine_influence(pts, mirror)[0] + w_m
         for eps, modes in ((-1.0, (0, 2)), (1.0, (1,))):
-            p_d, _, _ = rankine_influence(pts, segs)
-            p_m, _, _ = rankine_influence(pts, segs.mirrored())
-            w_d, _, _ = wave_influence(pts, segs, self.k, gradient=False)
-            w_m, _, _ = wave_influence(pts, segs.mirrored(), self.k, gradient=False)
-            assert w_d is not None and w_m is not None
-            mat = (p_d + w_d) + eps * (p_m + w_m)
+            mat = p_d + eps * p_m
             for j in modes:
                 out[j] = mat @ self.sigma[j]
         return out

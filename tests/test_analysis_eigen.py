@@ -107,3 +107,41 @@ def test_eigen_rejects_too_many_modes():
     st = _beam(2)
     with pytest.raises(ValueError, match="n_modes"):
         natural_modes(FESystem(st, Supports(st.n_node).fix(0)), n_modes=100)
+
+
+def test_taut_string_frequencies_about_the_static_equilibrium():
+    """A bar chain pulled taut by a prescribed end offset: transverse omega_k =
+    (k pi / L) sqrt(T / mu) about the static state (geometric stiffness N / l only).
+
+    40 lumped masses: the discrete string's sin(k pi / 2N) error is < 3e-3 for k <= 3,
+    so 0.5 %.
+    """
+    from floatline.analysis import solve_static
+    from floatline.fem import HarmonicMotion
+
+    n, l0, ea, mass, strain = 40, 10.0, 1e5, 2.0, 0.01
+    x = line_nodes([0, 0, 0], [l0, 0, 0], n)
+    st = Structure.build(x, bar_connectivity=chain(n + 1), bar_ea=ea, bar_mass_per_length=mass)
+    offset = HarmonicMotion(np.zeros(6), 0.0, offset=[strain * l0, 0, 0, 0, 0, 0])
+    sup = Supports(n + 1).fix(0, "translations").prescribe(n, offset, dofs="translations")
+    system = FESystem(st, sup)
+    start = system.initial_state()  # a slack string is a mechanism: start it stretched
+    start.position[:, 0] *= 1 + strain
+    eq = solve_static(system, start, n_steps=1).state
+
+    tension = ea * strain
+    length = l0 * (1 + strain)
+    mu = mass * l0 / length
+    md = natural_modes(system, eq, n_modes=6)
+    exact = np.array([k * np.pi / length * np.sqrt(tension / mu) for k in (1, 1, 2, 2, 3, 3)])
+    assert md.omega == pytest.approx(exact, rel=5e-3)
+
+
+def test_lumped_mass_frequencies_converge_to_the_closed_form():
+    """Lumped (HRZ) beam mass: the first simply supported frequency within 0.5 % at 20
+    elements (lumped masses converge as h^2; the observed error is ~1e-3... 1e-4)."""
+    st = _beam()
+    sup = Supports(st.n_node).fix(0, "translations").fix(0, ["rx"]).fix(20, "translations")
+    md = natural_modes(FESystem(st, sup, mass="lumped"), n_modes=2)
+    exact = (np.pi / LENGTH) ** 2 * np.sqrt(EI / M)
+    assert md.omega == pytest.approx(np.full(2, exact), rel=5e-3)

@@ -146,3 +146,22 @@ def test_nonconvergence_raises_a_clear_message():
     sysm = FESystem(st, loads=[NodalLoads.single(2, force=(0, 0, -1.0))])
     with pytest.raises(ConvergenceError, match="load factor"):
         solve_static(sysm, n_steps=1, min_step=0.25, options=NewtonOptions(max_iterations=5))
+
+
+def test_timoshenko_cantilever_includes_shear_deflection():
+    """Tip deflection P L^3 / (3 EI) + P L / (G A_s) with a finite shear stiffness.
+
+    The shear-flexible (Phi) element is exact for this linear case; small load (1e-6).
+    """
+    length, ei, gas, p = 2.0, 50.0, 400.0, 1e-5
+    x = line_nodes([0, 0, 0], [length, 0, 0], 2)
+    sec = BeamSection.from_stiffness(1.0, 1e6, ei, ei, ei, shear_y=gas, shear_z=gas)
+    st = Structure.build(x, chain(3), sec)
+    res = solve_static(
+        FESystem(st, Supports(3).fix(0), loads=[NodalLoads.single(2, force=(0, p, -p))]),
+        n_steps=1,
+    )
+    d = res.state.displacement(st)[-1]
+    w = p * length**3 / (3 * ei) + p * length / gas
+    assert d[1] == pytest.approx(w, rel=1e-6)
+    assert d[2] == pytest.approx(-w, rel=1e-6)

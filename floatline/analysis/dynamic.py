@@ -142,7 +142,7 @@ class _Stepper:
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
-        return ev.f_int - ev.f_ext + self.system.matvec(ev.damping, v)
+        return ev.f_int - ev.f_ext + self.system.damping_force(ev, v)
 
     def step(
         self, state_n: State, g_n: FloatArray, t_n: float, dt: float
@@ -179,9 +179,7 @@ class _Stepper:
             np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
             ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True)
             inertia = sysm.matvec(ev.mass, sa)
-            g = ev.f_int - ev.f_ext
-            if ev.damping:
-                g += sysm.matvec(ev.damping, sv)
+            g = ev.f_int - ev.f_ext + sysm.damping_force(ev, sv)
             r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
             ref = max(norm(ev.f_ext), norm(ev.f_int), norm(inertia), ev.load_norm)
             norms = Norms(norm(r), ref, du_t, du_r)
@@ -197,12 +195,7 @@ class _Stepper:
                 or norms.residual > self.opts.refactor_ratio * last_res
             )
             if need:
-                parts = ev.mass + ev.damping + ev.damping_tangent + ev.stiffness
-                scales = (
-                    [c_m] * len(ev.mass)
-                    + [c_c] * (len(ev.damping) + len(ev.damping_tangent))
-                    + [c_k] * len(ev.stiffness)
-                )
+                parts, scales = sysm.effective_tangent(ev, c_m, c_c, c_k)
                 try:
                     self.factor = sysm.assembler.factorize(sysm.assembler.assemble(parts, scales))
                 except SingularMatrixError as exc:
@@ -229,7 +222,8 @@ def initial_acceleration(system: FESystem, state: State, t: float) -> None:
     """
     ev = system.evaluate(state, t, 1.0, matrices=True, dynamic=True)
     v = state.velocity.reshape(-1)
-    rhs = ev.f_ext - ev.f_int - system.matvec(ev.damping, v)
+    rhs = ev.f_ext - ev.f_int - system.damping_force(ev, v)
+
     rhs[~system.free] = 0.0
     try:
         fac = system.assembler.factorize(system.assembler.assemble(ev.mass))

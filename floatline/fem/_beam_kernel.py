@@ -21,8 +21,6 @@ from numba import njit
 _FAST = True
 
 
-
-
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _log3(r: Any, out: Any) -> None:  # pragma: no cover - compiled
     """Rotation vector of a 3x3 rotation matrix (quaternion route near pi)."""

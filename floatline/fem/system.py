@@ -44,6 +44,11 @@ class Evaluation:
     #: a force scale for convergence checks that does not vanish when the loads balance
     #: each other (a floating body's weight and buoyancy).
     load_norm: float = 0.0
+    #: Rayleigh coefficients (a0, a1) and how many of the leading mass and stiffness parts
+    #: are the structure's own (the ones they multiply)
+    rayleigh: tuple[float, float] = (0.0, 0.0)
+    n_structural_mass: int = 0
+    n_structural_stiffness: int = 0
 
     @property
     def residual(self) -> FloatArray:
@@ -221,15 +226,12 @@ class FESystem:
                     ev.mass.append(("bar", self.bar_mass))
         if need_mass:
             ev.mass.append(("node", self.node_mass))
-        # Rayleigh damping of the structure (before springs, seabed and extra terms)
-        a0, a1 = self.rayleigh
-        if matrices and (a0 > 0.0 or a1 > 0.0):
-            for name, m in ev.mass:
-                if a0 > 0.0 and m is not None:
-                    ev.damping.append((name, a0 * m))
-            for name, k in ev.stiffness:
-                if a1 > 0.0 and k is not None:
-                    ev.damping.append((name, a1 * k))
+        # Rayleigh damping C = a0 M + a1 K of the structure: kept as coefficients on the
+        # structural parts listed so far (see damping_force, effective_tangent)
+        if matrices:
+            ev.rayleigh = self.rayleigh
+            ev.n_structural_mass = len(ev.mass)
+            ev.n_structural_stiffness = len(ev.stiffness)
         # springs to ground
         if self.has_springs:
             disp = state.displacement(st).reshape(-1)
@@ -334,6 +336,34 @@ class FESystem:
     def matvec(self, parts: Parts, x: FloatArray) -> FloatArray:
         """``A x`` for a list of batched matrices (no assembly)."""
         return matvec(self.n_dof, self.groups, parts, x)
+
+    def damping_force(self, ev: Evaluation, v: FloatArray) -> FloatArray:
+        """``C v`` with ``C = a0 M_s + a1 K_s`` (structure) plus the extra damping [N]."""
+        out = self.matvec(ev.damping, v) if ev.damping else np.zeros(self.n_dof)
+        a0, a1 = ev.rayleigh
+        if a0 > 0.0:
+            out += a0 * self.matvec(ev.mass[: ev.n_structural_mass], v)
+        if a1 > 0.0:
+            out += a1 * self.matvec(ev.stiffness[: ev.n_structural_stiffness], v)
+        return out
+
+    def effective_tangent(
+        self, ev: Evaluation, c_m: float, c_c: float, c_k: float
+    ) -> tuple[Parts, list[float]]:
+        """Parts and scales of ``c_m M + c_c (C + C_tangent) + c_k K`` (Rayleigh folded in)."""
+        a0, a1 = ev.rayleigh
+        parts: Parts = []
+        scales: list[float] = []
+        for i, p in enumerate(ev.mass):
+            parts.append(p)
+            scales.append(c_m + (c_c * a0 if i < ev.n_structural_mass else 0.0))
+        for p in ev.damping + ev.damping_tangent:
+            parts.append(p)
+            scales.append(c_c)
+        for i, p in enumerate(ev.stiffness):
+            parts.append(p)
+            scales.append(c_k + (c_c * a1 if i < ev.n_structural_stiffness else 0.0))
+        return parts, scales
 
     def kinetic_energy(self, state: State, ev: Evaluation | None = None) -> float:
         """``1/2 v^T M v`` with the mass matrices of ``ev`` (evaluated here if None) [J]."""

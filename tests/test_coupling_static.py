@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq, fsolve
+from scipy.optimize import brentq
 
 from floatline.analysis.static import solve_static
 from floatline.coupling import HydroCoupling
@@ -22,16 +22,10 @@ from floatline.fem.system import FESystem
 from floatline.loads import ConstantAddedMass, HydroProperties
 from floatline.sections import Circle, Rectangle
 from floatline.waves import Sea
+from tests.closed_forms import elastic_catenary, segment_area
 
 RHO = 1025.0
 G = 9.80665
-
-
-def _segment_area(radius: float, draft: float) -> float:
-    """Textbook area of a circular segment of height ``draft``."""
-    return radius**2 * math.acos((radius - draft) / radius) - (radius - draft) * math.sqrt(
-        max(2 * radius * draft - draft**2, 0.0)
-    )
 
 
 def _floating_line(section, mass_per_length: float, n_el: int = 10, length: float = 50.0,
@@ -52,11 +46,11 @@ def _floating_line(section, mass_per_length: float, n_el: int = 10, length: floa
 def test_static_draft_of_a_floating_pipe_matches_the_circle_segment(draft_ratio: float) -> None:
     radius = 0.25
     draft = draft_ratio * 2 * radius
-    mass = RHO * _segment_area(radius, draft)
+    mass = RHO * segment_area(radius, draft)
     system, coupling = _floating_line(Circle(2 * radius), mass)
     state = solve_static(system).state
     # Independent: solve rho A_S(d) = m for d by bisection on the textbook segment area.
-    d_ref = brentq(lambda d: RHO * _segment_area(radius, d) - mass, 1e-9, 2 * radius - 1e-9,
+    d_ref = brentq(lambda d: RHO * segment_area(radius, d) - mass, 1e-9, 2 * radius - 1e-9,
                    xtol=1e-14)
     drafts = radius - state.position[:, 2]
     # The issue's 1e-6: Newton converges to 1e-7 relative force, i.e. ~1e-9 m here.
@@ -77,23 +71,6 @@ def test_rectangular_pontoon_floats_at_its_box_draft_and_upright() -> None:
     np.testing.assert_allclose(roll, 0.0, atol=1e-9)
 
 
-def _elastic_catenary(span: float, rise: float, length: float, w: float, ea: float):
-    """Irvine's elastic catenary through (0, 0) and (span, rise); returns H, V0 and a shape."""
-
-    def shape(h: float, v0: float, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        v = v0 + w * s
-        x = h * s / ea + h / w * (np.arcsinh(v / h) - np.arcsinh(v0 / h))
-        z = (v0 * s + 0.5 * w * s**2) / ea + h / w * (np.hypot(1, v / h) - np.hypot(1, v0 / h))
-        return x, z
-
-    def residual(p: np.ndarray) -> list[float]:
-        x, z = shape(p[0], p[1], np.array([length]))
-        return [x[0] - span, z[0] - rise]
-
-    h, v0 = fsolve(residual, [0.3 * w * length, -0.2 * w * length], xtol=1e-13)
-    return h, v0, shape
-
-
 def test_submerged_mooring_line_hangs_as_the_elastic_catenary_of_its_wet_weight() -> None:
     depth = 120.0
     diameter, mass, ea = 0.12, 40.0, 5e7
@@ -101,7 +78,7 @@ def test_submerged_mooring_line_hangs_as_the_elastic_catenary_of_its_wet_weight(
     n_el = 60
     area = math.pi * diameter**2 / 4
     w_wet = (mass - RHO * area) * G  # buoyancy-reduced weight per unstretched length
-    h, v0, shape = _elastic_catenary(span, rise, length, w_wet, ea)
+    h, v0, shape = elastic_catenary(span, rise, length, w_wet, ea)
 
     # Start from a sagging guess (a parabola of roughly the right length).
     s = np.linspace(0.0, 1.0, n_el + 1)

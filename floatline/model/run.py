@@ -262,12 +262,12 @@ class Output:
         return out
 
     def track(self, ex: Extremes, v: dict[str, FloatArray], state: Any, t: float) -> None:
-        """Update the running extremes of the summary with one step."""
+        """Update the running extremes of the summary with one step (NaN ignored)."""
 
         def rng(a: FloatArray) -> tuple[float, float]:
-            if a.size == 0 or not np.any(np.isfinite(a)):
+            if a.size == 0:
                 return math.nan, math.nan
-            return float(np.nanmin(a)), float(np.nanmax(a))
+            return float(np.fmin.reduce(a, axis=None)), float(np.fmax.reduce(a, axis=None))
 
         for name in ("effective_tension", "curvature", "bending_moment"):
             if name in v:
@@ -278,8 +278,10 @@ class Output:
         ref = self.static_position
         if ref is not None:
             d = state.position - ref
+            lo = np.fmin.reduce(d, axis=0)
+            hi = np.fmax.reduce(d, axis=0)
             for k, c in enumerate("xyz"):
-                ex.update(f"displacement_{c}", *rng(d[:, k]), t)
+                ex.update(f"displacement_{c}", float(lo[k]), float(hi[k]), t)
 
 
 @dataclass

@@ -21,6 +21,6 @@ def test_every_schema_key_is_documented() -> None:
 
     for cls in _collect(ModelFile):
         for name, info in cls.model_fields.items():
-            if name == "type" or cls.__name__ == "HarmonicMotionSpec":
+            if name == "type":
                 continue
             assert info.description, f"{cls.__name__}.{name} has no description"

@@ -156,6 +156,8 @@ def reference() -> str:
         lines.append("| --- | --- | --- | --- | --- |")
         for name, info in cls.model_fields.items():
             desc = (info.description or "").replace("|", "\\|").replace("\n", " ")
+            if name == "type" and not desc:
+                desc = "Selects this form."
             lines.append(
                 f"| `{name}` | {_type_name(info.annotation)} | {_default(info)} | "
                 f"{_constraints(info)} | {desc} |"

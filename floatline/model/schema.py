@@ -602,12 +602,18 @@ class HarmonicMotionSpec(Strict):
     """Harmonic forced motion, per DOF (unlisted DOF of `dofs` stay at their initial value)."""
 
     type: Literal["harmonic"]
-    ux: HarmonicDof | None = None
-    uy: HarmonicDof | None = None
-    uz: HarmonicDof | None = None
-    rx: HarmonicDof | None = None
-    ry: HarmonicDof | None = None
-    rz: HarmonicDof | None = None
+    ux: HarmonicDof | None = Field(None, description="Motion along/about global X: surge (X) [m].")
+    uy: HarmonicDof | None = Field(None, description="Motion along/about global Y: sway (Y) [m].")
+    uz: HarmonicDof | None = Field(None, description="Motion along/about global Z: heave (Z) [m].")
+    rx: HarmonicDof | None = Field(
+        None, description="Motion along/about global X: roll about X [deg]."
+    )
+    ry: HarmonicDof | None = Field(
+        None, description="Motion along/about global Y: pitch about Y [deg]."
+    )
+    rz: HarmonicDof | None = Field(
+        None, description="Motion along/about global Z: yaw about Z [deg]."
+    )
 
 
 class TableMotionSpec(Strict):

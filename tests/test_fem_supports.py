@@ -143,3 +143,19 @@ def test_prescribed_rotation_turns_a_free_cantilever_rigidly():
     res = solve_static(FESystem(st, sup), n_steps=3)
     tip = res.state.position[-1]
     assert tip == pytest.approx([3 * np.cos(rz), 3 * np.sin(rz), 0.0], abs=1e-9)
+
+
+def test_several_hooks_add_up():
+    """Two buoyancy hooks of stiffness k/2 each float the line like one of stiffness k."""
+    mass, g, k = 10.0, 9.81, 5e3
+    n = 4
+    x = line_nodes([0, 0, 0], [4.0, 0, 0], n)
+    st = Structure.build(x, chain(n + 1), BeamSection.from_stiffness(mass, 1e7, 1e5, 1e5, 1e5))
+    sup = Supports(n + 1).fix(0, ["ux", "uy", "rz", "rx"]).fix(n, ["uy"])
+    trib = st.tributary_length()
+    hooks = [BuoyancySpring(k / 2, 0.5, trib), BuoyancySpring(k / 2, 0.5, trib)]
+    gravity = Gravity(g=g, consistent_moments=False)
+    res = solve_static(FESystem(st, sup, gravity=gravity, extra=hooks), n_steps=2)
+    assert res.state.position[:, 2] == pytest.approx(np.full(n + 1, 0.5 - mass * g / k), rel=1e-9)
+    with pytest.raises(ValueError, match="evaluate"):
+        FESystem(st, sup, extra=[object()])  # type: ignore[list-item]

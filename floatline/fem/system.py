@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -67,8 +67,10 @@ class FESystem:
     gravity : Gravity or None
     loads : sequence of NodalLoads
     seabed : FlatSeabed or None
-    extra : ExtraTerms or None
-        The hook for hydrodynamic (or any distributed, state-dependent) terms.
+    extra : ExtraTerms, sequence of ExtraTerms, or None
+        The hook for hydrodynamic (or any distributed, state-dependent) terms; several
+        hooks (hydrodynamics, buoys, a towing force ...) are evaluated in order and their
+        contributions added.
     mass : 'consistent' or 'lumped'
         Beam mass matrices (bars are always lumped unless ``bar_mass='consistent'``).
     rayleigh : (a0, a1)
@@ -83,7 +85,7 @@ class FESystem:
         gravity: Gravity | None = None,
         loads: Sequence[NodalLoads] = (),
         seabed: FlatSeabed | None = None,
-        extra: ExtraTerms | None = None,
+        extra: ExtraTerms | Sequence[ExtraTerms] | None = None,
         mass: Literal["consistent", "lumped"] = "consistent",
         bar_mass: Literal["consistent", "lumped"] = "lumped",
         rayleigh: tuple[float, float] = (0.0, 0.0),
@@ -104,6 +106,17 @@ class FESystem:
         self.loads = tuple(loads)
         self.seabed = seabed
         self.extra = extra
+        if extra is None:
+            self.extras: tuple[ExtraTerms, ...] = ()
+        elif isinstance(extra, (list, tuple)):
+            self.extras = tuple(extra)
+        else:
+            self.extras = (cast(ExtraTerms, extra),)
+        for hook in self.extras:
+            if not callable(getattr(hook, "evaluate", None)):
+                raise ValueError(
+                    f"extra = {hook!r}: expected an object with evaluate(state, t, load_factor)"
+                )
         self.rayleigh = (float(rayleigh[0]), float(rayleigh[1]))
         self.n_dof = structure.n_dof
         cons = self.supports.constrained_dofs().reshape(n, 6)
@@ -261,9 +274,10 @@ class FESystem:
                     c6 = np.zeros((st.n_node, 6, 6))
                     c6[:, :3, :3] = resp.damping
                     ev.damping_tangent.append(("node", c6))
-        # the hook
-        if self.extra is not None:
-            contrib = self.extra.evaluate(state, t, load_factor=lf)
+        # the hooks
+        for hook in self.extras:
+            contrib = hook.evaluate(state, t, load_factor=lf)
+
             self._add_contribution(ev, contrib, matrices)
         return ev
 

@@ -92,7 +92,7 @@ def newton_1000_splu():
     repeat=3,
     items=200,
     unit="steps",
-    note="100-element hose, dt = 0.1 s, HHT -0.05, modified Newton, end heaved 1 m at 8 s period: 20 s simulated",
+    note="100-element hose, dt = 0.1 s, HHT -0.05, modified Newton, end heave 1 m, 20 s",
 )
 def hose_dynamic():
     n = 100

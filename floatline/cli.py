@@ -201,9 +201,11 @@ def run(
     for row in result.summary_rows():
         table.add_row(*row)
     console.print(table)
-    rtf = result.t_end / result.wall_time if result.wall_time > 0 else float("nan")
+    speed = ""
+    if result.dynamic_steps and result.wall_time > 0:
+        speed = f", {result.t_end / result.wall_time:.3g}x real time"
     console.print(f"{result.steps_written} output steps in {out} "
-                  f"({result.wall_time:.1f} s wall in all, {rtf:.3g}x real time)", highlight=False)
+                  f"({result.wall_time:.1f} s wall in all{speed})", highlight=False)
     if result.stopped:
         console.print(f"stopped on request at t = {result.t_end:.4g} s", highlight=False)
         raise typer.Exit(EXIT_STOPPED)

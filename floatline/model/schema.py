@@ -506,7 +506,7 @@ class Line(Strict):
         4, description="Sub-elements per element for the hydrodynamic loads [-]."
     )
     roll_deg: Finite = Field(
-        0.0, description="Roll of the section about the line axis at the start [deg]."
+        0.0, description="Roll of the section about the axis, every element of the line [deg]."
     )
     no_compression: bool = Field(
         False, description="Bars only: no axial force when slack (chains, ropes)."

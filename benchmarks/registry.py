@@ -29,6 +29,8 @@ class Benchmark:
         What one item is, e.g. ``"poses"``.
     note : str
         A target or remark printed beside the figures.
+    warmup : bool
+        Call once untimed before timing (off for long runs that warm up in their set-up).
     """
 
     name: str
@@ -37,12 +39,14 @@ class Benchmark:
     items: float | None = None
     unit: str = "items"
     note: str = ""
+    warmup: bool = True
     extra: dict[str, Any] = field(default_factory=dict)
 
     def run(self, repeat: int | None = None) -> dict[str, Any]:
         """Set up, call once to warm up, then time ``repeat`` calls."""
         fn = self.setup()
-        fn()  # warm-up: caches, lazy imports, JIT
+        if self.warmup:
+            fn()  # warm-up: caches, lazy imports, JIT
         times = []
         results: list[Any] = []
         for _ in range(repeat or self.repeat):
@@ -79,13 +83,14 @@ def benchmark(
     items: float | None = None,
     unit: str = "items",
     note: str = "",
+    warmup: bool = True,
 ) -> Callable[[SetUp], SetUp]:
     """Register the decorated set-up function as benchmark ``name``."""
 
     def register(setup: SetUp) -> SetUp:
         if name in REGISTRY:
             raise ValueError(f"benchmark {name!r} is registered twice")
-        REGISTRY[name] = Benchmark(name, setup, repeat, items, unit, note)
+        REGISTRY[name] = Benchmark(name, setup, repeat, items, unit, note, warmup)
         return setup
 
     return register

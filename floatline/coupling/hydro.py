@@ -25,8 +25,9 @@ three translations and no rotational DOF.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -37,7 +38,7 @@ from floatline.fem.extra_terms import Contribution, ElementMatrices
 from floatline.fem.structure import NDOF, State, Structure
 from floatline.loads import HydroProperties, SubElementLoads, sub_element_loads
 from floatline.loads.end_pressure import element_axial_end_force
-from floatline.loads.strip import SeaState
+from floatline.loads.strip import SeaState, immersed_points
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -116,13 +117,31 @@ def _make_set(
     return _ElementSet(kind, conn, types, layout, groups)
 
 
-@dataclass(frozen=True)
 class HydroState:
-    """The hydrodynamic state of one kind of element at one evaluation (for output)."""
+    """The hydrodynamic state of one kind of element at the last evaluation (for output).
 
-    z_rel: FloatArray  # (n_sub,) relative immersion [m]
-    area: FloatArray  # (n_sub,) immersed area [m^2]
-    term_forces: dict[str, FloatArray]  # name -> (n_el, 3) global resultants [N]
+    Attributes
+    ----------
+    z_rel : (n_sub,)
+        Relative immersion of every sub-element [m].
+    area : (n_sub,)
+        Immersed area of every sub-element [m^2].
+    term_forces : dict of name -> (n_el, 3)
+        Global resultant per element of each term of :data:`TERMS` [N], computed on first
+        access (not in the Newton iterations): Froude–Krylov with buoyancy, diffraction,
+        radiation −Σ (A v̈ + B v̇) Δx0 with the state's current velocities and accelerations,
+        drag, and the element's end-pressure force along i1.
+    """
+
+    def __init__(self, z_rel: FloatArray, area: FloatArray,
+                 compute: Callable[[], dict[str, FloatArray]]) -> None:
+        self.z_rel = z_rel
+        self.area = area
+        self._compute = compute
+
+    @cached_property
+    def term_forces(self) -> dict[str, FloatArray]:
+        return self._compute()
 
 
 class HydroCoupling:
@@ -230,8 +249,19 @@ class HydroCoupling:
         end_force = np.zeros(es.n_el)
         for type_index, sub_mask, el_mask in es.groups:
             props = self.properties[type_index]
+            n_group = int(np.count_nonzero(sub_mask))
+            # One call to the sections and one to the sea for sub-elements and element ends.
+            ends = state.position[es.connectivity[el_mask]]
+            end_frames = np.concatenate([frame[el_mask], frame[el_mask]])
+            points = immersed_points(
+                props,
+                np.concatenate([centre[sub_mask], ends[:, 0], ends[:, 1]]),
+                np.concatenate([sub_frame[sub_mask], end_frames]),
+                self.sea, t,
+            )
             loads: SubElementLoads = sub_element_loads(
-                props, centre[sub_mask], sub_frame[sub_mask], velocity[sub_mask], self.sea, t
+                props, centre[sub_mask], sub_frame[sub_mask], velocity[sub_mask], self.sea, t,
+                points[:n_group],
             )
             excitation = loads.excitation
             f4[sub_mask, 0] = loads.drag[:, 0]
@@ -248,9 +278,9 @@ class HydroCoupling:
             terms["diffraction"][sub_mask] = loads.diffraction
             terms["drag"][sub_mask] = loads.drag
             if self.end_pressure:
-                ends = state.position[es.connectivity[el_mask]]
                 end_force[el_mask] = element_axial_end_force(
-                    props, ends[:, 0], ends[:, 1], frame[el_mask], self.sea, t
+                    props, ends[:, 0], ends[:, 1], frame[el_mask], self.sea, t,
+                    points[n_group:],
                 )
 
         # From the twisted sub-element frame to the element frame: (v, w) turn by −twist.
@@ -268,16 +298,18 @@ class HydroCoupling:
         m_local, c_local = lay.integrate_matrix(mbd_el[:2])
         d_local = lay.integrate_matrix(mbd_el[2], rows=(0, 1, 2))
 
-        # Per-term resultants (global) for output.
-        dx0 = lay.dx0[:, None]
-        resultants: dict[str, FloatArray] = {}
-        sub_frame_t = sub_frame.transpose(0, 2, 1)
-        for name, f in terms.items():
-            f_global = (sub_frame_t @ f[:, :, None])[:, :, 0] * dx0
-            resultants[name] = np.asarray(lay.summation @ f_global)
-        resultants["end_pressure"] = end_force[:, None] * frame[:, 0]
-        resultants["radiation"] = self._radiation_resultant(es, state, sub_frame, m4, b4)
-        hydro_state = HydroState(z_rel=z_rel, area=area, term_forces=resultants)
+        def resultants() -> dict[str, FloatArray]:
+            dx0 = lay.dx0[:, None]
+            out: dict[str, FloatArray] = {}
+            sub_frame_t = sub_frame.transpose(0, 2, 1)
+            for name, f in terms.items():
+                f_global = (sub_frame_t @ f[:, :, None])[:, :, 0] * dx0
+                out[name] = np.asarray(lay.summation @ f_global)
+            out["end_pressure"] = end_force[:, None] * frame[:, 0]
+            out["radiation"] = self._radiation_resultant(es, state, sub_frame, m4, b4)
+            return out
+
+        hydro_state = HydroState(z_rel=z_rel, area=area, compute=resultants)
         return s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state
 
     def _radiation_resultant(

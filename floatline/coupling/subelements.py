@@ -139,6 +139,12 @@ class SubElementLayout:
         contrib = np.einsum("sri,sr->si", self.vector_shape, f_local)
         return np.asarray(self.summation @ contrib)
 
+    @property
+    def _uniform_count(self) -> int:
+        """Sub-elements per element when every element has the same number, else 0."""
+        counts = np.bincount(self.element)
+        return int(counts[0]) if counts.size and np.all(counts == counts[0]) else 0
+
     def _pair_basis(self, rows: tuple[int, int, int]) -> FloatArray:
         """Σ_g N_r^T N_q over the quadrature points for r, q in ``rows``: (n_sub, 9, d²)."""
         cache = self.__dict__.setdefault("_basis_cache", {})
@@ -165,6 +171,14 @@ class SubElementLayout:
         basis = self._pair_basis(rows)  # (n_sub, 9, d²)
         k = coeff.shape[0]
         d = self.shape.shape[2]
+        per = self._uniform_count
+        if per:  # same count in every element: one batched product per element
+            n_el = self.n_sub // per
+            c_el = coeff.reshape(k, n_el, per * 9).transpose(1, 0, 2)
+            w_el = basis.reshape(n_el, per * 9, d * d)
+            out_el = np.matmul(c_el, w_el)  # (n_el, k, d²)
+            out = out_el.reshape(n_el, k, d, d).transpose(1, 0, 2, 3)
+            return out.reshape(*lead, -1, d, d)
         per_sub = np.zeros((self.n_sub, k, d * d))
         for c in range(9):
             weights = coeff[:, :, c]

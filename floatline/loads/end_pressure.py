@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from floatline.loads.properties import HydroProperties
-from floatline.loads.strip import SeaState, _check_pose, relative_immersion
+from floatline.loads.strip import ImmersedPoints, SeaState, immersed_points
 
 FloatArray = NDArray[np.float64]
 
@@ -44,19 +44,19 @@ class EndPressure:
 
 
 def end_pressure(
-    props: HydroProperties, centre: FloatArray, frame: FloatArray, sea: SeaState, t: float
+    props: HydroProperties, centre: FloatArray, frame: FloatArray, sea: SeaState, t: float,
+    points: ImmersedPoints | None = None,
 ) -> EndPressure:
-    """p_tot A_w on end surfaces with section centres ``centre`` (m, 3) and frames (m, 3, 3)."""
-    centre, frame = _check_pose(centre, frame)
-    z_rel, _ = relative_immersion(sea, centre, t)
-    imm = props.section.immersion(z_rel, frame[:, 1, 2], frame[:, 2, 2])
-    area = np.asarray(imm.area, dtype=float)
-    wet_centre = (
-        centre
-        + np.asarray(imm.y_b, dtype=float)[:, None] * frame[:, 1, :]
-        + np.asarray(imm.z_b, dtype=float)[:, None] * frame[:, 2, :]
-    )
-    p_dyn = np.asarray(sea.kinematics(wet_centre, t).dynamic_pressure, dtype=float)
+    """p_tot A_w on end surfaces with section centres ``centre`` (m, 3) and frames (m, 3, 3).
+
+    ``points`` may carry :func:`~floatline.loads.strip.immersed_points` of these sections;
+    the centroid of the wetted end area is their buoyancy centre.
+    """
+    if points is None:
+        points = immersed_points(props, centre, frame, sea, t)
+    area = np.asarray(points.immersion.area, dtype=float)
+    wet_centre = points.buoyancy_centre
+    p_dyn = np.asarray(points.kinematics.dynamic_pressure, dtype=float)
     pressure = np.where(area > 0.0, p_dyn - props.rho * props.gravity * wet_centre[:, 2], 0.0)
     return EndPressure(area=area, pressure=pressure, force=pressure * area)
 
@@ -68,6 +68,7 @@ def element_axial_end_force(
     frame: FloatArray,
     sea: SeaState,
     t: float,
+    points: ImmersedPoints | None = None,
 ) -> FloatArray:
     """F_x^FK = p_tot^(a) A_w^(a) − p_tot^(b) A_w^(b) along i1 for each element (seed §1.1).
 
@@ -77,9 +78,11 @@ def element_axial_end_force(
         Global positions of the section centres at the start and at the end of each element.
     frame : ndarray (m, 3, 3)
         Element frames (both ends share the element's secant frame).
+    points : ImmersedPoints or None
+        Immersed points of ``[end_a; end_b]`` with ``[frame; frame]`` if already evaluated.
     """
     both = np.concatenate([end_a, end_b])
     frames = np.concatenate([frame, frame])
-    force = end_pressure(props, both, frames, sea, t).force
+    force = end_pressure(props, both, frames, sea, t, points).force
     m = np.asarray(end_a).shape[0]
     return force[:m] - force[m:]

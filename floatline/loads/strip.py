@@ -45,10 +45,17 @@ FloatArray = NDArray[np.float64]
 class Kinematics(Protocol):
     """Wave kinematics at points (see :mod:`floatline.waves`)."""
 
-    elevation: FloatArray
-    velocity: FloatArray
-    acceleration: FloatArray
-    dynamic_pressure: FloatArray
+    @property
+    def elevation(self) -> FloatArray: ...
+
+    @property
+    def velocity(self) -> FloatArray: ...
+
+    @property
+    def acceleration(self) -> FloatArray: ...
+
+    @property
+    def dynamic_pressure(self) -> FloatArray: ...
 
 
 class SeaState(Protocol):
@@ -145,6 +152,70 @@ def relative_immersion(
     return centre[:, 2] - eta, eta
 
 
+@dataclass(frozen=True)
+class ImmersedPoints:
+    """Sections at their instantaneous pose: immersion and kinematics at the buoyancy centre.
+
+    The first half of every load evaluation, shared by the sub-element loads and the end
+    pressures so that one call to the sections and one to the sea serve both.
+
+    Attributes
+    ----------
+    z_rel : (n,)
+        Z_c − η(X_c, Y_c, t) [m].
+    immersion : Immersion
+        The immersed part at (Z_rel, T23, T33).
+    buoyancy_centre : (n, 3)
+        c + y_B i2 + z_B i3 (the centre itself when dry) [m].
+    kinematics : Kinematics
+        Waves at the buoyancy centres (velocity, acceleration, dynamic pressure).
+    """
+
+    z_rel: FloatArray
+    immersion: Immersion
+    buoyancy_centre: FloatArray
+    kinematics: Kinematics
+
+    def __getitem__(self, index: slice) -> ImmersedPoints:
+        """The points ``index`` (a slice) of these."""
+        imm = self.immersion
+        k = self.kinematics
+        return ImmersedPoints(
+            self.z_rel[index],
+            Immersion(*(np.asarray(getattr(imm, f))[index] for f in _IMMERSION_FIELDS)),
+            self.buoyancy_centre[index],
+            _SlicedKinematics(np.asarray(k.elevation)[index], np.asarray(k.velocity)[index],
+                              np.asarray(k.acceleration)[index],
+                              np.asarray(k.dynamic_pressure)[index]),
+        )
+
+
+_IMMERSION_FIELDS = ("area", "wetted_perimeter", "y_b", "z_b", "waterline", "darea_dzrel",
+                     "roll_stiffness")
+
+
+@dataclass(frozen=True)
+class _SlicedKinematics:
+    elevation: FloatArray
+    velocity: FloatArray
+    acceleration: FloatArray
+    dynamic_pressure: FloatArray
+
+
+def immersed_points(
+    props: HydroProperties, centre: FloatArray, frame: FloatArray, sea: SeaState, t: float
+) -> ImmersedPoints:
+    """Immersion of sections with centres ``centre`` (n, 3) and frames (n, 3, 3), and the
+    wave kinematics at their buoyancy centres (seed: "calculated at the buoyancy center")."""
+    centre, frame = _check_pose(centre, frame)
+    z_rel, _ = relative_immersion(sea, centre, t)
+    imm = props.section.immersion(z_rel, frame[:, 1, 2], frame[:, 2, 2])
+    y_b = np.asarray(imm.y_b, dtype=float)
+    z_b = np.asarray(imm.z_b, dtype=float)
+    buoyancy_centre = centre + y_b[:, None] * frame[:, 1, :] + z_b[:, None] * frame[:, 2, :]
+    return ImmersedPoints(z_rel, imm, buoyancy_centre, sea.kinematics(buoyancy_centre, t))
+
+
 def sub_element_loads(
     props: HydroProperties,
     centre: FloatArray,
@@ -152,6 +223,7 @@ def sub_element_loads(
     velocity: FloatArray,
     sea: SeaState,
     t: float,
+    points: ImmersedPoints | None = None,
 ) -> SubElementLoads:
     """Loads per unit length on sub-elements of one section type (seed §1.2–§4, §6.3).
 
@@ -169,25 +241,24 @@ def sub_element_loads(
         Waves and current.
     t : float
         Time [s].
+    points : ImmersedPoints or None
+        :func:`immersed_points` of these sections, when the caller has it already.
     """
     centre, frame = _check_pose(centre, frame)
     velocity = np.asarray(velocity, dtype=float)
     if velocity.shape != centre.shape:
         raise ValueError(f"velocity has shape {velocity.shape}: expected {centre.shape}")
     rho, g = props.rho, props.gravity
-    section = props.section
-
-    z_rel, _ = relative_immersion(sea, centre, t)
+    if points is None:
+        points = immersed_points(props, centre, frame, sea, t)
+    z_rel, imm, buoyancy_centre, kin = (points.z_rel, points.immersion,
+                                        points.buoyancy_centre, points.kinematics)
     t23 = frame[:, 1, 2]
     t33 = frame[:, 2, 2]
-    imm = section.immersion(z_rel, t23, t33)
     area = np.asarray(imm.area, dtype=float)
     y_b = np.asarray(imm.y_b, dtype=float)
     z_b = np.asarray(imm.z_b, dtype=float)
 
-    # Buoyancy centre, global: c + y_B i2 + z_B i3.
-    buoyancy_centre = centre + y_b[:, None] * frame[:, 1, :] + z_b[:, None] * frame[:, 2, :]
-    kin = sea.kinematics(buoyancy_centre, t)
     u_w = np.einsum("nij,nj->ni", frame, np.asarray(kin.velocity, dtype=float))
     du_w = np.einsum("nij,nj->ni", frame, np.asarray(kin.acceleration, dtype=float))
     u_c = np.einsum(

@@ -1,0 +1,68 @@
+"""`hose-200`: real-time factor of the full chain on a 200 m floating hose (issue 8).
+
+100 beam elements with 4 sub-elements each, JONSWAP Hs 2 m, Tp 8 s with 200 components,
+Δt = 0.1 s, 600 s simulated (``FLOATLINE_HOSE_DURATION`` shortens it for a quick look).
+Reports the real-time factor, the Newton iterations per step and where the time goes
+(wall time in the hydrodynamic hook, in the wave kinematics and in the rest).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+
+from benchmarks.hose_model import hose_case
+from benchmarks.registry import benchmark
+from floatline.analysis.dynamic import solve_dynamic
+from floatline.analysis.static import solve_static
+
+DURATION = float(os.environ.get("FLOATLINE_HOSE_DURATION", "600"))
+DT = 0.1
+
+
+def _timed(obj: object, name: str, bucket: dict[str, float]) -> None:
+    """Wrap ``obj.name`` to add its wall time to ``bucket[name]``."""
+    inner = getattr(obj, name)
+
+    def wrapper(*args: object, **kwargs: object) -> object:
+        t0 = time.perf_counter()
+        try:
+            return inner(*args, **kwargs)
+        finally:
+            bucket[name] = bucket.get(name, 0.0) + time.perf_counter() - t0
+
+    setattr(obj, name, wrapper)
+
+
+@benchmark("hose-200", repeat=1, items=DURATION, unit="simulated s", warmup=False,
+           note="target >= 100x real time on one core")
+def _hose() -> object:
+    case = hose_case()
+    start = solve_static(case.calm).state
+    # Warm the compiled kernels and caches with a few steps before timing.
+    solve_dynamic(case.system, 5 * DT, DT, state=start)
+    bucket: dict[str, float] = {}
+    _timed(case.coupling, "evaluate", bucket)
+    _timed(case.coupling.sea.sea, "kinematics", bucket)
+    _timed(case.coupling.sea.sea, "elevation", bucket)
+
+    def run() -> dict[str, float]:
+        bucket.clear()
+        t0 = time.perf_counter()
+        history = solve_dynamic(case.system, DURATION, DT, state=start, output_every=50)
+        wall = time.perf_counter() - t0
+        waves = bucket.get("kinematics", 0.0) + bucket.get("elevation", 0.0)
+        hook = bucket.get("evaluate", 0.0)
+        return {
+            "real_time_factor": DURATION / wall,
+            "wall_s": wall,
+            "newton_iterations_per_step": float(np.mean(history.iterations)),
+            "step_halvings": float(len(history.events)),
+            "share_wave_kinematics": waves / wall,
+            "share_hydro_hook_without_waves": (hook - waves) / wall,
+            "share_structure_and_solver": (wall - hook) / wall,
+        }
+
+    return run

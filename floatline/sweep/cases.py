@@ -304,9 +304,9 @@ def _split_path(path: str) -> list[str | int]:
 
 def _case_problems(exc: ModelFileError, name: str, locs: dict[str, list[str | int]],
                    values: dict[str, Any], origins: dict[str, str], base: Located,
-                   model_name: str) -> list[str]:
-    """The model layer's problems of a case, told in terms of the sweep."""
-    out: list[str] = []
+                   model_name: str) -> list[tuple[str, str]]:
+    """The model layer's problems of a case, told in terms of the sweep: (case, message)."""
+    out: list[tuple[str, str]] = []
     paths = {k: format_path(loc) for k, loc in locs.items()}
     for p in exc.problems:
         key = None
@@ -316,14 +316,29 @@ def _case_problems(exc: ModelFileError, name: str, locs: dict[str, list[str | in
                 break
         if key is not None:
             deeper = f" (at {p.path})" if p.path != paths[key] else ""
-            out.append(f"case {name!r}: {key} = {values[key]!r} (from {origins[key]}){deeper}: "
-                       f"{p.message}")
+            out.append((name, f"{key} = {values[key]!r} (from {origins[key]}){deeper}: "
+                              f"{p.message}"))
         else:
             line = base.line_of(_split_path(p.path))
             given = ", ".join(f"{k} = {v!r}" for k, v in values.items())
             val = f": value {p.value!r}" if p.has_value else ""
-            out.append(f"case {name!r}: {p.path} ({model_name} line {line}){val}: {p.message}"
-                       + (f" (with {given})" if given else ""))
+            out.append((name, f"{p.path} ({model_name} line {line}){val}: {p.message}"
+                        + (f" (with {given})" if given else "")))
+    return out
+
+
+def _grouped(problems: list[tuple[str, str]], n_cases: int) -> list[str]:
+    """One line per distinct message, naming the cases that have it."""
+    by_msg: dict[str, list[str]] = {}
+    for name, msg in problems:
+        by_msg.setdefault(msg, []).append(name)
+    out = []
+    for msg, names in by_msg.items():
+        if len(names) == 1:
+            out.append(f"case {names[0]!r}: {msg}")
+        else:
+            shown = ", ".join(repr(n) for n in names[:4]) + (", ..." if len(names) > 4 else "")
+            out.append(f"{len(names)} of the {n_cases} cases ({shown}): {msg}")
     return out
 
 
@@ -394,6 +409,7 @@ def loads_sweep(text: str, source: str = "<sweep>",
 
     base_name = base_model.spec.name
     cases: list[Case] = []
+    case_problems: list[tuple[str, str]] = []
     seen: dict[str, int] = {}
     for index, (values, origins, row_name) in enumerate(combos):
         all_values = {**fixed, **values}
@@ -418,16 +434,12 @@ def loads_sweep(text: str, source: str = "<sweep>",
         seen[name] = index
         data = copy.deepcopy(base_located.data)
         locs: dict[str, list[str | int]] = {}
-        bad = False
         for key, value in all_values.items():
             try:
                 locs[key] = apply_override(data, key, value)
             except ValueError as exc:
-                problems.append(f"case {name!r}: {key} = {value!r} (from {all_origins[key]}): "
-                                f"{exc}")
-                bad = True
-        if bad:
-            continue
+                case_problems.append((name, f"{key} = {value!r} (from {all_origins[key]}): "
+                                            f"{exc}"))
         if "name" not in all_values:
             data["name"] = f"{base_name}-{name}"
         given = "; ".join(f"{k} = {v!r}" for k, v in all_values.items())
@@ -435,13 +447,22 @@ def loads_sweep(text: str, source: str = "<sweep>",
                      f" with {given or 'no overrides'}\n"
                      + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100))
         try:
-            loads_model(text_case, f"{name}.yaml", model_dir)
+            case_model = loads_model(text_case, f"{name}.yaml", model_dir)
         except ModelFileError as exc:
-            problems.extend(_case_problems(exc, name, locs, all_values, all_origins,
+            case_problems.extend(_case_problems(exc, name, locs, all_values, all_origins,
                                            base_located, model_path.name))
+            continue
+        wanted = spec.statistics.variables or []
+        missing = [v for v in wanted if v not in case_model.spec.output.variables]
+        if missing:
+            case_problems.append((name, f"statistics.variables (line "
+                                  f"{located.line_of(['statistics', 'variables'])}): {missing} "
+                                  "are not written by the model: expected some of its "
+                                  f"output.variables {list(case_model.spec.output.variables)}"))
             continue
         params = {k: values[k] if k in values else _get(base_located.data, k) for k in keys}
         cases.append(Case(index, name, params, all_origins, text_case))
+    problems.extend(_grouped(case_problems, len(combos)))
     if problems:
         raise SweepFileError(source, problems)
     return Sweep(spec, source, model_path, model_dir, out_dir, cases, keys, fixed)

@@ -4,7 +4,8 @@ Each case is one task: :func:`run_case` takes the case's model text and writes, 
 folder ``<output_dir>/cases``,
 
 - ``<case>.nc``: its results file (crash-safe, as :func:`floatline.model.run.run_built` writes);
-- ``<case>.stats.nc``: its statistics (:func:`floatline.results.statistics`);
+- ``<case>.stats.h5``: its statistics (:func:`floatline.results.statistics`, stored by
+  :func:`floatline.sweep.store.save_dataset`);
 - ``<case>.json``: its status record -- ``running`` when it starts (with the worker's host and
   pid), ``complete`` or ``failed`` (with the error and traceback) at the end, the model's
   SHA-256, wall time and number of steps. The record is replaced atomically and written last,
@@ -42,6 +43,7 @@ from typing import Any
 import xarray as xr
 
 from floatline.sweep.cases import Case, Sweep
+from floatline.sweep.store import results_complete, save_dataset
 
 __all__ = ["THREAD_ENV", "CaseTask", "case_state", "run_case", "run_sweep"]
 
@@ -108,7 +110,7 @@ class CaseTask:
 
     @property
     def stats_path(self) -> Path:
-        return self.path(".stats.nc")
+        return self.path(".stats.h5")
 
     @property
     def record_path(self) -> Path:
@@ -145,13 +147,7 @@ def _write_statistics(task: CaseTask) -> None:
         stats = statistics(ds, list(task.variables) if task.variables else None,
                            time_range=task.time_range).load()
     stats.attrs["case"] = task.name
-    tmp = task.stats_path.with_name(f".{task.stats_path.name}.tmp-{os.getpid()}")
-    try:
-        stats.to_netcdf(tmp, engine="h5netcdf")
-        os.replace(tmp, task.stats_path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+    save_dataset(stats, task.stats_path)
 
 
 def run_case(task: CaseTask) -> dict[str, Any]:
@@ -203,8 +199,6 @@ def case_state(task: CaseTask) -> tuple[str, dict[str, Any] | None]:
     complete but its statistics were made with other settings. ``failed``: the record is a
     failure of this same model text.
     """
-    from floatline.results import open_results
-
     rec = read_record(task.record_path)
     if rec is None or rec.get("model_sha256") != task.sha256:
         return TODO, rec
@@ -213,13 +207,7 @@ def case_state(task: CaseTask) -> tuple[str, dict[str, Any] | None]:
         return FAILED, rec
     if status != COMPLETE or not task.results_path.is_file():
         return TODO, rec
-    try:
-        with open_results(task.results_path) as ds:
-            ok = (ds.attrs.get("file_state") == "complete"
-                  and ds.attrs.get("model_sha256") == task.sha256)
-    except (OSError, ValueError):
-        ok = False
-    if not ok:
+    if not results_complete(task.results_path, task.sha256):
         return TODO, rec
     if rec.get("statistics_key") != task.statistics_key or not task.stats_path.is_file():
         return "stale_statistics", rec

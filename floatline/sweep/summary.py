@@ -23,6 +23,7 @@ import numpy as np
 import xarray as xr
 
 from floatline.sweep.cases import Sweep
+from floatline.sweep.store import load_dataset
 
 __all__ = ["CASE", "build_summary", "case_extremes", "write_summary"]
 
@@ -59,8 +60,7 @@ def build_summary(sweep: Sweep, tasks: list[Any], records: dict[str, dict[str, A
         rec = records.get(task.name) or {}
         if rec.get("status") != "complete" or not task.stats_path.is_file():
             continue
-        with xr.open_dataset(task.stats_path, engine="h5netcdf") as ds:
-            stats = ds.load()
+        stats = load_dataset(task.stats_path)
         stats.attrs = {}
         parts.append(stats)
         done.append(task.name)

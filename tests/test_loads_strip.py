@@ -315,3 +315,32 @@ def test_bad_pose_is_rejected_with_the_shape_expected() -> None:
                           Sea.still_water(), 0.0)
     with pytest.raises(ValueError, match="cd_y"):
         HydroProperties(Circle(1.0), _NoRadiation(), cd_y=-1.0)
+
+
+def test_full_model_deeply_submerged_circle_uses_the_infinite_fluid_added_mass(tmp_path) -> None:
+    """Frank table deep row: a33 → ρπR² (potential flow, unbounded fluid), B → 0."""
+    from floatline.hydro2d import ImmersionTable
+    from floatline.loads import FrankRadiation
+
+    radius = 0.3
+    section = Circle(2 * radius)
+    table = ImmersionTable.build(section, 1.2, rho=RHO, g=G, cache_dir=tmp_path)
+    props = HydroProperties(section, FrankRadiation(table), cd_y=0.0, cd_z=0.0, rho=RHO,
+                            gravity=G)
+    sea = Sea.regular(0.4, 2 * math.pi / 1.2, wave_zone="airy", gravity=G, water_density=RHO)
+    depth_c = -20 * radius
+    loads = sub_element_loads(props, np.array([[0.0, 0.0, depth_c]]), np.eye(3)[None],
+                              np.zeros((1, 3)), sea, 0.9)
+    infinite = RHO * math.pi * radius**2
+    # At depth 20 R the free-surface image changes the added mass by about (R/2d)² = 0.06 %
+    # and the table stops at its deepest row (a few radii): 1 % covers both.
+    assert loads.radiation.a33[0] == pytest.approx(infinite, rel=0.01)
+    assert loads.radiation.a22[0] == pytest.approx(infinite, rel=0.01)
+    # Damping decays as e^{-2Kd}; the table's deepest row lies 2.5/K deep, where that is
+    # below 1 %: so B33 < 1 % of ρ ω π R².
+    assert abs(loads.radiation.b33[0]) < 0.01 * infinite * 1.2
+    # And the diffraction force is then (A33) u̇ + B33 u with that coefficient.
+    _, _, _, _, dw = _airy_deep(0.2, 1.2, 0.0, depth_c, 0.9)
+    rad = loads.radiation
+    expected = rad.a33[0] * dw + rad.b33[0] * loads.fluid_velocity[0, 2]
+    assert loads.diffraction[0, 2] == pytest.approx(expected, rel=1e-9)

@@ -36,7 +36,7 @@ from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
 from floatline.fem.extra_terms import Contribution, ElementMatrices
 from floatline.fem.structure import NDOF, State, Structure
-from floatline.loads import HydroProperties, SubElementLoads, sub_element_loads
+from floatline.loads import HydroProperties, SubElementLoads, ValidityMonitor, sub_element_loads
 from floatline.loads.end_pressure import element_axial_end_force
 from floatline.loads.strip import SeaState, immersed_points
 
@@ -389,6 +389,21 @@ class HydroCoupling:
             r_dofs = np.array([3, half + 3])
             k_roll_local[:, r_dofs[:, None], r_dofs[None, :]] = kr_el
         return k_z_global, k_roll_local
+
+    def check_validity(self, state: State, t: float, monitor: ValidityMonitor) -> list[int]:
+        """Warn (once per element, through ``monitor``) where a wet sub-element's pitch or
+        roll relative to the wave surface exceeds the seed's ±30° (§5); returns the beam
+        elements newly warned about. Meant for output steps, not every iteration."""
+        new: list[int] = []
+        for es in self.sets:
+            if es.kind != "beam" or es.kind not in self.last:
+                continue
+            _, sub_frame = self._frames(es, state)
+            centre, _ = self._sub_points(es, state)
+            wet = self.last[es.kind].area > 0.0
+            new += monitor.check_inclination(es.layout.element, sub_frame, centre, wet,
+                                             self.sea, t)
+        return new
 
     def hydro_state(self, kind: str = "beam") -> HydroState:
         """The hydrodynamic state of the last evaluation (z_rel, areas, per-term forces)."""

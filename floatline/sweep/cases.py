@@ -20,10 +20,12 @@ from hashlib import sha256
 from pathlib import Path
 from typing import Any
 
+import pydantic
 import yaml
 
-from floatline.model import ModelFileError, load_model, loads_model
+from floatline.model import Model, ModelFileError, load_model, loads_model
 from floatline.model.errors import format_path
+from floatline.model.schema import ModelFile
 from floatline.model.yamlio import Located, load_yaml
 from floatline.sweep.schema import SweepFile, SweepFileError, parse_key, validate_sweep_text
 
@@ -176,7 +178,7 @@ _FIELD = re.compile(r"\{([^{}:]*)(?::([^{}]*))?\}")
 
 def _resolve_field(name: str, keys: list[str], fixed: list[str]) -> str:
     """The key path (or ``index``) that a field of the case-name pattern stands for."""
-    if name == "index":
+    if name in ("index", "case"):
         return name
     try:
         norm = normalise_key(name)
@@ -327,6 +329,27 @@ def _case_problems(exc: ModelFileError, name: str, locs: dict[str, list[str | in
     return out
 
 
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+def _check_case(data: Any, text: str, name: str, model_dir: Path) -> Model:
+    """The case as a :class:`~floatline.model.Model`, checked by the model layer.
+
+    The schema is applied to the data directly and the mesh built from it (the YAML text is
+    ``data`` dumped, so parsing it gives the same data); only when that finds a problem is
+    the text parsed and checked again by :func:`~floatline.model.loads_model`, whose
+    :class:`~floatline.model.ModelFileError` locates every problem. Parsing YAML in pure
+    Python is what a case costs most (about 40 ms for the tiny test model), and a valid case
+    needs none.
+    """
+    source = f"{name}.yaml"
+    try:
+        spec = ModelFile.model_validate(data)
+        return Model(spec, text, model_dir / source, None, source)
+    except (pydantic.ValidationError, ModelFileError):
+        return loads_model(text, source, model_dir)
+
+
 def _grouped(problems: list[tuple[str, str]], n_cases: int) -> list[str]:
     """One line per distinct message, naming the cases that have it."""
     by_msg: dict[str, list[str]] = {}
@@ -393,8 +416,13 @@ def loads_sweep(text: str, source: str = "<sweep>",
             combos.append((v, o, row_name))
     n = len(combos)
     pattern = spec.case_name
+    has_case_column = any(row_name is not None for _, _, row_name in combos)
+    width = max(3, len(str(n - 1)))
     if pattern is None:
-        pattern = f"case{{index:0{max(3, len(str(n - 1)))}d}}"
+        if has_case_column:
+            pattern = "{case}" if not spec.grid else f"{{case}}_{{index:0{width}d}}"
+        else:
+            pattern = f"case{{index:0{width}d}}"
     fields: dict[str, str] = {}
     try:
         for m in _FIELD.finditer(pattern):
@@ -414,14 +442,11 @@ def loads_sweep(text: str, source: str = "<sweep>",
     for index, (values, origins, row_name) in enumerate(combos):
         all_values = {**fixed, **values}
         all_origins = {**fixed_origin, **origins}
-        if row_name is not None and spec.case_name is None:
-            raw = row_name
-        else:
-            try:
-                raw = _format_name(pattern, index, all_values)
-            except (ValueError, TypeError) as exc:
-                problems.append(f"case {index}: case_name {spec.case_name!r}: {exc}")
-                continue
+        try:
+            raw = _format_name(pattern, index, {**all_values, "case": row_name or ""})
+        except (ValueError, TypeError) as exc:
+            problems.append(f"case {index}: case_name {pattern!r}: {exc}")
+            continue
         name = sanitise(raw)
         if not name:
             problems.append(f"case {index}: the name {raw!r} has no file-name safe characters")
@@ -445,9 +470,10 @@ def loads_sweep(text: str, source: str = "<sweep>",
         given = "; ".join(f"{k} = {v!r}" for k, v in all_values.items())
         text_case = (f"# case {name!r} of sweep {spec.name!r} ({source}): {model_path.name}"
                      f" with {given or 'no overrides'}\n"
-                     + yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=100))
+                     + yaml.dump(data, Dumper=_DUMPER, sort_keys=False, allow_unicode=True,
+                                 width=100))
         try:
-            case_model = loads_model(text_case, f"{name}.yaml", model_dir)
+            case_model = _check_case(data, text_case, name, model_dir)
         except ModelFileError as exc:
             case_problems.extend(_case_problems(exc, name, locs, all_values, all_origins,
                                            base_located, model_path.name))

@@ -100,8 +100,9 @@ class SweepFile(_Strict):
     case_name: str | None = Field(
         None, description="Pattern of the case names: '{key}' is replaced by the case's value "
         "of that key path (or of its last part when that is unambiguous), '{index}' by the "
-        "case number; format specs as in Python ('{hs:.1f}', '{index:03d}'). Default "
-        "'case{index:0Nd}'.",
+        "case number, '{case}' by the table's 'case' column; format specs as in Python "
+        "('{hs:.1f}', '{index:03d}'). Default 'case{index:03d}', or the table's 'case' "
+        "column ('{case}', '{case}_{index:03d}' with a grid).",
     )
     overrides: dict[str, Any] = Field(
         default_factory=dict, description="Key path -> value, applied to every case."

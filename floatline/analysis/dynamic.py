@@ -40,6 +40,7 @@ from floatline.analysis.newton import (
     norm,
 )
 from floatline.fem.assembly import Factorization, SingularMatrixError
+from floatline.fem.bar import CollapsedElementError
 from floatline.fem.structure import State
 from floatline.fem.system import Evaluation, FESystem
 
@@ -177,7 +178,10 @@ class _Stepper:
             acc1 = acc0 + c_m * dd
             np.copyto(sa, acc1, where=free)
             np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
-            ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True)
+            try:
+                ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True)
+            except CollapsedElementError:
+                return False, s, g_n, it, norms
             inertia = sysm.matvec(ev.mass, sa)
             g = ev.f_int - ev.f_ext + sysm.damping_force(ev, sv)
             r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)

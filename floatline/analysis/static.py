@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 
 from floatline.analysis.newton import ConvergenceError, NewtonOptions, Norms, correction_norms
 from floatline.fem.assembly import SingularMatrixError
+from floatline.fem.bar import CollapsedElementError
 from floatline.fem.structure import State
 from floatline.fem.system import Evaluation, FESystem
 
@@ -88,7 +89,10 @@ def newton_static(
         g0 = float(du @ r)
         trial = state.copy()
         system.apply_increment(trial, du)
-        ev_new = system.evaluate(trial, t, load_factor)
+        try:
+            ev_new = system.evaluate(trial, t, load_factor)
+        except CollapsedElementError:
+            return False, it, norms
         s = 1.0
         if options.line_search and g0 > 0.0:
             # energy line search (Crisfield 1991, sec. 9.3): shorten the step while it
@@ -100,7 +104,10 @@ def newton_static(
                 s = float(np.clip(s * g0 / (g0 - g), 0.1 * s, 0.9 * s))
                 trial = state.copy()
                 system.apply_increment(trial, s * du)
-                ev_new = system.evaluate(trial, t, load_factor)
+                try:
+                    ev_new = system.evaluate(trial, t, load_factor)
+                except CollapsedElementError:
+                    return False, it, norms
         _copy_into(state, trial)
         ev = ev_new
         norms = _norms(system, ev, s * du)

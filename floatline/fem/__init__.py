@@ -7,7 +7,7 @@ pattern. See ``docs/fem.md`` for the formulation and the conventions.
 """
 
 from floatline.fem.assembly import Assembler, Factorization, SingularMatrixError
-from floatline.fem.bar import BarElements, BarKinematics
+from floatline.fem.bar import BarElements, BarKinematics, CollapsedElementError
 from floatline.fem.beam import BeamElements, BeamForces, BeamKinematics, section_forces
 from floatline.fem.extra_terms import Contribution, ElementMatrices, ExtraTerms
 from floatline.fem.loads import Gravity, NodalLoads
@@ -53,6 +53,7 @@ __all__ = [
     "BeamForces",
     "BeamKinematics",
     "BeamSection",
+    "CollapsedElementError",
     "Contribution",
     "ElementMatrices",
     "Evaluation",

@@ -23,6 +23,10 @@ from floatline.fem.engine import NUMBA_AVAILABLE
 FloatArray = NDArray[np.float64]
 
 
+class CollapsedElementError(ValueError):
+    """An element's two nodes coincide during the iterations (a diverging Newton step)."""
+
+
 @dataclass(frozen=True)
 class BarKinematics:
     """Current direction, length and axial force of every bar.
@@ -113,7 +117,7 @@ class BarElements:
         d = position[self.connectivity[:, 1]] - position[self.connectivity[:, 0]]
         l = np.linalg.norm(d, axis=1)
         if np.any(l <= 0.0):
-            raise ValueError("a bar element has collapsed to zero length")
+            raise CollapsedElementError("a bar element has collapsed to zero length")
         e = d / l[:, None]
         tension = self.ea * (l / self.length0 - 1.0)
         slack = self.no_compression & (tension < 0.0)
@@ -154,7 +158,7 @@ class BarElements:
                 k,
             )
             if np.any(length <= 0.0):
-                raise ValueError("a bar element has collapsed to zero length")
+                raise CollapsedElementError("a bar element has collapsed to zero length")
             kin_n = BarKinematics(direction, length, self.length0, tension, slack)
             return kin_n, f, (k if tangent else None)
         if eng != "numpy":

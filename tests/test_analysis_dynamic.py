@@ -222,17 +222,26 @@ def test_time_integration_converges_at_second_order(alpha):
     assert slope == pytest.approx(2.0, abs=0.25)
 
 
-def test_prescribed_base_motion_matches_the_ode():
+@pytest.mark.parametrize("kind", ["harmonic", "table"])
+def test_prescribed_base_motion_matches_the_ode(kind):
     """Anchor moved as A sin(W t): m q'' = -k (q - u_b), compared with solve_ivp.
 
     Newmark at 100 steps per period has a phase error ~ (omega dt)^2 / 12 ~ 3e-4 per
-    radian; 2 % of the response amplitude over two periods covers it.
+    radian; 2 % of the response amplitude over two periods covers it. The table variant
+    (vessel motion as a time series, 0.01 s samples, cubic spline) must do the same.
     """
     k, mass, amp, big_w = 100.0, 1.0, 0.01, 6.0
     st, sup = _oscillator(k, mass)
-    motion = HarmonicMotion(
-        amplitude=[amp, 0, 0, 0, 0, 0], omega=big_w, phase=[-np.pi / 2, 0, 0, 0, 0, 0]
-    )
+    if kind == "harmonic":
+        motion = HarmonicMotion(
+            amplitude=[amp, 0, 0, 0, 0, 0], omega=big_w, phase=[-np.pi / 2, 0, 0, 0, 0, 0]
+        )
+    else:
+        tt = np.arange(0.0, 2.5, 0.01)
+        table = np.zeros((tt.size, 6))
+        table[:, 0] = amp * np.sin(big_w * tt)
+        motion = TabulatedMotion(tt, table)
+
     sup = sup.prescribe(0, motion, dofs=["ux"])
     sysm = FESystem(st, sup)
     t_end = 2.0

@@ -51,11 +51,6 @@ class BarKinematics:
     tension: FloatArray
     slack: NDArray[np.bool_]
 
-    @property
-    def frame_x(self) -> FloatArray:
-        """Alias of ``direction`` (the bar's i1)."""
-        return self.direction
-
 
 class BarElements:
     """A set of bar elements.

@@ -145,3 +145,13 @@ def test_lumped_mass_frequencies_converge_to_the_closed_form():
     md = natural_modes(FESystem(st, sup, mass="lumped"), n_modes=2)
     exact = (np.pi / LENGTH) ** 2 * np.sqrt(EI / M)
     assert md.omega == pytest.approx(np.full(2, exact), rel=5e-3)
+
+
+def test_sparse_shift_invert_path_agrees_with_the_dense_one():
+    """Shift-invert eigsh (used above 1,500 free DOF) finds the same modes (1e-8 rel.),
+    rigid-body modes included thanks to the small negative shift."""
+    st = _beam(10)
+    dense = natural_modes(FESystem(st), n_modes=9)
+    sparse = natural_modes(FESystem(st), n_modes=9, dense_limit=0)
+    assert sparse.omega[6:] == pytest.approx(dense.omega[6:], rel=1e-8)
+    assert np.all(sparse.omega[:6] < 1e-3 * dense.omega[6])

@@ -1,0 +1,207 @@
+"""Sweeps on a LocalCluster of two worker processes: the summary against single runs of the
+same cases, a failed case that does not stop the others, a worker killed mid-sweep, and
+re-runs that recompute nothing (or only what is missing).
+
+The reference of the summary is each case run on its own in this process: the model file
+edited with plain ``yaml`` and dictionary indexing (not the sweep's override code), run with
+:meth:`floatline.model.Model.run` and summarised with :func:`floatline.results.statistics`.
+The cases are the tiny test pipe for 2 s of simulated time (20 steps), so that the whole
+module runs in well under a minute on two shared cores.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import threading
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from floatline.model import loads_model
+from floatline.results import open_results, statistics
+from floatline.sweep import load_sweep, run_sweep
+from floatline.sweep.runner import THREAD_ENV, read_record, tasks_of
+
+distributed = pytest.importorskip("distributed")
+
+ROOT = Path(__file__).resolve().parent.parent
+TINY = ROOT / "tests" / "models" / "tiny_pipe.yaml"
+DURATION = 2.0
+ROWS = [  # (wave height [m], direction [deg], static Newton iterations or None)
+    (0.5, 0, None),
+    (1.0, 90, None),
+    (1.0, 0, None),
+    (0.5, 0, 1),  # one Newton iteration per load step: the static analysis cannot converge
+]
+
+SWEEP = f"""\
+name: tiny-waves
+model: {TINY}
+case_name: "h{{height}}_d{{direction_deg}}_{{index}}"
+overrides:
+  analysis.dynamic.duration: {DURATION}
+table:
+""" + "".join(
+    f"  - {{environment.waves.height: {h}, environment.waves.direction_deg: {d}"
+    + (f", analysis.static.max_iterations: {n}" if n is not None else "") + "}\n"
+    for h, d, n in ROWS
+)
+
+
+@pytest.fixture(scope="module")
+def client() -> Any:
+    cluster = distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                       env=dict(THREAD_ENV), dashboard_address=None,
+                                       silence_logs=40)
+    c = distributed.Client(cluster)
+    yield c
+    c.close()
+    cluster.close()
+
+
+@pytest.fixture(scope="module")
+def sweep_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    path = tmp_path_factory.mktemp("sweep") / "tiny.yaml"
+    path.write_text(SWEEP)
+    return path
+
+
+@pytest.fixture(scope="module")
+def first(client: Any, sweep_file: Path) -> tuple[xr.Dataset, Path]:
+    """The sweep run once on the cluster: (summary, output folder)."""
+    records: list[dict[str, Any]] = []
+    summary = run_sweep(sweep_file, client=client, progress=records.append)
+    assert len(records) == len(ROWS)  # the progress callback saw every case finish
+    return summary, sweep_file.parent / "tiny"
+
+
+def _single_run_statistics(height: float, direction: float) -> xr.Dataset:
+    data = yaml.safe_load(TINY.read_text())
+    data["environment"]["waves"]["height"] = height
+    data["environment"]["waves"]["direction_deg"] = direction
+    data["analysis"]["dynamic"]["duration"] = DURATION
+    ds = loads_model(yaml.safe_dump(data), "single.yaml", TINY.parent).run()
+    return statistics(ds)
+
+
+def test_summary_matches_single_runs(first: tuple[xr.Dataset, Path]) -> None:
+    summary, out = first
+    assert summary.sizes["case"] == len(ROWS)
+    assert list(summary["status"].values) == ["complete"] * 3 + ["failed"]
+    np.testing.assert_array_equal(summary["environment.waves.height"].values,
+                                  [h for h, _, _ in ROWS])
+    # cases 0 and 1 (a head-sea and a beam-sea case) run again alone, here
+    for i in (0, 1):
+        h, d, _ = ROWS[i]
+        ref = _single_run_statistics(h, d)
+        got = summary.isel(case=i)
+        assert set(ref.data_vars) <= set(summary.data_vars)
+        for name in ref.data_vars:
+            # The same code and inputs in another process: only the summation order of a
+            # multithreaded BLAS could differ (the workers use one thread). A different
+            # rounding can change a Newton iteration count, which moves the result by at
+            # most the solver's force tolerance (1e-6 relative); 1e-5 of the variable's
+            # range (plus 1e-12 absolute for exact zeros) covers that with margin.
+            r = np.asarray(ref[name].values, dtype=float)
+            g = np.asarray(got[name].values, dtype=float)
+            scale = np.nanmax(np.abs(r)) if np.isfinite(r).any() else 0.0
+            np.testing.assert_allclose(g, r, rtol=0, atol=1e-5 * scale + 1e-12,
+                                       err_msg=f"case {i}, {name}")
+    # the model text in each results file holds the case's values (read with plain yaml)
+    for i, (h, d, _) in enumerate(ROWS[:3]):
+        rfile = out / str(summary["results_file"].values[i])
+        with open_results(rfile) as ds:
+            data = yaml.safe_load(ds.attrs["model_text"])
+            assert ds.attrs["file_state"] == "complete"
+        assert data["environment"]["waves"]["height"] == h
+        assert data["environment"]["waves"]["direction_deg"] == d
+        assert data["analysis"]["dynamic"]["duration"] == DURATION
+    # the summary file on disk is the returned summary
+    with xr.open_dataset(out / "summary.nc", engine="h5netcdf") as disk:
+        xr.testing.assert_identical(disk.load().drop_attrs(), summary.drop_attrs())
+
+
+def test_failed_case_records_its_error(first: tuple[xr.Dataset, Path]) -> None:
+    summary, out = first
+    assert summary.attrs["n_failed"] == 1 and summary.attrs["n_complete"] == 3
+    assert "ConvergenceError" in str(summary["error"].values[3])
+    assert np.isnan(summary["effective_tension"].values[3]).all()
+    rec = read_record(out / "cases" / f"{summary['case'].values[3]}.json")
+    assert rec is not None and rec["status"] == "failed"
+    assert "static equilibrium did not converge" in rec["error"] and rec["traceback"]
+
+
+def test_rerun_recomputes_nothing_then_only_what_is_missing(
+    client: Any, sweep_file: Path, first: tuple[xr.Dataset, Path]
+) -> None:
+    summary0, out = first
+    cases = out / "cases"
+    stamps = {p.name: p.stat().st_mtime_ns for p in cases.glob("*.nc")}
+    again = run_sweep(sweep_file, client=client, retry_failed=False)
+    assert again.attrs["cases_run"] == 0 and again.attrs["cases_skipped"] == len(ROWS)
+    assert {p.name: p.stat().st_mtime_ns for p in cases.glob("*.nc")} == stamps
+    xr.testing.assert_identical(again.drop_attrs(), summary0.drop_attrs())
+
+    # as if the client had crashed: one case without a record, one left 'running'
+    names = [str(n) for n in summary0["case"].values]
+    (cases / f"{names[0]}.json").unlink()
+    rec = read_record(cases / f"{names[1]}.json")
+    assert rec is not None
+    rec["status"] = "running"
+    (cases / f"{names[1]}.json").write_text(json.dumps(rec))
+    third = run_sweep(sweep_file, client=client, retry_failed=False)
+    assert third.attrs["cases_run"] == 2
+    after = {p.name: p.stat().st_mtime_ns for p in cases.glob("*.nc")}
+    changed = sorted(k for k in stamps if after[k] != stamps[k])
+    assert changed == sorted([f"{names[0]}.nc", f"{names[1]}.nc"])
+    assert list(third["status"].values) == ["complete"] * 3 + ["failed"]
+
+
+def test_worker_killed_mid_sweep(client: Any, sweep_file: Path,
+                                 first: tuple[xr.Dataset, Path], tmp_path: Path) -> None:
+    summary0, _ = first
+    sweep = load_sweep(sweep_file)
+    out = tmp_path / "killed"
+    pids = set(client.run(os.getpid).values())
+    assert len(pids) == 2
+    result: dict[str, Any] = {}
+
+    def go() -> None:
+        try:
+            result["summary"] = run_sweep(sweep, client=client, output_dir=out)
+        except BaseException as exc:  # pragma: no cover - reported below
+            result["error"] = exc
+
+    thread = threading.Thread(target=go)
+    thread.start()
+    killed: tuple[str, int] | None = None
+    deadline = time.monotonic() + 60.0
+    while killed is None and thread.is_alive() and time.monotonic() < deadline:
+        for task in tasks_of(sweep, output_dir=out):
+            rec = read_record(task.record_path)
+            if rec and rec.get("status") == "running" and rec.get("pid") in pids:
+                os.kill(int(rec["pid"]), signal.SIGKILL)
+                killed = (task.name, int(rec["pid"]))
+                break
+        time.sleep(0.02)
+    thread.join(120.0)
+    assert not thread.is_alive()
+    assert "error" not in result, result.get("error")
+    assert killed is not None, "no case was seen running"
+    summary = result["summary"]
+    # every case ran to its end; the killed one again, in another process
+    assert list(summary["status"].values) == list(summary0["status"].values)
+    rec = read_record(out / "cases" / f"{killed[0]}.json")
+    assert rec is not None and rec["pid"] != killed[1]
+    # and the sweep's figures equal those of the undisturbed sweep (same cases, same code)
+    for name in ("effective_tension", "position", "z_rel", "bending_moment"):
+        np.testing.assert_allclose(summary[name].values, summary0[name].values, rtol=0,
+                                   atol=1e-5 * float(np.nanmax(np.abs(summary0[name].values))),
+                                   err_msg=name)  # tolerance: as in the single-run test

@@ -57,7 +57,8 @@ def test_invalid_model_exits_with_the_problems(tmp_path: Path) -> None:
 def test_plot_writes_pngs(tmp_path: Path) -> None:
     out = tmp_path / "r.nc"
     assert runner.invoke(app, ["run", str(TINY), "-o", str(out), "--no-progress"]).exit_code == 0
-    result = runner.invoke(app, ["plot", str(out), "--time", "0", "--time", "0.4"])
+    result = runner.invoke(app, ["plot", str(out), "--time", "0", "--time", "0.4",
+                                 "--var", "effective_tension", "--var", "z_rel"])
     assert result.exit_code == 0, result.output
     names = sorted(p.name for p in tmp_path.glob("*.png"))
     assert "r_envelopes.png" in names and "r_time_series.png" in names

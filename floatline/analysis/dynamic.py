@@ -186,12 +186,9 @@ class _Stepper:
             g = ev.f_int - ev.f_ext + sysm.damping_force(ev, sv)
             r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
             ref = max(norm(ev.f_ext), norm(ev.f_int), norm(inertia), ev.load_norm)
-            norms = Norms(norm(r), ref, du_t, du_r)
-
-            if not np.isfinite(norms.residual):
-                return False, s, g, it, norms
-            if it > 1 and norms.converged(self.opts, sysm.length_scale):
-                return True, s, g, it - 1, norms
+            res = norm(r)
+            if not np.isfinite(res):
+                return False, s, g, it, Norms(res, ref, du_t, du_r)
             need = (
                 self.factor is None
                 or not self.opts.modified
@@ -205,15 +202,22 @@ class _Stepper:
                 except SingularMatrixError as exc:
                     self.factor = None
                     log.debug("singular effective tangent at t = %g: %s", t1, exc)
-                    return False, s, g, it, norms
+                    return False, s, g, it, Norms(res, ref, du_t, du_r)
                 self.factor_dt = dt
-            last_res = norms.residual
+            last_res = res
             assert self.factor is not None
             delta = self.factor.solve(r) * freef
             du_t, du_r = correction_norms(delta, free)
+            norms = Norms(res, ref, du_t, du_r)
             if not (np.isfinite(du_t) and np.isfinite(du_r)):
                 return False, s, g, it, norms
+            # converged: this (evaluated) iterate has a small residual and the correction
+            # it would receive is small; it is accepted as it is, so that g, the state's
+            # kinematics and the hook's last evaluation all belong to the accepted state
+            if norms.converged(self.opts, sysm.length_scale):
+                return True, s, g, it - 1, norms
             dd += delta
+
             sysm.apply_increment(s, delta)
 
         return False, s, g, self.opts.max_iterations, norms

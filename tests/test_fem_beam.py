@@ -20,7 +20,7 @@ from floatline.fem import (
     n_w,
     section_forces,
 )
-from floatline.fem.rotations import inverse_tangent_operator, moment_correction
+from floatline.fem.rotations import inverse_tangent_operator, moment_correction, tangent_operator
 
 
 def _element(timoshenko: bool = False) -> BeamElements:
@@ -173,6 +173,10 @@ def test_rotation_maps_and_operators():
     w = (r1 - r0) / e @ r0.T
     spin = np.array([w[2, 1], w[0, 2], w[1, 0]])
     assert np.allclose(inverse_tangent_operator(t[None])[0] @ spin, d, atol=1e-5)
+    assert np.allclose(tangent_operator(t[None])[0] @ d, spin, atol=1e-5)
+    assert np.allclose(
+        tangent_operator(t[None])[0] @ inverse_tangent_operator(t[None])[0], np.eye(3)
+    )
     m = rng.normal(size=3)
 
     def f(x):

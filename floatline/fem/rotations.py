@@ -111,6 +111,23 @@ def log_so3(r: FloatArray) -> FloatArray:
     return (q[:, 1:] * factor[:, None]).reshape(shape + (3,))
 
 
+def tangent_operator(theta: FloatArray) -> FloatArray:
+    """``T_s(theta)``: the left spin of ``R = exp(skew(theta))``, ``dR R^T = skew(T_s dtheta)``.
+
+    ``T_s = I + (1 - cos a)/a^2 S + (a - sin a)/a^3 S^2`` with ``S = skew(theta)``.
+    """
+    theta = np.asarray(theta, dtype=float)
+    a2 = np.einsum("...i,...i->...", theta, theta)
+    a = np.sqrt(a2)
+    small = a < _SMALL
+    a_s = np.where(small, 1.0, a)
+    c1 = np.where(small, 0.5 - a2 / 24.0, (1.0 - np.cos(a_s)) / a_s**2)
+    c2 = np.where(small, 1.0 / 6.0 - a2 / 120.0, (a_s - np.sin(a_s)) / a_s**3)
+    s = skew(theta)
+    eye = np.broadcast_to(np.eye(3), s.shape)
+    return eye + c1[..., None, None] * s + c2[..., None, None] * (s @ s)
+
+
 def inverse_tangent_operator(theta: FloatArray) -> FloatArray:
     """``T_s^{-1}(theta)``: maps a left spin ``dw`` (``dR R^T = skew(dw)``) to ``dtheta``.
 

@@ -13,7 +13,14 @@ def test_the_documented_example_runs(capsys):
     assert runnable, "docs/fem.md has no self-contained example"
     namespace: dict = {}
     exec(compile(runnable[0], str(DOC), "exec"), namespace)
-    static = namespace["static"]
-    # a 50 m pipe this flexible hangs almost straight down from its clamp: tip below -45 m
-    assert static.state.position[-1, 2] < -45.0
+    static, sec = namespace["static"], namespace["sec"]
+    # q L^3 / EI ~ 600: the pipe hangs like a chain below a bending boundary layer of length
+    # ell = (EI / q)^(1/3) at the clamp, so the tip lies deeper than L - ell and closer to
+    # the clamp's vertical than ell (an asymptotic bound, independent of the code)
+    q = sec.mass_per_length[0] * 9.80665
+    ell = (sec.eiy[0] / q) ** (1 / 3)
+    tip = static.state.position[-1]
+    assert tip[2] < -(50.0 - ell)
+    assert 0.0 < tip[0] < ell
+
     assert capsys.readouterr().out

@@ -91,8 +91,8 @@ def test_elastic_catenary_shape_and_end_forces():
     scale = np.linalg.norm(span)
     assert np.abs(p[:, 0] - xe).max() < 5e-3 * scale
     assert np.abs(p[:, 2] - ze).max() < 5e-3 * scale
-    ev = sysm.evaluate(res.state, 0.0)
-    reaction = (ev.f_int - ev.f_ext).reshape(-1, 6)
+    reaction = sysm.reactions(res.state)
+
     assert reaction[0, [0, 2]] == pytest.approx([-h, -v0], rel=5e-3)
     assert reaction[n, [0, 2]] == pytest.approx([h, v0 + w * l0], rel=5e-3)
     # the last bar carries the cable tension at its middle, s = l0 (1 - 1/(2n))

@@ -357,7 +357,18 @@ class FESystem:
         """``A x`` for a list of batched matrices (no assembly)."""
         return matvec(self.n_dof, self.groups, parts, x)
 
+    def reactions(self, state: State, t: float | None = None) -> FloatArray:
+        """Support reactions (n_node, 6) at a static state: ``f_int - f_ext`` at the
+        constrained DOF (the force the supports apply to the structure), zero elsewhere [N, N m].
+
+        Dynamic reactions also carry inertia and damping; they are not computed here.
+        """
+        st = state.copy()
+        ev = self.evaluate(st, state.time if t is None else t, 1.0, matrices=False)
+        return np.where(self.constrained, ev.f_int - ev.f_ext, 0.0).reshape(-1, 6)
+
     def damping_force(self, ev: Evaluation, v: FloatArray) -> FloatArray:
+
         """``C v`` with ``C = a0 M_s + a1 K_s`` (structure) plus the extra damping [N]."""
         out = self.matvec(ev.damping, v) if ev.damping else np.zeros(self.n_dof)
         a0, a1 = ev.rayleigh

@@ -174,6 +174,7 @@ def run_case(task: CaseTask) -> dict[str, Any]:
     }
     _write_json(task.record_path, record)
     t0 = time.perf_counter()
+    c0 = time.thread_time()
     try:
         model = loads_model(task.text, f"{task.name}.yaml", task.model_dir)
         built = model.build(task.cache_dir)
@@ -185,7 +186,8 @@ def run_case(task: CaseTask) -> dict[str, Any]:
     except Exception as exc:  # the case failed; the sweep goes on
         record.update(status=FAILED, error=f"{type(exc).__name__}: {exc}",
                       traceback=traceback.format_exc())
-    record.update(wall_time=time.perf_counter() - t0, finished=_now())
+    record.update(wall_time=time.perf_counter() - t0, cpu_time=time.thread_time() - c0,
+                  finished=_now())
     _write_json(task.record_path, record)
     return record
 

@@ -121,3 +121,41 @@ def test_static_draft_of_a_floating_pipe_matches_the_closed_form() -> None:
     assert np.allclose(ds["z_rel"].isel(time=0).values, z_expected, atol=1e-6)
     assert np.allclose(ds["immersed_area"].isel(time=0).values, mass / 1025.0, rtol=1e-5)
     assert ds.sizes["time"] == 1  # static only
+
+
+TWO_LINES = """\
+name: two
+environment: {depth: 50}
+section_types:
+  s: {structure: {type: given, mass_per_length: 10, ea: 1.0e6, ei: 1.0e3}}
+lines:
+  - {name: a, section: s, elements: 4, geometry: {type: straight, start: [0, 0, 0], end: [8, 0, 0]}}
+  - {name: b, section: s, elements: 2, geometry: {type: straight, start: a.end, end: [8, 4, 0]}}
+  - {name: c, section: s, elements: 3, geometry: {type: straight, start: [0, 6, 0], end: [8, 6, 0]}}
+connections:
+  - {nodes: [b.end, "c[-1]"]}
+"""
+
+
+def test_lines_share_referenced_and_connected_nodes() -> None:
+    # line c moved so that its last node is where b ends
+    text = TWO_LINES.replace("start: [0, 6, 0], end: [8, 6, 0]", "start: [0, 4, 0], end: [8, 4, 0]")
+    mesh = loads_model(text, "two.yaml").mesh
+    a, b, c = mesh.lines
+    # a: 5 nodes; b starts at a.end (2 elements: 2 new nodes); c: 4 nodes, its last merged
+    # with b's last: 5 + 2 + 4 - 1 = 10 nodes
+    assert mesh.n_node == 10
+    assert b.nodes[0] == a.nodes[-1]
+    assert b.nodes[-1] == c.nodes[-1]
+    assert np.allclose(mesh.positions[b.nodes[-1]], [8.0, 4.0, 0.0])
+    # every element joins two distinct nodes at its initial length
+    for ln in mesh.lines:
+        d = np.linalg.norm(np.diff(mesh.positions[ln.elements], axis=1)[:, 0], axis=1)
+        assert np.all(d > 0.0)
+
+
+def test_connection_of_distant_nodes_is_refused() -> None:
+    from floatline.model import ModelFileError
+
+    with pytest.raises(ModelFileError, match=r"connections\[0\]\.nodes \(line 10\).*2 m apart"):
+        loads_model(TWO_LINES, "two.yaml")

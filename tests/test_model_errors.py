@@ -103,6 +103,11 @@ def test_yaml_syntax_error_has_its_line() -> None:
     assert "(line 1" in problems[0]
 
 
+def test_unquoted_node_reference_in_flow_style_gets_a_hint() -> None:
+    problems = _problems(BASE + "supports:\n  - {node: pipe[3]}\n")
+    assert len(problems) == 1 and "must be quoted" in problems[0]
+
+
 def test_message_lists_problems_one_per_line() -> None:
     with pytest.raises(ModelFileError) as info:
         loads_model(BASE.replace("depth: 50", "depth: x"), "m.yaml")

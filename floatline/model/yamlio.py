@@ -8,6 +8,7 @@ Duplicate keys, which YAML loaders usually resolve silently by keeping the last,
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -15,6 +16,9 @@ from typing import Any
 import yaml
 
 from floatline.model.errors import Problem, format_path
+
+#: A node reference like ring[3] written without quotes.
+_UNQUOTED_REF = re.compile(r"(?<![\"'\w])[A-Za-z_][\w\-]*\[-?\d+\]")
 
 
 @dataclass
@@ -109,6 +113,11 @@ def load_yaml(text: str, source: str = "<model>") -> Located:
         msg = f"YAML syntax error: {exc.problem or exc}"
         if exc.context:
             msg += f" ({exc.context})"
+        lines = text.splitlines()
+        near = " ".join(lines[max(0, line - 2):line]) if line is not None else ""
+        if _UNQUOTED_REF.search(near):
+            msg += ("; a node reference with [i] inside {...} or [...] must be quoted, "
+                    "e.g. {node: \"ring[3]\"}")
         raise ModelFileError(source, [Problem("(file)", line, msg, has_value=False)]) from None
     except yaml.YAMLError as exc:
         raise ModelFileError(source, [Problem("(file)", None, f"YAML error: {exc}",

@@ -214,7 +214,7 @@ class _Stepper:
             # converged: this (evaluated) iterate has a small residual and the correction
             # it would receive is small; it is accepted as it is, so that g, the state's
             # kinematics and the hook's last evaluation all belong to the accepted state
-            if norms.converged(self.opts, sysm.length_scale):
+            if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
                 return True, s, g, it - 1, norms
             dd += delta
 

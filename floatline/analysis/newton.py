@@ -29,7 +29,9 @@ class NewtonOptions:
         and inertia forces over all DOF.
     displacement_tolerance : float
         ... and ``|du| <= displacement_tolerance * L`` (translations; L the structure's
-        size) and ``|dtheta| <= displacement_tolerance`` [rad] for the last correction.
+        size) and ``|dtheta| <= displacement_tolerance * L / l_el`` [rad] (l_el the mean
+        beam element length) for the last correction.
+
     line_search : bool
         Energy line search ``du . r(u + s du)`` in every static iteration. Off by default:
         full Newton steps converge faster on the usual problems, and the static driver
@@ -66,18 +68,24 @@ class Norms:
     translation: float
     rotation: float
 
-    def converged(self, opts: NewtonOptions, length_scale: float) -> bool:
+    def converged(
+        self, opts: NewtonOptions, length_scale: float, rotation_scale: float = 1.0
+    ) -> bool:
         """Force and displacement criteria; or a correction at round-off level.
 
-        The second case covers a residual floor set by round-off (stiff axial terms times
-        coordinates) above ``force_tolerance * F_ref`` when the loads are tiny: once the
-        corrections are ~1e-13 of the structure's size, iterating cannot improve anything.
+        Translations are measured against the structure's size L, rotations against
+        ``rotation_scale`` = L / (mean element length): a rotation correction dtheta moves
+        the element ends by about dtheta * l_el, so this asks the same relative accuracy of
+        both. The round-off case covers a residual floor set by round-off (stiff axial
+        terms times coordinates) above ``force_tolerance * F_ref`` when the loads are tiny:
+        once the corrections are ~1e-13 of the structure's size, iterating cannot improve
+        anything.
         """
         at_roundoff = self.translation <= 1e-13 * length_scale and self.rotation <= 1e-13
         return at_roundoff or (
             self.residual <= opts.force_tolerance * max(self.reference, 1e-300)
             and self.translation <= opts.displacement_tolerance * length_scale
-            and self.rotation <= opts.displacement_tolerance
+            and self.rotation <= opts.displacement_tolerance * rotation_scale
         )
 
     def describe(self) -> str:

@@ -111,7 +111,7 @@ def newton_static(
         _copy_into(state, trial)
         ev = ev_new
         norms = _norms(system, ev, s * du)
-        if norms.converged(options, system.length_scale):
+        if norms.converged(options, system.length_scale, system.rotation_scale):
             return True, it, norms
         if not np.isfinite(norms.residual):
             return False, it, norms

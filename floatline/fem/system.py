@@ -160,6 +160,12 @@ class FESystem:
             self._rotate_nodes = rotate_nodes
         span = np.asarray(structure.nodes.max(axis=0) - structure.nodes.min(axis=0), dtype=float)
         self.length_scale = max(float(np.linalg.norm(span)), 1e-3)
+        #: L / (mean beam length): the scale of the rotation convergence test
+        self.rotation_scale = (
+            max(1.0, self.length_scale / float(np.mean(structure.beams.length0)))
+            if structure.beams is not None and structure.beams.n > 0
+            else 1.0
+        )
 
     # ------------------------------------------------------------------ state updates
     def initial_state(self) -> State:
@@ -368,7 +374,6 @@ class FESystem:
         return np.where(self.constrained, ev.f_int - ev.f_ext, 0.0).reshape(-1, 6)
 
     def damping_force(self, ev: Evaluation, v: FloatArray) -> FloatArray:
-
         """``C v`` with ``C = a0 M_s + a1 K_s`` (structure) plus the extra damping [N]."""
         out = self.matvec(ev.damping, v) if ev.damping else np.zeros(self.n_dof)
         a0, a1 = ev.rayleigh

@@ -159,3 +159,44 @@ def test_several_hooks_add_up():
     assert res.state.position[:, 2] == pytest.approx(np.full(n + 1, 0.5 - mass * g / k), rel=1e-9)
     with pytest.raises(ValueError, match="evaluate"):
         FESystem(st, sup, extra=[object()])  # type: ignore[list-item]
+
+
+def test_assembled_tangent_is_the_derivative_of_the_residual():
+    """System level: K (beams, bars, springs, seabed, consistent gravity moments) equals
+    -d(f_ext - f_int)/du by central differences (translations and spatial rotations).
+
+    1e-6 relative: central differences with eps = 1e-6 on O(1) coordinates.
+    """
+    from floatline.fem import exp_so3
+
+    x = line_nodes([0, 0, -9.9], [4.0, 1.0, -10.0], 4)
+    st = Structure.build(
+        x,
+        chain(5),
+        BeamSection.from_stiffness(30.0, 1e4, 50.0, 80.0, 40.0),
+        bar_connectivity=[[4, 2]],
+        bar_ea=300.0,
+        bar_mass_per_length=2.0,
+    )
+    sup = Supports(5).fix(0).spring(3, [10.0, 20.0, 30.0, 1.0, 2.0, 3.0])
+    sysm = FESystem(st, sup, gravity=Gravity(), seabed=FlatSeabed(10.0, 500.0))
+    rng = np.random.default_rng(7)
+    s = sysm.initial_state()
+    s.position += rng.normal(size=s.position.shape) * 0.05
+    s.rotation = exp_so3(rng.normal(size=(5, 3)) * 0.3)
+    ev = sysm.evaluate(s.copy(), 0.0)
+    k = sysm.assembler.to_csc(ev.stiffness).toarray()
+    eps = 1e-6
+    free = np.flatnonzero(sysm.free)
+    kfd = np.zeros((sysm.n_dof, free.size))
+    for col, j in enumerate(free):
+        res = []
+        for sgn in (1.0, -1.0):
+            t = s.copy()
+            du = np.zeros(sysm.n_dof)
+            du[j] = sgn * eps
+            sysm.apply_increment(t, du)
+            res.append(sysm.evaluate(t, 0.0, matrices=False).residual)
+        kfd[:, col] = -(res[0] - res[1]) / (2 * eps)
+    kf = k[np.ix_(free, free)]
+    assert np.abs(kf - kfd[free]).max() <= 1e-6 * np.abs(kfd).max()

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from floatline.fem.assembly import NUMBA_AVAILABLE, Assembler, SolverKind, matvec, scatter_vector
 from floatline.fem.extra_terms import Contribution, ElementMatrices, ExtraTerms
 from floatline.fem.loads import Gravity, NodalLoads
-from floatline.fem.rotations import exp_so3, tangent_operator
+from floatline.fem.rotations import exp_so3, inverse_tangent_operator, tangent_operator
 from floatline.fem.seabed import FlatSeabed
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import State, Structure
@@ -259,15 +259,23 @@ class FESystem:
             ev.n_structural_stiffness = len(ev.stiffness)
         # springs to ground
         if self.has_springs:
-            disp = state.displacement(st).reshape(-1)
-            f_int += self.supports.springs.reshape(-1) * disp
+            disp = state.displacement(st)
+            f_int += (self.supports.springs * disp).reshape(-1)
             if matrices:
-                ev.stiffness.append(("node", self.spring_matrix))
+                # the moment k theta with theta = log(R): d theta / d(spin) = T_s^{-1}(theta)
+                ks = self.spring_matrix.copy()
+                kr = self.supports.springs[:, 3:]
+                ks[:, 3:, 3:] = kr[:, :, None] * inverse_tangent_operator(disp[:, 3:])
+                ev.stiffness.append(("node", ks))
+
         # gravity and point loads
         if self.gravity is not None:
             fg = lf * self.gravity_vector(state)
             f_ext += fg
             ev.load_norm += float(np.linalg.norm(fg))
+            if matrices and st.beams is not None and self.gravity.consistent_moments:
+                ev.stiffness.append(("beam", lf * self._gravity_moment_stiffness(state)))
+
         for ld in self.loads:
             fl = lf * ld.vector(n_dof, t)
             f_ext += fl
@@ -358,7 +366,31 @@ class FESystem:
             )
         return out
 
+    def _gravity_moment_stiffness(self, state: State) -> FloatArray:
+        """Load-correction stiffness of the consistent gravity end moments (n_beam, 12, 12).
+
+        ``M1 = c i1 x q = -c skew(q) i1``, ``M2 = -M1``, ``c = l0^2/12``, with
+        ``d i1 = (I - i1 i1^T)/l (dx2 - dx1)``; the stiffness is ``-d(f_ext)/du``.
+        """
+        assert self.gravity is not None and self.structure.beams is not None
+        b = self.structure.beams
+        kin = state.beam if state.beam is not None else b.kinematics(state.position, state.rotation)
+        i1 = kin.frame[:, 0]
+        q = b.section.mass_per_length[:, None] * self.gravity.vector
+        a = (np.eye(3) - np.einsum("ni,nj->nij", i1, i1)) / kin.length[:, None, None]
+        sq = np.zeros((b.n, 3, 3))
+        sq[:, 0, 1], sq[:, 0, 2], sq[:, 1, 2] = -q[:, 2], q[:, 1], -q[:, 0]
+        sq[:, 1, 0], sq[:, 2, 0], sq[:, 2, 1] = q[:, 2], -q[:, 1], q[:, 0]
+        blk = (b.length0**2 / 12.0)[:, None, None] * (sq @ a)  # dM1/dx1 = +blk
+        k = np.zeros((b.n, 12, 12))
+        k[:, 3:6, 0:3] = -blk
+        k[:, 3:6, 6:9] = blk
+        k[:, 9:12, 0:3] = blk
+        k[:, 9:12, 6:9] = -blk
+        return k
+
     # ------------------------------------------------------------------ helpers
+
     def matvec(self, parts: Parts, x: FloatArray) -> FloatArray:
         """``A x`` for a list of batched matrices (no assembly)."""
         return matvec(self.n_dof, self.groups, parts, x)

@@ -3,8 +3,9 @@
 Gravity on a beam element of mass ``m l0`` is the work-equivalent load of a uniform line
 load ``q = m g`` on the current secant: ``q l0/2`` at each end plus end moments
 ``+-(l0^2/12) i1 x q`` (the cubic Hermite functions of the element). Bars and point masses
-carry their weight at the nodes. The load-correction stiffness of the end moments (they
-turn with the element) is left out of the tangent; it changes the convergence rate only.
+carry their weight at the nodes. The end moments turn with the element; their
+load-correction stiffness is added to the tangent by ``FESystem``.
+
 """
 
 from __future__ import annotations

@@ -121,7 +121,10 @@ def test_bathe_bolourchi_45_degree_bend():
     res = solve_static(
         FESystem(st, sup, loads=[NodalLoads.single(n, force=(0, 0, 600.0))]), n_steps=6
     )
-    assert res.state.position[-1] == pytest.approx(np.array([47.23, 15.79, 53.37]), abs=0.6)
+    tip = res.state.position[-1]
+    assert tip == pytest.approx(np.array([47.23, 15.79, 53.37]), abs=0.6)  # Simo & Vu-Quoc
+    assert tip == pytest.approx(np.array([47.2, 15.9, 53.4]), abs=0.6)  # Bathe & Bolourchi
+
 
 
 def test_prescribed_offset_gives_the_linear_reaction():

@@ -257,18 +257,28 @@ def plot(
         console.print(str(p), highlight=False)
 
 
-def _register_coefficients() -> None:
-    """Add ``floatline coefficients`` from :mod:`floatline.hydro2d.cli` when it exists."""
-    try:
-        from floatline.hydro2d import cli as hydro_cli  # type: ignore[attr-defined]
-    except ImportError:
-        return
-    command = getattr(hydro_cli, "coefficients_command", None)
-    if command is not None:
-        app.command(name="coefficients")(command)
+#: Commands that other packages provide: (name, module, function).
+_PLUGGED_COMMANDS = (
+    ("coefficients", "floatline.hydro2d.cli", "coefficients_command"),
+    ("sweep", "floatline.sweep.cli", "sweep_command"),
+)
 
 
-_register_coefficients()
+def _register_plugged_commands() -> None:
+    """Add ``floatline coefficients`` and ``floatline sweep`` when their modules exist."""
+    import importlib
+
+    for name, module, function in _PLUGGED_COMMANDS:
+        try:
+            mod = importlib.import_module(module)
+        except ImportError:
+            continue
+        command = getattr(mod, function, None)
+        if command is not None:
+            app.command(name=name)(command)
+
+
+_register_plugged_commands()
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -134,12 +134,15 @@ def test_sigint_stops_cleanly_at_the_end_of_a_step(tmp_path: Path) -> None:
         assert ds["time"].values[-1] < 600.0
 
 
-def test_coefficients_command_is_registered_when_hydro2d_has_it() -> None:
+@pytest.mark.parametrize(("name", "module"), [("coefficients", "floatline.hydro2d.cli"),
+                                             ("sweep", "floatline.sweep.cli")])
+def test_plugged_commands_are_registered_when_their_module_exists(name: str, module: str
+                                                                  ) -> None:
     import importlib.util
 
     result = runner.invoke(app, ["--help"])
-    has = importlib.util.find_spec("floatline.hydro2d.cli") is not None
-    assert ("coefficients" in result.output) == has
+    has = importlib.util.find_spec(module) is not None
+    assert (f" {name} " in result.output) == has
     assert "run" in result.output and "plot" in result.output
 
 

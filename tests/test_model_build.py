@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -159,3 +160,38 @@ def test_connection_of_distant_nodes_is_refused() -> None:
 
     with pytest.raises(ModelFileError, match=r"connections\[0\]\.nodes \(line 10\).*2 m apart"):
         loads_model(TWO_LINES, "two.yaml")
+
+
+def test_forced_motion_from_a_csv_table_is_followed_at_its_knots(tmp_path: Path) -> None:
+    t = np.round(np.arange(0.0, 1.01, 0.1), 10)
+    ux = 0.02 * t**2
+    rows = ["time,ux,uy,uz,rx,ry,rz"] + [f"{a:.10g},{b:.10g},0,0,0,0,0" for a, b in
+                                         zip(t, ux, strict=True)]
+    (tmp_path / "motion.csv").write_text("\n".join(rows) + "\n")
+    text = (Path(__file__).parent / "models" / "tiny_pipe.yaml").read_text().replace(
+        "supports:\n  - {node: pipe.start, dofs: [ux, uy, uz, rx]}",
+        "forced_motions:\n  - {node: pipe.start, dofs: [ux, uy, uz], ramp: false,\n"
+        "     motion: {type: table, csv: motion.csv}}\nsupports:\n"
+        "  - {node: pipe.start, dofs: [rx]}",
+    )
+    (tmp_path / "m.yaml").write_text(text)
+    from floatline.model import load_model
+
+    ds = load_model(tmp_path / "m.yaml").run()
+    x = ds["position"].isel(node=0).sel(component="x").values
+    # a spline through the table passes through its knots: exact up to round-off
+    assert np.allclose(x, 0.02 * ds["time"].values ** 2, atol=1e-12)
+
+
+def test_a_motion_table_shorter_than_the_run_is_refused(tmp_path: Path) -> None:
+    from floatline.model import ModelFileError
+
+    text = (Path(__file__).parent / "models" / "tiny_pipe.yaml").read_text().replace(
+        "supports:\n  - {node: pipe.start, dofs: [ux, uy, uz, rx]}",
+        "forced_motions:\n  - node: pipe.start\n    dofs: [ux]\n    motion:\n"
+        "      type: table\n      time: [0, 0.2]\n      values: [[0, 0, 0, 0, 0, 0], "
+        "[0.1, 0, 0, 0, 0, 0]]\nsupports:\n  - {node: pipe.start, dofs: [uy, uz, rx]}",
+    )
+    with pytest.raises(ModelFileError, match=r"forced_motions\[0\]\.motion \(line \d+\).*"
+                                             r"covers t = 0 \.\.\. 0\.2 s"):
+        loads_model(text, "m.yaml")

@@ -348,10 +348,19 @@ def build_mesh(model: ModelFile, located: Located | None = None, source: str = "
                        f"motion given for {', '.join(outside)} but `dofs` does not prescribe it: "
                        f"expected DOF among {dofs}", has_value=False)
                 continue
-        elif m.csv is not None:
-            path = Path(m.csv) if base_dir is None else base_dir / m.csv
-            if not path.is_file():
-                pr.add([*loc, "motion", "csv"], f"file {path} does not exist")
+        else:
+            try:
+                table = read_motion_table(m, base_dir)
+            except ValueError as exc:
+                pr.add([*loc, "motion", "csv" if m.csv is not None else "time"], str(exc))
+                continue
+            dyn = model.analysis.dynamic
+            t_table = table[0]
+            if t_table[0] > 0.0 or (dyn is not None and t_table[-1] < dyn.duration - 1e-9):
+                end = dyn.duration if dyn is not None else 0.0
+                pr.add([*loc, "motion"], f"the table covers t = {t_table[0]:g} ... "
+                       f"{t_table[-1]:g} s: expected it to cover the analysis, 0 ... {end:g} s",
+                       has_value=False)
                 continue
         if node is not None:
             motions.append((node, m, dofs, fm.ramp))
@@ -548,6 +557,41 @@ def make_sea(model: ModelFile, ramp: float) -> Any:
     return Sea(None, **common)
 
 
+def read_motion_table(spec: Any, base_dir: Path | None) -> tuple[FloatArray, FloatArray]:
+    """Times [s] and (n, 6) values [m, rad] of a table motion (inline or CSV, rotations in deg).
+
+    Raises
+    ------
+    ValueError
+        For a missing file, a wrong header, unreadable numbers or times not increasing.
+    """
+    if spec.csv is not None:
+        path = Path(spec.csv) if base_dir is None else base_dir / spec.csv
+        if not path.is_file():
+            raise ValueError(f"file {path} does not exist")
+        with open(path, newline="") as fh:
+            rows = [r for r in csv.reader(fh) if r]
+        cols = ["time", *DOF_NAMES]
+        header = [h.strip() for h in rows[0]] if rows else []
+        missing = [c for c in cols if c not in header]
+        if missing:
+            raise ValueError(f"{path}: header {header}: expected the columns {', '.join(cols)}")
+        idx = [header.index(c) for c in cols]
+        try:
+            data = np.array([[float(r[i]) for i in idx] for r in rows[1:]], dtype=float)
+        except (ValueError, IndexError) as exc:
+            raise ValueError(f"{path}: a row is not {len(cols)} numbers ({exc})") from None
+        if data.shape[0] < 2 or np.any(np.diff(data[:, 0]) <= 0.0):
+            raise ValueError(f"{path}: expected at least 2 rows with increasing times")
+        t, v = data[:, 0], data[:, 1:]
+    else:
+        t = np.asarray(spec.time, dtype=float)
+        v = np.asarray(spec.values, dtype=float)
+    v = v.copy()
+    v[:, 3:] = np.radians(v[:, 3:])
+    return t, v
+
+
 def _motion(spec: Any, base_dir: Path | None) -> Any:
     from floatline.fem import HarmonicMotion, TabulatedMotion
 
@@ -564,24 +608,7 @@ def _motion(spec: Any, base_dir: Path | None) -> Any:
             phase[k] = math.radians(h.phase_deg)
         # displacement from the initial position: a cos(w t + p)
         return HarmonicMotion(amp, omega, phase)
-    if spec.csv is not None:
-        path = Path(spec.csv) if base_dir is None else base_dir / spec.csv
-        with open(path, newline="") as fh:
-            rows = list(csv.reader(fh))
-        header = [h.strip() for h in rows[0]]
-        cols = ["time", *DOF_NAMES]
-        try:
-            idx = [header.index(c) for c in cols]
-        except ValueError as exc:
-            raise ModelFileError(str(path), [Problem(
-                "(csv header)", 1, f"expected the columns {', '.join(cols)}", header)]) from exc
-        data = np.array([[float(r[i]) for i in idx] for r in rows[1:] if r], dtype=float)
-        t, v = data[:, 0], data[:, 1:]
-    else:
-        t = np.asarray(spec.time, dtype=float)
-        v = np.asarray(spec.values, dtype=float)
-    v = v.copy()
-    v[:, 3:] = np.radians(v[:, 3:])
+    t, v = read_motion_table(spec, base_dir)
     return TabulatedMotion(t, v)
 
 

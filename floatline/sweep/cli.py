@@ -4,7 +4,8 @@ The sweep file and every case are checked first (exit code 2 with every problem 
 then the cases not done yet run on dask.distributed -- a LocalCluster on this machine, or the
 cluster at ``--scheduler`` -- with a progress bar over the cases, and a table of the cases
 is printed at the end. Exit code 3 when a case failed (its error is in the table and in its
-record); running the command again runs the failed and the missing cases only.
+record), 4 when another sweep is writing the same output folder, 130 after Ctrl-C; running
+the command again runs the failed and the missing cases only.
 """
 
 from __future__ import annotations
@@ -21,8 +22,15 @@ from rich.table import Table
 #: Exit codes of ``floatline sweep``.
 EXIT_INVALID_SWEEP = 2
 EXIT_CASES_FAILED = 3
+EXIT_IN_USE = 4
+EXIT_INTERRUPTED = 130
 
 MAX_ROWS = 40
+
+
+def _show(value: object) -> str:
+    """A parameter value for the table; None (the base model's default) as '-'."""
+    return "-" if value is None else str(value)
 
 
 def sweep_command(
@@ -60,21 +68,21 @@ def sweep_command(
     try:
         sweep = load_sweep(sweep_file)
     except FileNotFoundError as exc:
-        err.print(f"[red]error:[/red] {exc}", highlight=False)
+        err.print(f"[red]error:[/red] {exc}", highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_INVALID_SWEEP) from None
     except SweepFileError as exc:
         err.print("[red]invalid sweep[/red]", highlight=False)
-        err.print(str(exc), highlight=False, markup=False)
+        err.print(str(exc), highlight=False, markup=False, soft_wrap=True)
         raise typer.Exit(EXIT_INVALID_SWEEP) from None
     except ModelFileError as exc:
         err.print("[red]invalid base model[/red]", highlight=False)
-        err.print(str(exc), highlight=False, markup=False)
+        err.print(str(exc), highlight=False, markup=False, soft_wrap=True)
         raise typer.Exit(EXIT_INVALID_SWEEP) from None
     out = output_dir if output_dir is not None else sweep.output_dir
     where = scheduler or f"LocalCluster ({workers or 'one worker per core'})"
     console.print(f"[bold]{sweep.name}[/bold]: {len(sweep.cases)} cases of "
                   f"{sweep.model_path.name}, varying {', '.join(sweep.keys) or 'nothing'} "
-                  f"-> {out}", highlight=False)
+                  f"-> {out}", highlight=False, soft_wrap=True)
     if dry_run:
         from floatline.sweep.runner import case_state
 
@@ -86,34 +94,42 @@ def sweep_command(
         tasks = tasks_of(sweep, output_dir=out)
         for case, task in zip(sweep.cases, tasks, strict=True):
             state, _ = case_state(task)
-            table.add_row(case.name, *(str(case.parameters[k]) for k in sweep.keys), state)
+            table.add_row(case.name, *(_show(case.parameters[k]) for k in sweep.keys), state)
         console.print(table)
         return
-    console.print(f"running on {where}", highlight=False)
-    summary = run_sweep(sweep, scheduler=scheduler, n_workers=workers, output_dir=out,
-                        cache_dir=cache_dir, retry_failed=retry_failed, force=force,
-                        progress=progress and sys.stdout.isatty())
+    console.print(f"running on {where}" if scheduler != "serial"
+                  else "running the cases one after another in this process", highlight=False)
+    try:
+        summary = run_sweep(sweep, scheduler=scheduler, n_workers=workers, output_dir=out,
+                            cache_dir=cache_dir, retry_failed=retry_failed, force=force,
+                            progress=progress and sys.stdout.isatty())
+    except KeyboardInterrupt:
+        err.print("interrupted: the complete cases are kept; run the command again to go on",
+                  highlight=False)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    except RuntimeError as exc:  # the output folder is in use by another sweep
+        err.print(f"[red]error:[/red] {exc}", highlight=False, soft_wrap=True)
+        raise typer.Exit(EXIT_IN_USE) from None
     table = Table(title=f"{sweep.name}: {summary.attrs['n_complete']} of "
                   f"{summary.attrs['n_cases']} cases complete")
     table.add_column("case")
     for key in sweep.keys:
         table.add_column(key.split(".")[-1])
     table.add_column("status")
-    table.add_column("wall [s]")
+    table.add_column("wall (s)")
     tension = "effective_tension" in summary.data_vars
     if tension:
         from floatline.sweep.summary import case_extremes
 
         t_lo, t_hi = case_extremes(summary, "effective_tension")
-        table.add_column("tension min [kN]")
-        table.add_column("tension max [kN]")
+        table.add_column("tension min (kN)")
+        table.add_column("tension max (kN)")
     n = summary.sizes["case"]
     for i in range(min(n, MAX_ROWS)):
         case = sweep.cases[i]
         status = str(summary["status"].values[i])
         wall = float(summary["wall_time"].values[i])
-        row = [case.name, *(str(case.parameters[k]) for k in sweep.keys),
-               status if status == "complete" else f"{status}: {summary['error'].values[i]}",
+        row = [case.name, *(_show(case.parameters[k]) for k in sweep.keys), status,
                f"{wall:.1f}" if math.isfinite(wall) else ""]
         if tension:
             row += [f"{t_lo[i] * 1e-3:.4g}", f"{t_hi[i] * 1e-3:.4g}"]
@@ -122,9 +138,18 @@ def sweep_command(
     if n > MAX_ROWS:
         console.print(f"... and {n - MAX_ROWS} more cases", highlight=False)
     console.print(f"{summary.attrs['cases_run']} cases run, {summary.attrs['cases_skipped']} "
-                  f"already done; summary in {Path(out) / 'summary.nc'}", highlight=False)
+                  f"already done; summary in {Path(out) / 'summary.nc'}", highlight=False,
+                  soft_wrap=True)
     if summary.attrs["n_failed"]:
-        err.print(f"[red]{summary.attrs['n_failed']} cases failed[/red]; their errors are in "
+        failed = [(str(c), str(e)) for c, s, e in zip(summary["case"].values,
+                                                       summary["status"].values,
+                                                       summary["error"].values, strict=True)
+                  if s == "failed"]
+        for name, error in failed[:MAX_ROWS]:
+            first = error.splitlines()[0] if error else ""
+            err.print(f"failed {name}: {first[:300]}", highlight=False, markup=False,
+                      soft_wrap=True)
+        err.print(f"[red]{len(failed)} cases failed[/red]; their errors and tracebacks are in "
                   f"{Path(out) / 'cases'}/<case>.json (run again to retry them)",
-                  highlight=False)
+                  highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_CASES_FAILED)

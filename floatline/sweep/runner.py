@@ -368,49 +368,93 @@ def run_sweep(
     out = Path(output_dir) if output_dir is not None else sweep.output_dir
     tasks = tasks_of(sweep, output_dir=out, cache_dir=cache_dir)
     Path(tasks[0].case_dir).mkdir(parents=True, exist_ok=True)
-    records: dict[str, dict[str, Any]] = {}
-    todo: list[CaseTask] = []
-    for task, case in zip(tasks, sweep.cases, strict=True):
-        _write_case_file(task, case)
-        state, rec = (TODO, None) if force else case_state(task)
-        if state == COMPLETE or (state == FAILED and not retry_failed):
-            assert rec is not None
-            records[task.name] = rec
-        elif state == "stale_statistics":
-            assert rec is not None
-            _write_statistics(task)
-            rec["statistics_key"] = task.statistics_key
-            _write_json(task.record_path, rec)
-            records[task.name] = rec
-        else:
-            todo.append(task)
-    skipped = len(tasks) - len(todo)
-    bar = _Bar(progress, len(todo), skipped)
+    lock = _lock(out)
     try:
-        if todo and scheduler == "serial":
-            for task in todo:
-                rec = run_case(task)
+        records: dict[str, dict[str, Any]] = {}
+        todo: list[CaseTask] = []
+        for task, case in zip(tasks, sweep.cases, strict=True):
+            _write_case_file(task, case)
+            state, rec = (TODO, None) if force else case_state(task)
+            if state == COMPLETE or (state == FAILED and not retry_failed):
+                assert rec is not None
                 records[task.name] = rec
-                bar.advance(rec)
-        elif todo:
-            own_client = client is None
-            cluster = None
-            if own_client:
-                client, cluster = _connect(scheduler, n_workers, cluster_kwargs)
-            try:
-                records.update(_run_dask(todo, client, retries, bar))
-            finally:
+            elif state == "stale_statistics":
+                assert rec is not None
+                _write_statistics(task)
+                rec["statistics_key"] = task.statistics_key
+                _write_json(task.record_path, rec)
+                records[task.name] = rec
+            else:
+                todo.append(task)
+        skipped = len(tasks) - len(todo)
+        bar = _Bar(progress, len(todo), skipped)
+        try:
+            if todo and scheduler == "serial":
+                for task in todo:
+                    rec = run_case(task)
+                    records[task.name] = rec
+                    bar.advance(rec)
+            elif todo:
+                own_client = client is None
+                cluster = None
                 if own_client:
-                    client.close()
-                    if cluster is not None:
-                        cluster.close()
+                    client, cluster = _connect(scheduler, n_workers, cluster_kwargs)
+                try:
+                    records.update(_run_dask(todo, client, retries, bar))
+                finally:
+                    if own_client:
+                        client.close()
+                        if cluster is not None:
+                            cluster.close()
+        finally:
+            bar.close()
+        summary = build_summary(sweep, tasks, records)
+        summary.attrs["cases_run"] = len(todo)
+        summary.attrs["cases_skipped"] = skipped
+        write_summary(summary, out / "summary.nc")
+        return summary
     finally:
-        bar.close()
-    summary = build_summary(sweep, tasks, records)
-    summary.attrs["cases_run"] = len(todo)
-    summary.attrs["cases_skipped"] = skipped
-    write_summary(summary, out / "summary.nc")
-    return summary
+        lock.unlink(missing_ok=True)
+
+
+def _lock(out: Path) -> Path:
+    """Take ``<out>/.lock`` for this process; refuse while a live process holds it.
+
+    Two sweeps writing the same folder would run the same cases twice and overwrite each
+    other's files. A lock left by a killed process (its pid is gone) is taken over.
+    """
+    path = out / ".lock"
+    for _ in range(2):
+        try:
+            fd = os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+        except FileExistsError:
+            try:
+                holder = json.loads(path.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                holder = {}
+            pid = holder.get("pid")
+            same_host = holder.get("host") == socket.gethostname()
+            if isinstance(pid, int) and same_host and not _alive(pid):
+                path.unlink(missing_ok=True)
+                continue
+            raise RuntimeError(
+                f"output folder {out} is in use by another sweep (process {pid} on "
+                f"{holder.get('host')}, lock file {path}); expected one sweep per folder "
+                "(delete the lock file if that process is gone)") from None
+        with os.fdopen(fd, "w") as fh:
+            json.dump({"pid": os.getpid(), "host": socket.gethostname(), "since": _now()}, fh)
+        return path
+    raise RuntimeError(f"could not take the lock {path}")
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
 
 
 def _write_case_file(task: CaseTask, case: Case) -> None:

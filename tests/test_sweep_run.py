@@ -216,3 +216,22 @@ def test_worker_killed_mid_sweep(client: Any, sweep_file: Path,
         ref = np.asarray(summary0[name].values)
         np.testing.assert_allclose(summary[name].values, ref, rtol=0, atol=_tolerance(ref),
                                    err_msg=name)  # tolerance: see _tolerance
+
+
+def test_cases_with_different_meshes_are_padded(tmp_path: Path) -> None:
+    """A grid over the number of elements: the summary's element dimension is the largest
+    mesh's, the smaller case NaN beyond its elements and equal to its own single run (same
+    process, so bit-for-bit) within them."""
+    path = tmp_path / "m.yaml"
+    path.write_text(f"model: {TINY}\ncase_name: 'n{{elements}}'\n"
+                    "grid: {lines.0.elements: [4, 8]}\n")
+    summary = run_sweep(path, scheduler="serial")
+    assert summary.sizes["element"] == 8 and summary.sizes["node"] == 9
+    data = yaml.safe_load(TINY.read_text())
+    data["lines"][0]["elements"] = 4
+    ref = statistics(loads_model(yaml.safe_dump(data), "n4.yaml", TINY.parent).run())
+    got = summary["effective_tension"].sel(case="n4")
+    np.testing.assert_array_equal(got.isel(element=slice(0, 4)).values,
+                                  ref["effective_tension"].values)
+    assert np.isnan(got.isel(element=slice(4, None)).values).all()
+    assert np.isfinite(summary["effective_tension"].sel(case="n8").values).all()

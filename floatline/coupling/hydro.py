@@ -168,6 +168,9 @@ class HydroCoupling:
         Reuse wave kinematics within a time step while no point has moved more than this
         [m] (:class:`~floatline.coupling.sea_cache.StepCachedSea`); None: a thousandth of
         the shortest wave length; 0: evaluate at every iteration.
+    water_plane : {"consistent", "seed"}
+        Form of the buoyancy-spring load-correction stiffness (see :meth:`_water_plane`);
+        it changes only the rate of convergence, never the solution (seed §6).
     """
 
     def __init__(
@@ -182,7 +185,11 @@ class HydroCoupling:
         end_pressure: bool = True,
         integration: str = "exact",
         reuse_kinematics: float | None = None,
+        water_plane: str = "consistent",
     ) -> None:
+        if water_plane not in ("consistent", "seed"):
+            raise ValueError(f"water_plane = {water_plane!r}: expected 'consistent' or 'seed'")
+        self.water_plane = water_plane
         self.structure = structure
         self.sea = StepCachedSea(sea, reuse_kinematics)
         self.properties = tuple(properties)
@@ -351,7 +358,7 @@ class HydroCoupling:
             s_global = (rot_t @ s_local[:, :, None])[:, :, 0]
             force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
                                  minlength=force.size)
-            k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z)
+            k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
             local = np.stack([m_local, c_local, load_factor * d_local,
                               load_factor * k_roll_local])
             mass, damping, drag_tangent, k_roll_global = rot_t @ local @ rot
@@ -368,10 +375,18 @@ class HydroCoupling:
         )
 
     def _water_plane(
-        self, es: _ElementSet, k_roll: FloatArray, k_z: FloatArray
+        self, es: _ElementSet, k_roll: FloatArray, k_z: FloatArray, rot_t: FloatArray,
+        frame: FloatArray,
     ) -> tuple[FloatArray, FloatArray]:
-        """§6.3 with linear functions: global-Z buoyancy springs (global axes) and the
-        torsional hydrostatic stiffness (local axes), both (n_el, d, d)."""
+        """§6.3: global-Z buoyancy springs (global axes) and the torsional hydrostatic
+        stiffness (local axes, linear functions), both (n_el, d, d).
+
+        ``water_plane="seed"``: Σ N^T k_Z N Δx0 with linear N on the two nodal Z (symmetric,
+        as the seed). ``"consistent"``: the exact derivative of the integrated buoyancy
+        load S = Σ ∫ N^T f dx with respect to the nodal Z — the sub-element centre moves
+        with the secant (linear in the nodal Z) but the load goes to all element DOF through
+        the Hermitian functions, end moments included — which is not symmetric.
+        """
         lay = es.layout
         d = lay.shape.shape[2]
         half = d // 2
@@ -383,7 +398,17 @@ class HydroCoupling:
         kr_el = both[:, 4:].reshape(-1, 2, 2)
         z_dofs = np.array([2, half + 2])
         k_z_global = np.zeros((es.n_el, d, d))
-        k_z_global[:, z_dofs[:, None], z_dofs[None, :]] = kz_el
+        if self.water_plane == "consistent":
+            # Buoyancy direction without its axial part, element frame: (0, T23, T33, 0).
+            direction = np.zeros((lay.n_sub, 4))
+            direction[:, 1] = frame[lay.element, 1, 2]
+            direction[:, 2] = frame[lay.element, 2, 2]
+            g = np.einsum("sri,sr->si", lay.vector_shape, direction)  # ∫ N^T t dx (n_sub, d)
+            cols = g[:, :, None] * (k_z[:, None] * lin)[:, None, :]  # (n_sub, d, 2)
+            per_el = np.asarray(lay.summation @ cols.reshape(lay.n_sub, 2 * d))
+            k_z_global[:, :, z_dofs] = rot_t @ per_el.reshape(-1, d, 2)
+        else:
+            k_z_global[:, z_dofs[:, None], z_dofs[None, :]] = kz_el
         k_roll_local = np.zeros((es.n_el, d, d))
         if es.kind == "beam":
             r_dofs = np.array([3, half + 3])

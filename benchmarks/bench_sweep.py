@@ -62,9 +62,9 @@ def _sweep_speedup() -> Any:
     startup = time.perf_counter() - t0
     rounds: list[dict[str, float]] = []
 
-    def cpu(out: Path) -> float:
-        """CPU seconds [s] of the cases' threads, from their records."""
-        return sum(float(read_record(p)["cpu_time"])  # type: ignore[index]
+    def total(out: Path, key: str) -> float:
+        """Sum over the cases of a figure of their records (cpu_time, wall_time) [s]."""
+        return sum(float(read_record(p)[key])  # type: ignore[index]
                    for p in (out / "cases").glob("*.json"))
 
     def run() -> dict[str, Any]:
@@ -76,7 +76,9 @@ def _sweep_speedup() -> Any:
         t3 = time.perf_counter()
         assert serial.attrs["n_complete"] == parallel.attrs["n_complete"] == 8
         rounds.append({"serial": t2 - t1, "dask": t3 - t2, "load": load,
-                       "cpu_serial": cpu(tmp / "serial"), "cpu_dask": cpu(tmp / "dask")})
+                       "cpu_serial": total(tmp / "serial", "cpu_time"),
+                       "cpu_dask": total(tmp / "dask", "cpu_time"),
+                       "busy_dask": total(tmp / "dask", "wall_time")})
         timed = rounds[1:] or rounds  # the first call is the registry's warm-up
 
         def med(key: str) -> float:
@@ -93,6 +95,8 @@ def _sweep_speedup() -> Any:
             # cores the cases actually got: their CPU seconds over the wall time
             "cores_serial": [round(r["cpu_serial"] / r["serial"], 2) for r in timed],
             "cores_two_workers": [round(r["cpu_dask"] / r["dask"], 2) for r in timed],
+            # cases running at once: the cases' wall times over the sweep's (2 = both busy)
+            "concurrency_two_workers": [round(r["busy_dask"] / r["dask"], 2) for r in timed],
             "case_cpu_s_serial_vs_workers": [round(med("cpu_serial") / 8, 3),
                                              round(med("cpu_dask") / 8, 3)],
             "load_average_1min": [round(r["load"], 2) for r in timed],

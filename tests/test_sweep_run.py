@@ -218,13 +218,14 @@ def test_worker_killed_mid_sweep(client: Any, sweep_file: Path,
                                    err_msg=name)  # tolerance: see _tolerance
 
 
-def test_cases_with_different_meshes_are_padded(tmp_path: Path) -> None:
+def test_different_meshes_padded_and_new_statistics_without_runs(tmp_path: Path) -> None:
     """A grid over the number of elements: the summary's element dimension is the largest
     mesh's, the smaller case NaN beyond its elements and equal to its own single run (same
-    process, so bit-for-bit) within them."""
+    process, so bit-for-bit) within them. Then a new statistics window: no case runs again,
+    and the summary holds what `statistics` gives for that window from the results file."""
     path = tmp_path / "m.yaml"
-    path.write_text(f"model: {TINY}\ncase_name: 'n{{elements}}'\n"
-                    "grid: {lines.0.elements: [4, 8]}\n")
+    text = f"model: {TINY}\ncase_name: 'n{{elements}}'\ngrid: {{lines.0.elements: [4, 8]}}\n"
+    path.write_text(text)
     summary = run_sweep(path, scheduler="serial")
     assert summary.sizes["element"] == 8 and summary.sizes["node"] == 9
     data = yaml.safe_load(TINY.read_text())
@@ -235,3 +236,13 @@ def test_cases_with_different_meshes_are_padded(tmp_path: Path) -> None:
                                   ref["effective_tension"].values)
     assert np.isnan(got.isel(element=slice(4, None)).values).all()
     assert np.isfinite(summary["effective_tension"].sel(case="n8").values).all()
+
+    results = tmp_path / "m" / "cases" / "n8.nc"
+    stamp = results.stat().st_mtime_ns
+    path.write_text(text + "statistics: {time_range: [0.2, null], variables: [z_rel]}\n")
+    summary = run_sweep(path, scheduler="serial")
+    assert summary.attrs["cases_run"] == 0 and results.stat().st_mtime_ns == stamp
+    assert "z_rel" in summary and "effective_tension" not in summary
+    with open_results(results) as ds:
+        window = statistics(ds, ["z_rel"], time_range=(0.2, None))
+    np.testing.assert_array_equal(summary["z_rel"].sel(case="n8").values, window["z_rel"].values)

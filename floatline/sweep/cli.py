@@ -140,6 +140,15 @@ def sweep_command(
     console.print(f"{summary.attrs['cases_run']} cases run, {summary.attrs['cases_skipped']} "
                   f"already done; summary in {Path(out) / 'summary.nc'}", highlight=False,
                   soft_wrap=True)
+    notes: dict[str, list[str]] = {}
+    for name, text in zip(summary["case"].values, summary["notes"].values, strict=True):
+        for note in str(text).splitlines():
+            notes.setdefault(note, []).append(str(name))
+    for note, names in notes.items():
+        which = "every case" if len(names) == n else ", ".join(names[:5]) + (
+            f" and {len(names) - 5} more" if len(names) > 5 else "")
+        err.print(f"[yellow]warning[/yellow] ({which}): {note}", highlight=False,
+                  soft_wrap=True)
     if summary.attrs["n_failed"]:
         failed = [(str(c), str(e)) for c, s, e in zip(summary["case"].values,
                                                        summary["status"].values,

@@ -178,6 +178,7 @@ def run_case(task: CaseTask) -> dict[str, Any]:
     try:
         model = loads_model(task.text, f"{task.name}.yaml", task.model_dir)
         built = model.build(task.cache_dir)
+        record["notes"] = [str(n) for n in getattr(built, "notes", [])]
         result = run_built(built, task.results_path, model_text=task.text, overwrite=True,
                            handle_sigint=False)
         _write_statistics(task)

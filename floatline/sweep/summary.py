@@ -8,8 +8,9 @@ over the time window of the sweep file's ``statistics`` (see
 padded with NaN on the larger dimensions; failed cases are NaN throughout.
 
 Per case: the coordinates named by the varied key paths (``environment.waves.spectrum.hs``,
-attribute ``key_path``), ``status`` (``complete`` / ``failed``), ``error``, ``wall_time`` [s]
-and ``results_file`` (relative to the summary file).
+attribute ``key_path``), ``status`` (``complete`` / ``failed``), ``error``, ``notes`` (the
+model build's warnings), ``wall_time`` [s] and ``results_file`` (relative to the summary
+file).
 """
 
 from __future__ import annotations
@@ -80,6 +81,9 @@ def build_summary(sweep: Sweep, tasks: list[Any], records: dict[str, dict[str, A
     summary["status"] = xr.Variable(CASE, np.array([r.get("status", "missing") for r in recs],
                                                    dtype=str))
     summary["error"] = xr.Variable(CASE, np.array([r.get("error", "") for r in recs], dtype=str))
+    summary["notes"] = xr.Variable(
+        CASE, np.array(["\n".join(r.get("notes") or []) for r in recs], dtype=str),
+        {"long_name": "warnings of the model build (e.g. long-wave validity), one per line"})
     summary["wall_time"] = xr.Variable(
         CASE, np.array([float(r.get("wall_time", np.nan)) for r in recs]),
         {"units": "s", "long_name": "wall-clock time of the case's run"})

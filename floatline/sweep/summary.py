@@ -94,6 +94,7 @@ def build_summary(sweep: Sweep, tasks: list[Any], records: dict[str, dict[str, A
     summary.attrs.update({
         "title": "floatline sweep summary",
         "sweep_name": sweep.name,
+        "sweep_description": sweep.spec.description,
         "sweep_file": sweep.source,
         "model_file": str(sweep.model_path),
         "model_sha256": _sha(sweep.model_path),

@@ -167,7 +167,8 @@ def test_rerun_recomputes_nothing_then_only_what_is_missing(
     assert rec is not None
     rec["status"] = "running"
     (cases / f"{names[1]}.json").write_text(json.dumps(rec))
-    third = run_sweep(sweep_file, client=client, retry_failed=False)
+    # through the scheduler's address this time, as `floatline sweep --scheduler ADDRESS` does
+    third = run_sweep(sweep_file, scheduler=client.scheduler.address, retry_failed=False)
     assert third.attrs["cases_run"] == 2
     after = {p.name: p.stat().st_mtime_ns for p in cases.glob("*.nc")}
     changed = sorted(k for k in stamps if after[k] != stamps[k])

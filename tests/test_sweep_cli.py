@@ -89,7 +89,8 @@ def test_client_killed_mid_sweep_then_resumed(tmp_path: Path) -> None:
             first, second = (read_record(cases / f"h{h}.json") for h in (0.3, 0.4))
             if first and first["status"] == "complete" and second and \
                     second["status"] == "running" and (cases / "h0.4.nc").is_file():
-                time.sleep(0.3)  # well into the second case's time stepping
+                # its results file has just been created: the run (static equilibrium, then
+                # 30 time steps, about a second) is in progress
                 os.kill(proc.pid, signal.SIGKILL)
                 break
             time.sleep(0.02)

@@ -15,7 +15,7 @@ import numpy as np
 
 from benchmarks.hose_model import hose_case
 from benchmarks.registry import benchmark
-from floatline.analysis.dynamic import solve_dynamic
+from floatline.analysis.dynamic import TimeScheme, solve_dynamic
 from floatline.analysis.static import solve_static
 
 DURATION = float(os.environ.get("FLOATLINE_HOSE_DURATION", "600"))
@@ -42,7 +42,7 @@ def _hose() -> object:
     case = hose_case()
     start = solve_static(case.calm).state
     # Warm the compiled kernels and caches with a few steps before timing.
-    solve_dynamic(case.system, 5 * DT, DT, state=start)
+    solve_dynamic(case.system, 5 * DT, DT, state=start, scheme=TimeScheme.hht(-0.05))
     bucket: dict[str, float] = {}
     _timed(case.coupling, "evaluate", bucket)
     _timed(case.coupling.sea.sea, "kinematics", bucket)
@@ -51,7 +51,10 @@ def _hose() -> object:
     def run() -> dict[str, float]:
         bucket.clear()
         t0 = time.perf_counter()
-        history = solve_dynamic(case.system, DURATION, DT, state=start, output_every=50)
+        # HHT-α as the model files default to: plain Newmark lets unresolved torsion modes
+        # of the 3D beams grow (this case diverged at t = 350 s with it).
+        history = solve_dynamic(case.system, DURATION, DT, state=start, output_every=50,
+                                scheme=TimeScheme.hht(-0.05))
         wall = time.perf_counter() - t0
         waves = bucket.get("kinematics", 0.0) + bucket.get("elevation", 0.0)
         hook = bucket.get("evaluate", 0.0)

@@ -398,6 +398,10 @@ def run_built(
             t_end = n_steps * dt
             prog.start(t_end)
             k = 0
+            # Seed §5: warn once per element beyond ±30° to the wave surface (output steps).
+            from floatline.loads import ValidityMonitor
+
+            monitor = ValidityMonitor()
 
             def callback(s: Any) -> None:
                 nonlocal k, t_last
@@ -408,6 +412,8 @@ def run_built(
                     writer.append(t, vals)
                     out.track(ex, vals, s, t)
                     t_last = t
+                    if built.coupling is not None:
+                        built.coupling.check_validity(s, t, monitor)
                 prog.update(t)
                 if stop.is_set():
                     raise StopRequested

@@ -18,6 +18,7 @@ from typing import Annotated, Any
 import typer
 from rich.console import Console
 from rich.table import Table
+from rich.text import Text
 
 from floatline import __version__
 from floatline.constants import DEFAULTS
@@ -165,7 +166,8 @@ def run(
         err.print(f"[red]error:[/red] {exc}", highlight=False)
         raise typer.Exit(EXIT_INVALID_MODEL) from None
     except ModelFileError as exc:
-        err.print(f"[red]invalid model file[/red] {exc}", highlight=False, markup=False)
+        # The message itself holds brackets (units, lists): no markup in it.
+        err.print(Text("invalid model file ", style="red") + Text(str(exc)), highlight=False)
         raise typer.Exit(EXIT_INVALID_MODEL) from None
     if duration is not None:
         dyn = model.spec.analysis.dynamic

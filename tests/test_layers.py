@@ -17,6 +17,10 @@ ALLOWED: dict[str, set[str]] = {
     "fem": {"constants"},
     "analysis": {"constants", "fem"},
     "coupling": {"constants", "sections", "waves", "hydro2d", "loads", "fem", "analysis"},
+    "results": {"constants"},
+    "model": {"constants", "sections", "waves", "hydro2d", "loads", "fem", "analysis",
+              "coupling", "results"},
+    "sweep": {"constants", "model", "results"},
 }
 
 

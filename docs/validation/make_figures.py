@@ -36,6 +36,7 @@ from floatline.sections import Circle  # noqa: E402
 from floatline.waves import Sea  # noqa: E402
 from tests.closed_forms import elastic_catenary, segment_area  # noqa: E402
 from tests.test_coupling_frequency_domain import _frequency_domain, _harmonic  # noqa: E402
+from tests.test_coupling_mooring_motion import LINE, fairlead_reference, surge_case  # noqa: E402
 
 OUT = Path(__file__).resolve().parent
 RHO, G = 1025.0, 9.80665
@@ -194,27 +195,8 @@ def catenary_figure() -> None:
 
 def mooring_motion_figure() -> None:
     """Fairlead tension under slow forced surge against the instantaneous catenary."""
-    depth, diameter, mass, ea = 100.0, 0.1, 30.0, 4e7
-    length, span, rise, n_el = 140.0, 100.0, 60.0, 40
-    from floatline.fem.supports import HarmonicMotion
-
-    w_wet = (mass - RHO * math.pi * diameter**2 / 4) * G
-    s = np.linspace(0.0, 1.0, n_el + 1)
-    guess = np.column_stack([span * s, np.zeros_like(s), rise * s - 40.0 * np.sin(np.pi * s)])
-    guess[:, 2] -= depth
-    structure = Structure.build(guess, bar_connectivity=chain(n_el + 1), bar_ea=ea,
-                                bar_mass_per_length=mass,
-                                bar_unstretched_length=np.full(n_el, length / n_el))
-    amplitude, period = 6.0, 240.0
-    surge = HarmonicMotion(amplitude=[-amplitude, 0, 0, 0, 0, 0], omega=2 * math.pi / period,
-                           offset=[amplitude, 0, 0, 0, 0, 0])
-    supports = Supports(n_el + 1).fix(0, "translations").prescribe(n_el, surge, "translations")
-    props = HydroProperties(Circle(diameter), ConstantAddedMass(1.0, 1.0, rho=RHO), cd_y=0.2,
-                            cd_z=0.2, rho=RHO, gravity=G)
-    system = FESystem(structure, supports, Gravity(G), extra=HydroCoupling(
-        structure, Sea.still_water(depth=depth), [props],
-        bar_section_type=np.zeros(n_el, dtype=int), bar_n_sub=2))
-    start = solve_static(system, n_steps=5).state
+    system, start, w_wet = surge_case()
+    period = LINE["period"]
     times, tension = [], []
 
     def record(state) -> None:  # noqa: ANN001
@@ -223,15 +205,10 @@ def mooring_motion_figure() -> None:
 
     solve_dynamic(system, period, 2.0, state=start, callback=record,
                   scheme=TimeScheme.hht(-0.1))
-    t = np.array(times)
-    ref = []
-    for ti in t:
-        x_top = span + amplitude * (1 - math.cos(2 * math.pi * ti / period))
-        h, v0, _ = elastic_catenary(x_top, rise, length, w_wet, ea)
-        ref.append(math.hypot(h, v0 + w_wet * length * (1 - 0.5 / n_el)))
+    ref = [fairlead_reference(ti, w_wet) for ti in times]
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.plot(t, np.array(ref) / 1e3, "k-", label="static catenary at the fairlead position")
-    ax.plot(t, np.array(tension) / 1e3, "--", label="floatline, forced surge")
+    ax.plot(times, np.array(ref) / 1e3, "k-", label="static catenary at the fairlead position")
+    ax.plot(times, np.array(tension) / 1e3, "--", label="floatline, forced surge")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("fairlead tension [kN]")
     ax.legend()

@@ -237,9 +237,10 @@ class HydroCoupling:
     def _set_terms(
         self, es: _ElementSet, state: State, t: float
     ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
-               HydroState]:
+               HydroState, FloatArray]:
         """Local element load vectors; local mass, damping and drag tangent; the torsion and
-        Z water-plane stiffness terms per sub-element; the state for output."""
+        Z water-plane stiffness terms per sub-element; the state for output; the element
+        frames (so that the caller does not compute them again)."""
         lay = es.layout
         frame, sub_frame = self._frames(es, state)
         centre, velocity = self._sub_points(es, state)
@@ -317,7 +318,7 @@ class HydroCoupling:
             return out
 
         hydro_state = HydroState(z_rel=z_rel, area=area, compute=resultants)
-        return s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state
+        return s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame
 
     def _radiation_resultant(
         self, es: _ElementSet, state: State, sub_frame: FloatArray, m4: FloatArray, b4: FloatArray
@@ -348,11 +349,10 @@ class HydroCoupling:
             "stiffness": {}, "mass": {}, "damping": {}, "damping_tangent": {},
         }
         for es, dofs in zip(self.sets, self._dofs, strict=True):
-            s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state = self._set_terms(
-                es, state, t
+            s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame = (
+                self._set_terms(es, state, t)
             )
             self.last[es.kind] = hydro_state
-            frame, _ = self._frames(es, state)
             rot = _block_rotation(frame, s_local.shape[1] // 3)
             rot_t = rot.transpose(0, 2, 1)
             s_global = (rot_t @ s_local[:, :, None])[:, :, 0]

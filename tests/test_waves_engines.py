@@ -71,3 +71,27 @@ def test_elevation_engines_agree_with_kinematics(depth) -> None:
     np.testing.assert_allclose(ref.elevation(x, y, 3.0), direct, atol=1e-12)
     pts = np.column_stack([x, y, np.full_like(x, -1.0)])
     np.testing.assert_allclose(fast.kinematics(pts, 3.0).elevation, direct, atol=1e-12)
+
+
+def _elevation_sum(args) -> float:
+    sea, x = args
+    return float(sea.elevation(x, x, 1.0).sum())
+
+
+def test_threaded_kernel_survives_threads_and_fork() -> None:
+    """The kernel runs on numba's threads; two Python threads calling it at once must get the
+    serial answers, and a process forked after a threaded call must still be able to use it
+    (GNU OpenMP would hang the child; floatline picks a fork-safe threading layer)."""
+    import multiprocessing
+    from concurrent.futures import ThreadPoolExecutor
+
+    sea = Sea.irregular(jonswap(2.0, 8.0), 100, seed=1)
+    xs = [np.linspace(0.0, 100.0 * (i + 1), 3000) for i in range(4)]
+    expected = [_elevation_sum((sea, x)) for x in xs]
+    with ThreadPoolExecutor(4) as pool:
+        assert list(pool.map(_elevation_sum, [(sea, x) for x in xs])) == expected
+    if "fork" not in multiprocessing.get_all_start_methods():
+        pytest.skip("no fork() on this platform")
+    with multiprocessing.get_context("fork").Pool(2) as pool:
+        result = pool.map_async(_elevation_sum, [(sea, x) for x in xs])
+        assert result.get(timeout=120) == expected

@@ -98,6 +98,15 @@ class Kinematics:
     submerged: NDArray[np.bool_]
 
 
+def _kernel_weights(
+    w_cos: NDArray[np.float64], w_sin: NDArray[np.float64], w_ss: NDArray[np.float64],
+    w_cs: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Weights of the compiled kernel, (7, m) row by row: u_x, u_y, p_dyn (of cos·Ch), a_x,
+    a_y (of sin·Ch), u_z (of sin·Sh), a_z (of cos·Sh)."""
+    return np.ascontiguousarray(np.vstack([w_cos.T, w_sin.T, w_ss[None, :], w_cs[None, :]]))
+
+
 def _check_positive(name: str, value: float, unit: str) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or not (
         math.isfinite(value) and value > 0.0
@@ -193,10 +202,8 @@ class Sea:
             self._w_cos = np.column_stack([aw * cb, aw * sb, rho_g * a, -aw2])
             self._w_sin = np.column_stack([-aw2 * cb, -aw2 * sb, -aw])
             # compiled kernel: the same weights in the finite-depth layout (Ch = Sh = e^{kZ})
-            self._kw = (np.ascontiguousarray(self._w_cos[:, :3]),
-                        np.ascontiguousarray(self._w_sin[:, :2]),
-                        np.ascontiguousarray(self._w_sin[:, 2]),
-                        np.ascontiguousarray(self._w_cos[:, 3]))
+            self._kw = _kernel_weights(self._w_cos[:, :3], self._w_sin[:, :2],
+                                       self._w_sin[:, 2], self._w_cos[:, 3])
             self._q = np.zeros_like(k)
         else:
             h = self.depth
@@ -211,7 +218,7 @@ class Sea:
             self._w_cs = -aw2 * inv_d1   # a_z = −Σ aω² Sh cosθ
             self._q = np.exp(-2.0 * k * h)  # e^{−2kh} (0 when it underflows)
             self._needs_floor = bool(np.any(k * h > 300.0))
-            self._kw = (self._w_cos, self._w_sin, self._w_ss, self._w_cs)
+            self._kw = _kernel_weights(self._w_cos, self._w_sin, self._w_ss, self._w_cs)
 
     # ------------------------------------------------------------------ construction helpers
     @classmethod
@@ -333,11 +340,10 @@ class Sea:
         acc = np.empty((n, 3))
         pdyn = np.empty(n)
         if self.engine == "numba" and self.n_components > 0:
-            wc, ws, wss, wcs = self._kw
             _kernel.kinematics_kernel(
                 np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1]),
                 np.ascontiguousarray(p[:, 2]), self._kx, self._ky, phase_rows[2], self._k,
-                self._a, self._q, wc, ws, wss, wcs, self.depth, self.deep,
+                self._a, self._q, self._kw, self.depth, self.deep,
                 _KERNEL_MODE[self.wave_zone], r, eta, vel, acc, pdyn,
             )
         else:

@@ -1,0 +1,241 @@
+"""Compiled (numba) wave kinematics, fused over points × components and threaded over points.
+
+The same computation as the numpy path of :meth:`floatline.waves.Sea.kinematics` (which stays
+the reference, and the fallback when numba is not installed): per point, the phase
+θ_j = base_j − k_x,j X − k_y,j Y, sin θ_j and cos θ_j by the range reduction and polynomials
+of :mod:`floatline.waves._trig`, η = r Σ a_j cos θ_j, the wave-zone height Z_e, the depth
+functions e^{k_j Z_e} (+ e^{−k_j (Z_e + 2h)}), and the weighted sums that give u, ∂u/∂t and
+p_dyn. Nothing of size (n, n_components) is stored.
+
+This module imports numba; :mod:`floatline.waves._kernel` imports it on first use only.
+
+How it is made fast, and why the arithmetic stays that of the reference:
+
+* The loops over components are branch-free float arithmetic (rint by adding and subtracting
+  1.5·2^52, 2^n assembled from its exponent bits), so that LLVM vectorises them with AVX2;
+  libm's scalar sin, cos and exp would cost several times more.
+* Each loop is its own compiled function with its own floating-point flags. The polynomial
+  loops may contract a·b + c into one FMA (``contract``: one rounding instead of two) but may
+  not reassociate, which would cancel the rint trick. The sums over components may
+  reassociate (``reassoc``), which is what lets them vectorise; they differ from the
+  reference's order only by rounding. No flag assumes away NaN or infinity.
+* The points are cut into blocks of ``BLOCK`` and the blocks shared among numba's threads
+  (``prange``); each block has its own work arrays.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+import numba
+import numpy as np
+from numba import njit, prange
+
+from floatline.waves._kernel import AIRY, EXTRAPOLATED, WHEELER
+from floatline.waves._trig import _COS, _PIO2_HI, _PIO2_LO, _SIN
+
+_S7, _S6, _S5, _S4, _S3, _S2, _S1 = _SIN
+_C8, _C7, _C6, _C5, _C4, _C3, _C2, _C1 = _COS
+_TWO_OVER_PI = 2.0 / math.pi
+_TINY = 1e-300
+# exp x = 2^n e^r, n = rint(x / ln 2), |r| <= ln2 / 2; ln 2 split so that n ln2_hi is exact, and
+# e^r by its Taylor series to r^13 (truncation < 5e-18 relative).
+_INV_LN2 = 1.0 / math.log(2.0)
+_LN2_HI = 6.93147180369123816490e-01
+_LN2_LO = 1.90821492927058770002e-10
+(_E0, _E1, _E2, _E3, _E4, _E5, _E6, _E7, _E8, _E9, _E10, _E11, _E12, _E13) = (
+    1.0 / math.factorial(i) for i in range(14)
+)
+#: 1.5 · 2^52: (x + _ROUND) − _ROUND rounds x to the nearest integer for |x| < 2^51.
+_ROUND = 6755399441055744.0
+_ROUND_BITS = int(np.array(_ROUND).view(np.int64))
+
+
+
+# GNU OpenMP, numba's usual "omp" layer on Linux, makes every process that forks after the
+# first threaded call hang (a multiprocessing pool of parameter studies, say). Unless the user
+# chose a layer, take one that survives fork(); :mod:`._kernel` serialises the calls, for the
+# "workqueue" layer may not be entered by two threads at once.
+if "NUMBA_THREADING_LAYER" not in os.environ:
+    numba.config.THREADING_LAYER = "forksafe"
+
+#: Points per block of work handed to one thread.
+BLOCK = 64
+
+_POLY = {"contract"}  # FMA allowed, no reassociation (the rint trick must survive)
+_SUM = {"reassoc", "contract", "nsz"}  # sums over components: any order
+
+
+@njit(fastmath=_POLY, cache=True, nogil=True)
+def _sincos(x: float, y: float, kx: Any, ky: Any, base: Any, s: Any, c: Any) -> None:
+    """s_j, c_j = sin θ_j, cos θ_j at the point (x, y) (module docstring; :mod:`_trig`)."""
+    for j in range(kx.size):
+        t = base[j] - kx[j] * x - ky[j] * y
+        qq = (t * _TWO_OVER_PI + _ROUND) - _ROUND  # rint(2θ/π), branch-free
+        rr = t - qq * _PIO2_HI
+        rr = rr - qq * _PIO2_LO  # |rr| <= π/4
+        r2 = rr * rr
+        ss = rr + rr * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (
+            _S5 + r2 * (_S6 + r2 * _S7))))))
+        cc = 1.0 + r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (
+            _C5 + r2 * (_C6 + r2 * (_C7 + r2 * _C8)))))))
+        # q − 4 rint(q/4) in {−2, …, 2}; cos(qπ/2) = 1 − |qm|, sin(qπ/2) = qm (2 − |qm|)
+        # (float arithmetic only: AVX2 has no vector float -> int64 conversion)
+        qm = qq - 4.0 * ((qq * 0.25 + _ROUND) - _ROUND)
+        aq = abs(qm)
+        cq = 1.0 - aq
+        sq = qm * (2.0 - aq)
+        s[j] = ss * cq + cc * sq
+        c[j] = cc * cq - ss * sq
+
+
+@njit(fastmath=_SUM, cache=True, nogil=True)
+def _dot(a: Any, b: Any) -> float:
+    """Σ_j a_j b_j."""
+    acc = 0.0
+    for j in range(a.size):
+        acc += a[j] * b[j]
+    return acc
+
+
+@njit(fastmath=_POLY, cache=True, nogil=True)
+def _exp_kz(k: Any, ze: float, e: Any, bits: Any) -> None:
+    """e_j = e^{k_j Z_e}: 2^n times the Taylor polynomial of e^r, |r| <= ln 2 / 2."""
+    two_n = bits.view(np.float64)
+    for j in range(k.size):
+        xx = min(max(k[j] * ze, -708.0), 709.0)
+        nn = (xx * _INV_LN2 + _ROUND) - _ROUND
+        rr = xx - nn * _LN2_HI
+        rr = rr - nn * _LN2_LO
+        e[j] = _E0 + rr * (_E1 + rr * (_E2 + rr * (_E3 + rr * (_E4 + rr * (_E5 + rr * (
+            _E6 + rr * (_E7 + rr * (_E8 + rr * (_E9 + rr * (_E10 + rr * (_E11 + rr * (
+                _E12 + rr * _E13))))))))))))
+        two_n[j] = nn + _ROUND  # the bit pattern is that of _ROUND plus n
+    for j in range(k.size):
+        bits[j] = (bits[j] - _ROUND_BITS + 1023) << 52  # now the double 2^n
+    for j in range(k.size):
+        e[j] *= two_n[j]
+
+
+@njit(fastmath=_POLY, cache=True, nogil=True)
+def _depth_functions(
+    k: Any, q: Any, deep: bool, dz: float, ch: Any, sh: Any
+) -> None:
+    """ch, sh from e^{kZ_e} (in ch on entry): e ± q/e (finite depth), then the extrapolation
+    above the mean level by dz (Taylor to first order, as the reference)."""
+    m = k.size
+    if deep:
+        for j in range(m):
+            ch[j] *= 1.0 + dz * k[j]
+            sh[j] = ch[j]
+        return
+    for j in range(m):
+        e1 = ch[j]
+        e3 = q[j] / max(e1, _TINY)
+        ch[j] = e1 + e3
+        sh[j] = e1 - e3
+    if dz > 0.0:
+        for j in range(m):
+            dzk = dz * k[j]
+            chj = ch[j]
+            ch[j] = chj + dzk * sh[j]
+            sh[j] = sh[j] + dzk * chj
+
+
+@njit(fastmath=_SUM, cache=True, nogil=True)
+def _weighted_sums(
+    c: Any, s: Any, ch: Any, sh: Any, w: Any
+) -> tuple[float, float, float, float, float, float, float]:
+    """u_x, u_y, u_z, a_x, a_y, a_z, p_dyn as weighted sums over components.
+
+    ``w`` (7, m) holds, row by row, the weights of c·ch for u_x, u_y, p_dyn, of s·ch for a_x,
+    a_y, of s·sh for u_z and of c·sh for a_z.
+    """
+    ux = uy = uz = ax = ay = az = pp = 0.0
+    for j in range(c.size):
+        cch = c[j] * ch[j]
+        sch = s[j] * ch[j]
+        ux += cch * w[0, j]
+        uy += cch * w[1, j]
+        pp += cch * w[2, j]
+        ax += sch * w[3, j]
+        ay += sch * w[4, j]
+        uz += s[j] * sh[j] * w[5, j]
+        az += c[j] * sh[j] * w[6, j]
+    return ux, uy, uz, ax, ay, az, pp
+
+
+@njit(cache=True, nogil=True)
+def _wave_zone_height(zi: float, e: float, depth: float, deep: bool, mode: int
+                      ) -> tuple[float, float]:
+    """Z_e at which the depth functions are evaluated, and the extrapolation height dz."""
+    if not deep and zi < -depth:
+        zi = -depth
+    dz = 0.0
+    if mode == WHEELER:
+        if deep:
+            ze = zi - e
+        else:
+            ze = (zi - e) * (depth / max(depth + e, 1e-9 * depth))
+        ze = min(ze, 0.0)
+    elif mode == AIRY:
+        ze = min(zi, e)
+    else:
+        ze = min(zi, 0.0)
+        if mode == EXTRAPOLATED:
+            dz = max(min(zi, e), 0.0)
+    return ze, dz
+
+
+def _kinematics_body(
+    x: Any, y: Any, z: Any, kx: Any, ky: Any, base: Any, k: Any, a: Any, q: Any, w: Any,
+    depth: float, deep: bool, mode: int, r: float,
+    eta: Any, vel: Any, acc: Any, pdyn: Any,
+) -> None:  # pragma: no cover - compiled by numba below
+    """Fill eta (ramped), vel, acc, pdyn (unramped) at every point."""
+    n = x.size
+    m = k.size
+    n_blocks = (n + BLOCK - 1) // BLOCK
+    for b in prange(n_blocks):
+        s = np.empty(m)
+        c = np.empty(m)
+        ch = np.empty(m)
+        sh = np.empty(m)
+        bits = np.empty(m, dtype=np.int64)
+        for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
+            _sincos(x[i], y[i], kx, ky, base, s, c)
+            e = r * _dot(a, c)
+            eta[i] = e
+            ze, dz = _wave_zone_height(z[i], e, depth, deep, mode)
+            _exp_kz(k, ze, ch, bits)
+            _depth_functions(k, q, deep, dz, ch, sh)
+            ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, sh, w)
+            vel[i, 0] = ux
+            vel[i, 1] = uy
+            vel[i, 2] = uz
+            acc[i, 0] = ax
+            acc[i, 1] = ay
+            acc[i, 2] = az
+            pdyn[i] = pp
+
+
+def _elevation_body(
+    x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, r: float, eta: Any
+) -> None:  # pragma: no cover - compiled by numba below
+    """η_i = r Σ_j a_j cos θ_ij."""
+    n = x.size
+    m = a.size
+    n_blocks = (n + BLOCK - 1) // BLOCK
+    for b in prange(n_blocks):
+        s = np.empty(m)
+        c = np.empty(m)
+        for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
+            _sincos(x[i], y[i], kx, ky, base, s, c)
+            eta[i] = r * _dot(a, c)
+
+
+#: Both threaded over blocks of points (numba's thread count: ``NUMBA_NUM_THREADS``).
+kinematics = njit(cache=True, nogil=True, parallel=True)(_kinematics_body)
+elevation = njit(cache=True, nogil=True, parallel=True)(_elevation_body)

@@ -59,7 +59,7 @@ _ROUND_BITS = int(np.array(_ROUND).view(np.int64))
 # chose a layer, take one that survives fork(); :mod:`._kernel` serialises the calls, for the
 # "workqueue" layer may not be entered by two threads at once.
 if "NUMBA_THREADING_LAYER" not in os.environ:
-    numba.config.THREADING_LAYER = "forksafe"
+    numba.config.THREADING_LAYER = "forksafe"  # type: ignore[attr-defined]
 
 #: Points per block of work handed to one thread.
 BLOCK = 64

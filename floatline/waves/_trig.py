@@ -6,7 +6,9 @@ Here both come from one range reduction and two short polynomials, as vectorised
 operations in place:
 
     θ = r + q π/2,  q = rint(2θ/π),  |r| <= π/4   (Cody–Waite: π/2 split in two parts)
-    sin r, cos r by their Taylor series to r^15 and r^16 (truncation < 3e-17 on |r| <= π/4)
+    sin r = r + r³ S(r²), cos r = 1 − r²/2 + r⁴ C(r²), S and C of degree 5: the minimax
+    coefficients of fdlibm's __kernel_sin and __kernel_cos (error < 3e-18 on |r| <= π/4,
+    checked in the tests against a long-double sin and cos)
     sin θ = sin r · c_q + cos r · s_q,  cos θ = cos r · c_q − sin r · s_q,
     c_q = cos(qπ/2) = |q mod 4 − 2| − 1,  s_q = sin(qπ/2) = 1 − |q mod 4 − 1|.
 
@@ -26,10 +28,13 @@ _TWO_OVER_PI = 2.0 / math.pi
 # is exact for |q| < 2^20; the low part carries the next 32 bits.
 _PIO2_HI = 1.5707963267341256
 _PIO2_LO = 6.077100506303966e-11
-# Taylor coefficients, highest order first:
-# sin r = r + r³ Σ s_i r^(2i),  cos r = 1 + r² Σ c_i r^(2i).
-_SIN = [(-1) ** i / math.factorial(2 * i + 1) for i in range(7, 0, -1)]  # r^15 ... r^3
-_COS = [(-1) ** i / math.factorial(2 * i) for i in range(8, 0, -1)]  # r^16 ... r^2
+# Minimax coefficients (fdlibm k_sin.c and k_cos.c), highest order first:
+# sin r = r + r³ Σ s_i r^(2i),  cos r = 1 + r² Σ c_i r^(2i) (the last c_i is −1/2).
+_SIN = [1.58969099521155010221e-10, -2.50507602534068634195e-08, 2.75573137070700676789e-06,
+        -1.98412698298579493134e-04, 8.33333333332248946124e-03, -1.66666666666666324348e-01]
+_COS = [-1.13596475577881948265e-11, 2.08757232129817482790e-09, -2.75573143513906633035e-07,
+        2.48015872894767294178e-05, -1.38888888888741095749e-03, 4.16666666666666019037e-02,
+        -0.5]
 
 
 def sincos(theta: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

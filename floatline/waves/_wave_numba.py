@@ -36,8 +36,8 @@ from numba import njit, prange
 from floatline.waves._kernel import AIRY, EXTRAPOLATED, WHEELER
 from floatline.waves._trig import _COS, _PIO2_HI, _PIO2_LO, _SIN
 
-_S7, _S6, _S5, _S4, _S3, _S2, _S1 = _SIN
-_C8, _C7, _C6, _C5, _C4, _C3, _C2, _C1 = _COS
+_S6, _S5, _S4, _S3, _S2, _S1 = _SIN
+_C7, _C6, _C5, _C4, _C3, _C2, _C1 = _COS
 _TWO_OVER_PI = 2.0 / math.pi
 _TINY = 1e-300
 # exp x = 2^n e^r, n = rint(x / ln 2), |r| <= ln2 / 2; ln 2 split so that n ln2_hi is exact, and
@@ -78,9 +78,9 @@ def _sincos(x: float, y: float, kx: Any, ky: Any, base: Any, s: Any, c: Any) -> 
         rr = rr - qq * _PIO2_LO  # |rr| <= π/4
         r2 = rr * rr
         ss = rr + rr * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (
-            _S5 + r2 * (_S6 + r2 * _S7))))))
+            _S5 + r2 * _S6)))))
         cc = 1.0 + r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (
-            _C5 + r2 * (_C6 + r2 * (_C7 + r2 * _C8)))))))
+            _C5 + r2 * (_C6 + r2 * _C7))))))
         # q − 4 rint(q/4) in {−2, …, 2}; cos(qπ/2) = 1 − |qm|, sin(qπ/2) = qm (2 − |qm|)
         # (float arithmetic only: AVX2 has no vector float -> int64 conversion)
         qm = qq - 4.0 * ((qq * 0.25 + _ROUND) - _ROUND)
@@ -89,6 +89,24 @@ def _sincos(x: float, y: float, kx: Any, ky: Any, base: Any, s: Any, c: Any) -> 
         sq = qm * (2.0 - aq)
         s[j] = ss * cq + cc * sq
         c[j] = cc * cq - ss * sq
+
+
+@njit(fastmath=_POLY, cache=True, nogil=True)
+def _cos(x: float, y: float, kx: Any, ky: Any, base: Any, c: Any) -> None:
+    """c_j = cos θ_j at the point (x, y), as in :func:`_sincos`."""
+    for j in range(kx.size):
+        t = base[j] - kx[j] * x - ky[j] * y
+        qq = (t * _TWO_OVER_PI + _ROUND) - _ROUND
+        rr = t - qq * _PIO2_HI
+        rr = rr - qq * _PIO2_LO
+        r2 = rr * rr
+        ss = rr + rr * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (
+            _S5 + r2 * _S6)))))
+        cc = 1.0 + r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (
+            _C5 + r2 * (_C6 + r2 * _C7))))))
+        qm = qq - 4.0 * ((qq * 0.25 + _ROUND) - _ROUND)
+        aq = abs(qm)
+        c[j] = cc * (1.0 - aq) - ss * (qm * (2.0 - aq))
 
 
 @njit(fastmath=_SUM, cache=True, nogil=True)
@@ -229,10 +247,9 @@ def _elevation_body(
     m = a.size
     n_blocks = (n + BLOCK - 1) // BLOCK
     for b in prange(n_blocks):
-        s = np.empty(m)
         c = np.empty(m)
         for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
-            _sincos(x[i], y[i], kx, ky, base, s, c)
+            _cos(x[i], y[i], kx, ky, base, c)
             eta[i] = r * _dot(a, c)
 
 

@@ -13,8 +13,8 @@ def test_matches_numpy(scale: float) -> None:
     rng = np.random.default_rng(0)
     th = rng.uniform(-scale, scale, (300, 77))
     s, c = sincos(th.copy())
-    # polynomial error < 3e-18 on |r| <= π/4 (next test); reduction exact for |θ| < 1.6e6; the rest is
-    # rounding of ~20 operations: a few ulps of 1.
+    # polynomial error < 3e-18 on |r| <= π/4 (test below); reduction exact for |θ| < 1.6e6;
+    # the rest is rounding of ~20 operations: a few ulps of 1.
     np.testing.assert_allclose(s, np.sin(th), rtol=0, atol=5e-16)
     np.testing.assert_allclose(c, np.cos(th), rtol=0, atol=5e-16)
 

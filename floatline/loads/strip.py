@@ -208,12 +208,39 @@ def immersed_points(
     """Immersion of sections with centres ``centre`` (n, 3) and frames (n, 3, 3), and the
     wave kinematics at their buoyancy centres (seed: "calculated at the buoyancy center")."""
     centre, frame = _check_pose(centre, frame)
-    z_rel, _ = relative_immersion(sea, centre, t)
+    z_rel, eta = relative_immersion(sea, centre, t)
     imm = props.section.immersion(z_rel, frame[:, 1, 2], frame[:, 2, 2])
     y_b = np.asarray(imm.y_b, dtype=float)
     z_b = np.asarray(imm.z_b, dtype=float)
     buoyancy_centre = centre + y_b[:, None] * frame[:, 1, :] + z_b[:, None] * frame[:, 2, :]
-    return ImmersedPoints(z_rel, imm, buoyancy_centre, sea.kinematics(buoyancy_centre, t))
+    return ImmersedPoints(z_rel, imm, buoyancy_centre,
+                          _wetted_kinematics(sea, buoyancy_centre, eta,
+                                             np.asarray(imm.area) > 0.0, t))
+
+
+def _wetted_kinematics(
+    sea: SeaState, buoyancy_centre: FloatArray, eta: FloatArray, wet: NDArray[np.bool_], t: float
+) -> Kinematics:
+    """Kinematics at the buoyancy centres, computed for the wet sections only.
+
+    A dry section (A_S = 0) has its buoyancy centre at its centre, above the surface, where
+    the sea gives zero velocity, acceleration and pressure and the elevation is the η already
+    found at the centre; the wave sum is skipped for it.
+    """
+    if np.all(wet):
+        return sea.kinematics(buoyancy_centre, t)
+    n = buoyancy_centre.shape[0]
+    velocity = np.zeros((n, 3))
+    acceleration = np.zeros((n, 3))
+    pressure = np.zeros(n)
+    elevation = eta.copy()
+    if np.any(wet):
+        kin = sea.kinematics(buoyancy_centre[wet], t)
+        elevation[wet] = kin.elevation
+        velocity[wet] = kin.velocity
+        acceleration[wet] = kin.acceleration
+        pressure[wet] = kin.dynamic_pressure
+    return _SlicedKinematics(elevation, velocity, acceleration, pressure)
 
 
 def sub_element_loads(
@@ -315,7 +342,7 @@ def _drag(
     c_z = 0.5 * rho * props.cd_z * fraction * section.breadth  # ½ ρ C_Dz b_rel
 
     u_rx, u_ry, u_rz = u_r[:, 0], u_r[:, 1], u_r[:, 2]
-    speed_n = np.hypot(u_ry, u_rz)  # |u_rn|
+    speed_n = np.sqrt(u_ry * u_ry + u_rz * u_rz)  # |u_rn| (speeds far from overflow)
     drag = np.empty_like(u_r)
     drag[:, 0] = c_x * np.abs(u_rx) * u_rx
     drag[:, 1] = c_y * speed_n * u_ry
@@ -323,7 +350,9 @@ def _drag(
 
     # d(|u| u_i)/d u_j = |u| δ_ij + u_i u_j / |u| on the transverse components.
     inv = np.divide(1.0, speed_n, out=np.zeros_like(speed_n), where=speed_n > 0.0)
-    tangent = np.zeros((u_r.shape[0], 3, 3))
+    tangent = np.empty((u_r.shape[0], 3, 3))
+    tangent[:, 0, 1:] = 0.0
+    tangent[:, 1:, 0] = 0.0
     tangent[:, 0, 0] = 2.0 * c_x * np.abs(u_rx)
     tangent[:, 1, 1] = c_y * (speed_n + u_ry * u_ry * inv)
     tangent[:, 1, 2] = c_y * u_ry * u_rz * inv

@@ -142,12 +142,13 @@ def _depth_functions(
     k: Any, q: Any, deep: bool, dz: float, ch: Any, sh: Any
 ) -> None:
     """ch, sh from e^{kZ_e} (in ch on entry): e ± q/e (finite depth), then the extrapolation
-    above the mean level by dz (Taylor to first order, as the reference)."""
+    above the mean level by dz (Taylor to first order, as the reference). In deep water
+    ch = sh and only ch is filled."""
     m = k.size
-    if deep:
-        for j in range(m):
-            ch[j] *= 1.0 + dz * k[j]
-            sh[j] = ch[j]
+    if deep:  # ch = sh = e^{kZ}: the caller passes ch for sh
+        if dz > 0.0:
+            for j in range(m):
+                ch[j] *= 1.0 + dz * k[j]
         return
     for j in range(m):
         e1 = ch[j]
@@ -229,7 +230,7 @@ def _kinematics_body(
             ze, dz = _wave_zone_height(z[i], e, depth, deep, mode)
             _exp_kz(k, ze, ch, bits)
             _depth_functions(k, q, deep, dz, ch, sh)
-            ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, sh, w)
+            ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, ch if deep else sh, w)
             vel[i, 0] = ux
             vel[i, 1] = uy
             vel[i, 2] = uz

@@ -76,13 +76,14 @@ class Current:
     def velocity(self, z: ArrayLike) -> NDArray[np.float64]:
         """Current velocity (n, 3) [m/s] at heights ``z`` (n,) [m]; the Z component is zero."""
         zq = np.minimum(np.atleast_1d(np.asarray(z, dtype=float)), 0.0)
-        if self.z.size == 1:
-            u = np.full(zq.shape, self.speed[0])
-            d = np.full(zq.shape, self.direction[0])
-        else:
-            u = np.interp(zq, self.z, self.speed)
-            d = np.interp(zq, self.z, self.direction)
         out = np.zeros((*zq.shape, 3))
+        if self.z.size == 1:  # uniform: one vector for all points
+            d = float(self.direction[0])
+            out[..., 0] = self.speed[0] * math.cos(d)
+            out[..., 1] = self.speed[0] * math.sin(d)
+            return out
+        u = np.interp(zq, self.z, self.speed)
+        d = np.interp(zq, self.z, self.direction)
         out[..., 0] = u * np.cos(d)
         out[..., 1] = u * np.sin(d)
         return out

@@ -23,7 +23,7 @@ from floatline.loads import (
     sub_element_loads,
 )
 from floatline.sections import Circle, Rectangle
-from floatline.waves import Current, Sea
+from floatline.waves import Current, Sea, jonswap
 
 RHO = 1025.0
 G = 9.80665
@@ -344,3 +344,24 @@ def test_full_model_deeply_submerged_circle_uses_the_infinite_fluid_added_mass(t
     rad = loads.radiation
     expected = rad.a33[0] * dw + rad.b33[0] * loads.fluid_velocity[0, 2]
     assert loads.diffraction[0, 2] == pytest.approx(expected, rel=1e-9)
+
+
+def test_dry_sections_skip_the_wave_sum_without_changing_anything() -> None:
+    """Sections clear of the water take the kinematics of their centre from the η already
+    computed there: the result equals the sea's own kinematics at every buoyancy centre."""
+    from floatline.loads.strip import immersed_points
+
+    sea = Sea.irregular(jonswap(2.0, 8.0), 60, seed=5, current=Current.uniform(0.4, 1.0))
+    props = HydroProperties(Circle(0.5), ConstantAddedMass(1.0, 1.0))
+    x = np.linspace(0.0, 300.0, 400)
+    centre = np.column_stack([x, 0.0 * x, 1.2 * np.sin(x / 9.0)])  # dry, wet and awash
+    frame = np.broadcast_to(_frame_rolled(0.2, 0.1), (x.size, 3, 3))
+    pts = immersed_points(props, centre, frame, sea, 7.0)
+    dry = np.asarray(pts.immersion.area) == 0.0
+    assert 0 < dry.sum() < x.size
+    full = sea.kinematics(pts.buoyancy_centre, 7.0)
+    np.testing.assert_array_equal(pts.buoyancy_centre[dry], centre[dry])
+    # the same sums at the same points: only the rounding of η at the centre (x, y) may differ
+    np.testing.assert_allclose(pts.kinematics.elevation, full.elevation, rtol=0, atol=1e-13)
+    for name in ("velocity", "acceleration", "dynamic_pressure"):
+        np.testing.assert_array_equal(getattr(pts.kinematics, name), getattr(full, name))

@@ -43,6 +43,7 @@ _TINY = 1e-300
 # exp x = 2^n e^r, n = rint(x / ln 2), |r| <= ln2 / 2; ln 2 split so that n ln2_hi is exact, and
 # e^r by its Taylor series to r^13 (truncation < 5e-18 relative).
 _INV_LN2 = 1.0 / math.log(2.0)
+_HALF_LN2 = 0.5 * 6.93147180369123816490e-01  # a hair below ln 2 / 2: |n| = 0 is then sure
 _LN2_HI = 6.93147180369123816490e-01
 _LN2_LO = 1.90821492927058770002e-10
 (_E0, _E1, _E2, _E3, _E4, _E5, _E6, _E7, _E8, _E9, _E10, _E11, _E12, _E13) = (
@@ -119,8 +120,19 @@ def _dot(a: Any, b: Any) -> float:
 
 
 @njit(fastmath=_POLY, cache=True, nogil=True)
-def _exp_kz(k: Any, ze: float, e: Any, bits: Any) -> None:
-    """e_j = e^{k_j Z_e}: 2^n times the Taylor polynomial of e^r, |r| <= ln 2 / 2."""
+def _exp_kz(k: Any, k_max: float, ze: float, e: Any, bits: Any) -> None:
+    """e_j = e^{k_j Z_e}: 2^n times the Taylor polynomial of e^r, |r| <= ln 2 / 2.
+
+    Near the surface, where every |k_j Z_e| <= ln 2 / 2 already (k_max = max k_j), the
+    polynomial is taken directly at k_j Z_e (n = 0): the same value without the reduction.
+    """
+    if k_max * abs(ze) <= _HALF_LN2:
+        for j in range(k.size):
+            rr = k[j] * ze
+            e[j] = _E0 + rr * (_E1 + rr * (_E2 + rr * (_E3 + rr * (_E4 + rr * (_E5 + rr * (
+                _E6 + rr * (_E7 + rr * (_E8 + rr * (_E9 + rr * (_E10 + rr * (_E11 + rr * (
+                    _E12 + rr * _E13))))))))))))
+        return
     two_n = bits.view(np.float64)
     for j in range(k.size):
         xx = min(max(k[j] * ze, -708.0), 709.0)
@@ -217,6 +229,7 @@ def _kinematics_body(
     n = x.size
     m = k.size
     n_blocks = (n + BLOCK - 1) // BLOCK
+    k_max = np.max(k) if m > 0 else 0.0
     for b in prange(n_blocks):
         s = np.empty(m)
         c = np.empty(m)
@@ -228,7 +241,7 @@ def _kinematics_body(
             e = r * _dot(a, c)
             eta[i] = e
             ze, dz = _wave_zone_height(z[i], e, depth, deep, mode)
-            _exp_kz(k, ze, ch, bits)
+            _exp_kz(k, k_max, ze, ch, bits)
             _depth_functions(k, q, deep, dz, ch, sh)
             ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, ch if deep else sh, w)
             vel[i, 0] = ux

@@ -79,9 +79,9 @@ def _elevation_sum(args) -> float:
 
 
 def test_threaded_kernel_survives_threads_and_fork() -> None:
-    """The kernel runs on numba's threads; two Python threads calling it at once must get the
-    serial answers, and a process forked after a threaded call must still be able to use it
-    (GNU OpenMP would hang the child; floatline picks a fork-safe threading layer)."""
+    """Large calls are shared among threads; two Python threads calling at once must get the
+    serial answers, and a process forked after a shared call must still be able to compute
+    (the parent's pool threads do not exist in the child)."""
     import multiprocessing
     from concurrent.futures import ThreadPoolExecutor
 
@@ -95,3 +95,31 @@ def test_threaded_kernel_survives_threads_and_fork() -> None:
     with multiprocessing.get_context("fork").Pool(2) as pool:
         result = pool.map_async(_elevation_sum, [(sea, x) for x in xs])
         assert result.get(timeout=120) == expected
+
+
+def test_sharing_among_threads_changes_no_bit(monkeypatch) -> None:
+    """Every point is computed alone, so slicing the points among threads gives the very
+    same numbers as one thread."""
+    from floatline.waves import _kernel
+
+    sea = Sea.irregular(jonswap(2.0, 8.0), 150, seed=4, depth=40.0)
+    rng = np.random.default_rng(3)
+    pts = rng.uniform([-100.0, -100.0, -30.0], [100.0, 100.0, 1.0], (2001, 3))
+    monkeypatch.setattr(_kernel, "THREADS", 1)
+    one = sea.kinematics(pts, 5.0)
+    eta_one = sea.elevation(pts[:, 0], pts[:, 1], 5.0)
+    monkeypatch.setattr(_kernel, "THREADS", 3)
+    monkeypatch.setattr(_kernel, "MIN_SHARED_WORK", 1)
+    three = sea.kinematics(pts, 5.0)
+    for name in ("elevation", "velocity", "acceleration", "dynamic_pressure"):
+        np.testing.assert_array_equal(getattr(three, name), getattr(one, name))
+    np.testing.assert_array_equal(sea.elevation(pts[:, 0], pts[:, 1], 5.0), eta_one)
+
+
+@pytest.mark.parametrize("value", ["0", "two", "-1"])
+def test_bad_thread_count_names_the_variable(monkeypatch, value) -> None:
+    from floatline.waves import _kernel
+
+    monkeypatch.setenv("FLOATLINE_THREADS", value)
+    with pytest.raises(ValueError, match=f"FLOATLINE_THREADS = '{value}'.*>= 1"):
+        _kernel._default_threads()

@@ -48,8 +48,10 @@ from floatline.sweep.store import results_complete, save_dataset
 __all__ = ["THREAD_ENV", "CaseTask", "case_state", "run_case", "run_sweep"]
 
 #: Environment of the workers of the LocalCluster that :func:`run_sweep` starts: one thread
-#: per process for numba and the BLAS, so that n workers use n cores and do not oversubscribe.
+#: per process for the wave kernels, numba and the BLAS, so that n workers use n cores and do
+#: not oversubscribe.
 THREAD_ENV = {
+    "FLOATLINE_THREADS": "1",
     "NUMBA_NUM_THREADS": "1",
     "OMP_NUM_THREADS": "1",
     "OPENBLAS_NUM_THREADS": "1",

@@ -1,4 +1,4 @@
-"""Compiled (numba) wave kinematics, fused over points × components and threaded over points.
+"""Compiled (numba) wave kinematics, fused over points × components.
 
 The same computation as the numpy path of :meth:`floatline.waves.Sea.kinematics` (which stays
 the reference, and the fallback when numba is not installed): per point, the phase
@@ -19,19 +19,17 @@ How it is made fast, and why the arithmetic stays that of the reference:
   not reassociate, which would cancel the rint trick. The sums over components may
   reassociate (``reassoc``), which is what lets them vectorise; they differ from the
   reference's order only by rounding. No flag assumes away NaN or infinity.
-* The points are cut into blocks of ``BLOCK`` and the blocks shared among numba's threads
-  (``prange``); each block has its own work arrays.
+* The kernels release the GIL: :mod:`floatline.waves._kernel` shares the points of one call
+  among a few threads.
 """
 
 from __future__ import annotations
 
 import math
-import os
 from typing import Any
 
-import numba
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from floatline.waves._kernel import AIRY, EXTRAPOLATED, WHEELER
 from floatline.waves._trig import _COS, _PIO2_HI, _PIO2_LO, _SIN
@@ -54,16 +52,6 @@ _ROUND = 6755399441055744.0
 _ROUND_BITS = int(np.array(_ROUND).view(np.int64))
 
 
-
-# GNU OpenMP, numba's usual "omp" layer on Linux, makes every process that forks after the
-# first threaded call hang (a multiprocessing pool of parameter studies, say). Unless the user
-# chose a layer, take one that survives fork(); :mod:`._kernel` serialises the calls, for the
-# "workqueue" layer may not be entered by two threads at once.
-if "NUMBA_THREADING_LAYER" not in os.environ:
-    numba.config.THREADING_LAYER = "forksafe"  # type: ignore[attr-defined]
-
-#: Points per block of work handed to one thread.
-BLOCK = 64
 
 _POLY = {"contract"}  # FMA allowed, no reassociation (the rint trick must survive)
 _SUM = {"reassoc", "contract", "nsz"}  # sums over components: any order
@@ -220,53 +208,46 @@ def _wave_zone_height(zi: float, e: float, depth: float, deep: bool, mode: int
     return ze, dz
 
 
-def _kinematics_body(
+@njit(cache=True, nogil=True)
+def kinematics(
     x: Any, y: Any, z: Any, kx: Any, ky: Any, base: Any, k: Any, a: Any, q: Any, w: Any,
     depth: float, deep: bool, mode: int, r: float,
     eta: Any, vel: Any, acc: Any, pdyn: Any,
-) -> None:  # pragma: no cover - compiled by numba below
-    """Fill eta (ramped), vel, acc, pdyn (unramped) at every point."""
-    n = x.size
+) -> None:
+    """Fill eta (ramped), vel, acc, pdyn (unramped) at every point (X, Y, Z) = (x, y, z).
+
+    kx, ky, k, a: wave-number components, wave numbers and amplitudes; base: ω t + φ reduced
+    modulo 2π; q: e^{−2kh} (zeros in deep water); w: the weights (7, m) of
+    :func:`_weighted_sums`; mode: the wave-zone code; r: the ramp factor.
+    """
     m = k.size
-    n_blocks = (n + BLOCK - 1) // BLOCK
     k_max = np.max(k) if m > 0 else 0.0
-    for b in prange(n_blocks):
-        s = np.empty(m)
-        c = np.empty(m)
-        ch = np.empty(m)
-        sh = np.empty(m)
-        bits = np.empty(m, dtype=np.int64)
-        for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
-            _sincos(x[i], y[i], kx, ky, base, s, c)
-            e = r * _dot(a, c)
-            eta[i] = e
-            ze, dz = _wave_zone_height(z[i], e, depth, deep, mode)
-            _exp_kz(k, k_max, ze, ch, bits)
-            _depth_functions(k, q, deep, dz, ch, sh)
-            ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, ch if deep else sh, w)
-            vel[i, 0] = ux
-            vel[i, 1] = uy
-            vel[i, 2] = uz
-            acc[i, 0] = ax
-            acc[i, 1] = ay
-            acc[i, 2] = az
-            pdyn[i] = pp
+    s = np.empty(m)
+    c = np.empty(m)
+    ch = np.empty(m)
+    sh = np.empty(m)
+    bits = np.empty(m, dtype=np.int64)
+    for i in range(x.size):
+        _sincos(x[i], y[i], kx, ky, base, s, c)
+        e = r * _dot(a, c)
+        eta[i] = e
+        ze, dz = _wave_zone_height(z[i], e, depth, deep, mode)
+        _exp_kz(k, k_max, ze, ch, bits)
+        _depth_functions(k, q, deep, dz, ch, sh)
+        ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, ch if deep else sh, w)
+        vel[i, 0] = ux
+        vel[i, 1] = uy
+        vel[i, 2] = uz
+        acc[i, 0] = ax
+        acc[i, 1] = ay
+        acc[i, 2] = az
+        pdyn[i] = pp
 
 
-def _elevation_body(
-    x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, r: float, eta: Any
-) -> None:  # pragma: no cover - compiled by numba below
-    """η_i = r Σ_j a_j cos θ_ij."""
-    n = x.size
-    m = a.size
-    n_blocks = (n + BLOCK - 1) // BLOCK
-    for b in prange(n_blocks):
-        c = np.empty(m)
-        for i in range(b * BLOCK, min(n, (b + 1) * BLOCK)):
-            _cos(x[i], y[i], kx, ky, base, c)
-            eta[i] = r * _dot(a, c)
-
-
-#: Both threaded over blocks of points (numba's thread count: ``NUMBA_NUM_THREADS``).
-kinematics = njit(cache=True, nogil=True, parallel=True)(_kinematics_body)
-elevation = njit(cache=True, nogil=True, parallel=True)(_elevation_body)
+@njit(cache=True, nogil=True)
+def elevation(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, r: float, eta: Any) -> None:
+    """η_i = r Σ_j a_j cos θ_ij at the points (x_i, y_i)."""
+    c = np.empty(a.size)
+    for i in range(x.size):
+        _cos(x[i], y[i], kx, ky, base, c)
+        eta[i] = r * _dot(a, c)

@@ -84,3 +84,29 @@ def test_bad_layout_input_is_rejected() -> None:
         SubElementLayout.build([-1.0], 2)
     with pytest.raises(ValueError, match="rule"):
         SubElementLayout.build([1.0], 2, rule="simpson")
+
+
+@pytest.mark.parametrize("lengths", [[4.0, 4.0, 2.5, 4.0, 2.5], list(np.linspace(1.0, 3.0, 20))])
+def test_mass_integration_against_the_textbook_matrix_per_element(lengths) -> None:
+    """Elements of a few lengths (one product per length) and of many lengths (one per
+    element): each element's block is its own textbook consistent mass, with m varying
+    from element to element."""
+    n_sub = 3
+    lay = SubElementLayout.build(lengths, n_sub, "beam")
+    m = 10.0 + np.arange(len(lengths), dtype=float)
+    coeff = np.zeros((lay.n_sub, 4, 4))
+    coeff[:, 1, 1] = m[lay.element]
+    coeff[:, 2, 2] = 2.0 * m[lay.element]
+    mats = lay.integrate_matrix(np.stack([coeff, 3.0 * coeff]))
+    assert mats.shape == (2, len(lengths), 12, 12)
+    v, w = [1, 5, 7, 11], [2, 4, 8, 10]
+    for e, ln in enumerate(lengths):
+        base = np.array([[156, 22 * ln, 54, -13 * ln], [22 * ln, 4 * ln**2, 13 * ln, -3 * ln**2],
+                         [54, 13 * ln, 156, -22 * ln], [-13 * ln, -3 * ln**2, -22 * ln, 4 * ln**2]])
+        textbook = m[e] * ln / 420 * base
+        np.testing.assert_allclose(mats[0, e][np.ix_(v, v)], textbook, rtol=1e-12, atol=1e-9)
+        # w = −θy-signed Hermitian: the same matrix with the slope terms' signs flipped
+        flip = np.diag([1.0, -1.0, 1.0, -1.0])
+        np.testing.assert_allclose(mats[0, e][np.ix_(w, w)], 2.0 * flip @ textbook @ flip,
+                                   rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(mats[1, e], 3.0 * mats[0, e], rtol=1e-13, atol=1e-10)

@@ -145,6 +145,27 @@ class SubElementLayout:
         counts = np.bincount(self.element)
         return int(counts[0]) if counts.size and np.all(counts == counts[0]) else 0
 
+    @property
+    def _length_groups(self) -> list[tuple[IntArray, int]] | None:
+        """With the same count in every element: the elements grouped by initial length
+        (equal to 1e-9 relative, which is what the shape functions depend on besides ξ),
+        each group with its first element; None when there are more than 16 lengths."""
+        cache = self.__dict__.setdefault("_basis_cache", {})
+        if "groups" not in cache:
+            per = self._uniform_count
+            groups: list[tuple[IntArray, int]] | None = None
+            if per:
+                length = self.dx0[::per] * per
+                key = np.round(length / length.max(), 9)
+                values, inverse = np.unique(key, return_inverse=True)
+                if values.size <= 16:
+                    groups = []
+                    for g in range(values.size):
+                        members = np.flatnonzero(inverse == g)
+                        groups.append((members, int(members[0])))
+            cache["groups"] = groups
+        return cache["groups"]  # type: ignore[no-any-return]
+
     def _pair_basis(self, rows: tuple[int, int, int]) -> FloatArray:
         """Σ_g N_r^T N_q over the quadrature points for r, q in ``rows``: (n_sub, 9, d²)."""
         cache = self.__dict__.setdefault("_basis_cache", {})
@@ -172,11 +193,18 @@ class SubElementLayout:
         k = coeff.shape[0]
         d = self.shape.shape[2]
         per = self._uniform_count
-        if per:  # same count in every element: one batched product per element
+        if per:  # same count in every element
             n_el = self.n_sub // per
-            c_el = coeff.reshape(k, n_el, per * 9).transpose(1, 0, 2)
+            c_el = coeff.reshape(k, n_el, per * 9)
+            groups = self._length_groups
+            if groups is not None:  # few distinct lengths: one matrix product per length
+                out_el = np.empty((k, n_el, d * d))
+                for members, first in groups:
+                    w = basis[first * per:(first + 1) * per].reshape(per * 9, d * d)
+                    out_el[:, members] = c_el[:, members] @ w
+                return out_el.reshape(*lead, n_el, d, d)
             w_el = basis.reshape(n_el, per * 9, d * d)
-            out_el = np.matmul(c_el, w_el)  # (n_el, k, d²)
+            out_el = np.matmul(c_el.transpose(1, 0, 2), w_el)  # (n_el, k, d²)
             out = out_el.reshape(n_el, k, d, d).transpose(1, 0, 2, 3)
             return out.reshape(*lead, -1, d, d)
         per_sub = np.zeros((self.n_sub, k, d * d))

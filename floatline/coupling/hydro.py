@@ -210,18 +210,24 @@ class HydroCoupling:
     # ------------------------------------------------------------------ geometry
     def _frames(self, es: _ElementSet, state: State) -> tuple[FloatArray, FloatArray]:
         """Element frames and sub-element frames (with the interpolated twist)."""
+        frame, sub_frame, _ = self._frames_and_twist(es, state)
+        return frame, sub_frame
+
+    def _frames_and_twist(
+        self, es: _ElementSet, state: State
+    ) -> tuple[FloatArray, FloatArray, FloatArray | None]:
+        """Element frames, sub-element frames, and the twist angle of each sub-element frame
+        about the element's i1 (None for bars, whose sub-elements share the element frame)."""
         lay = es.layout
         if es.kind == "beam":
             kin = state.beam_kinematics
             frame = kin.frame
             twist = kin.local_rotation[:, :, 0]  # (n_el, 2) θx of the two ends
             angle = (1.0 - lay.xi) * twist[lay.element, 0] + lay.xi * twist[lay.element, 1]
-            sub_frame = _rotate_about_i1(frame[lay.element], angle)
-        else:
-            d = state.position[es.connectivity[:, 1]] - state.position[es.connectivity[:, 0]]
-            frame = _vertical_frames(d / np.linalg.norm(d, axis=1)[:, None])
-            sub_frame = frame[lay.element]
-        return frame, sub_frame
+            return frame, _rotate_about_i1(frame[lay.element], angle), angle
+        d = state.position[es.connectivity[:, 1]] - state.position[es.connectivity[:, 0]]
+        frame = _vertical_frames(d / np.linalg.norm(d, axis=1)[:, None])
+        return frame, frame[lay.element], None
 
     def _sub_points(self, es: _ElementSet, state: State) -> tuple[FloatArray, FloatArray]:
         """Sub-element mid-points on the deformed secant and their velocities (global)."""
@@ -242,7 +248,7 @@ class HydroCoupling:
         Z water-plane stiffness terms per sub-element; the state for output; the element
         frames (so that the caller does not compute them again)."""
         lay = es.layout
-        frame, sub_frame = self._frames(es, state)
+        frame, sub_frame, twist = self._frames_and_twist(es, state)
         centre, velocity = self._sub_points(es, state)
         n_sub = lay.n_sub
         f4 = np.zeros((n_sub, 4))  # (f_x^D, f_y^h, f_z^h, f_θx^h) in the sub-element frame
@@ -291,14 +297,13 @@ class HydroCoupling:
                     points[n_group:],
                 )
 
-        # From the twisted sub-element frame to the element frame: (v, w) turn by −twist.
-        q = np.einsum("sij,skj->sik", frame[lay.element], sub_frame)  # element <- sub (3x3)
-        q4 = np.zeros((n_sub, 4, 4))
-        q4[:, :3, :3] = q
-        q4[:, 3, 3] = 1.0
-        f4_el = (q4 @ f4[:, :, None])[:, :, 0]
-        q4t = q4.transpose(0, 2, 1)
-        mbd_el = q4 @ np.stack([m4, b4, d4]) @ q4t  # mass, damping, drag tangent (element)
+        # From the twisted sub-element frame to the element frame: Q = T_el T_sub^T turns
+        # (v, w) by the twist about i1 and leaves u and θx alone.
+        mbd_el = np.stack([m4, b4, d4])  # mass, damping, drag tangent
+        f4_el = f4
+        if twist is not None:
+            f4_el = _turn_vw_vector(f4, twist)
+            mbd_el = _turn_vw_matrix(mbd_el, twist)
 
         s_local = lay.integrate_vector(f4_el)
         s_local[:, 0] += 0.5 * end_force
@@ -435,6 +440,28 @@ class HydroCoupling:
         if kind not in self.last:
             raise ValueError(f"kind = {kind!r}: no evaluation yet for it; have {sorted(self.last)}")
         return self.last[kind]
+
+
+def _turn_vw_vector(f: FloatArray, angle: FloatArray) -> FloatArray:
+    """Q f with Q the rotation by ``angle`` about the first axis, on (..., n, 4) vectors in
+    the (u, v, w, θx) order: v' = c v − s w, w' = s v + c w."""
+    c, s = np.cos(angle), np.sin(angle)
+    out = f.copy()
+    out[..., 1] = c * f[..., 1] - s * f[..., 2]
+    out[..., 2] = s * f[..., 1] + c * f[..., 2]
+    return out
+
+
+def _turn_vw_matrix(m: FloatArray, angle: FloatArray) -> FloatArray:
+    """Q M Q^T for (..., n, 4, 4) matrices (rows, then columns, as :func:`_turn_vw_vector`)."""
+    c, s = np.cos(angle)[:, None], np.sin(angle)[:, None]
+    rows = m.copy()
+    rows[..., 1, :] = c * m[..., 1, :] - s * m[..., 2, :]
+    rows[..., 2, :] = s * m[..., 1, :] + c * m[..., 2, :]
+    out = rows.copy()
+    out[..., :, 1] = c * rows[..., :, 1] - s * rows[..., :, 2]
+    out[..., :, 2] = s * rows[..., :, 1] + c * rows[..., :, 2]
+    return out
 
 
 def _block_rotation(frame: FloatArray, n_blocks: int) -> FloatArray:

@@ -42,17 +42,17 @@ lines:
   - name: ring
     section: floater
     geometry: {type: ring, centre: [0, 0, 0], radius: 25}
-    elements: 32
+    elements: 48
     sub_elements: 3
 mooring_lines:
   - {name: m1, fairlead: "ring[0]",  anchor: [105.0, 0.0, -40], length: 100, section: mooring}
-  - {name: m2, fairlead: "ring[4]",  anchor: [74.25, 74.25, -40], length: 100, section: mooring}
-  - {name: m3, fairlead: "ring[8]",  anchor: [0.0, 105.0, -40], length: 100, section: mooring}
-  - {name: m4, fairlead: "ring[12]", anchor: [-74.25, 74.25, -40], length: 100, section: mooring}
-  - {name: m5, fairlead: "ring[16]", anchor: [-105.0, 0.0, -40], length: 100, section: mooring}
-  - {name: m6, fairlead: "ring[20]", anchor: [-74.25, -74.25, -40], length: 100, section: mooring}
-  - {name: m7, fairlead: "ring[24]", anchor: [0.0, -105.0, -40], length: 100, section: mooring}
-  - {name: m8, fairlead: "ring[28]", anchor: [74.25, -74.25, -40], length: 100, section: mooring}
+  - {name: m2, fairlead: "ring[6]",  anchor: [74.25, 74.25, -40], length: 100, section: mooring}
+  - {name: m3, fairlead: "ring[12]", anchor: [0.0, 105.0, -40], length: 100, section: mooring}
+  - {name: m4, fairlead: "ring[18]", anchor: [-74.25, 74.25, -40], length: 100, section: mooring}
+  - {name: m5, fairlead: "ring[24]", anchor: [-105.0, 0.0, -40], length: 100, section: mooring}
+  - {name: m6, fairlead: "ring[30]", anchor: [-74.25, -74.25, -40], length: 100, section: mooring}
+  - {name: m7, fairlead: "ring[36]", anchor: [0.0, -105.0, -40], length: 100, section: mooring}
+  - {name: m8, fairlead: "ring[42]", anchor: [74.25, -74.25, -40], length: 100, section: mooring}
 analysis:
   static: {load_steps: 10}
   dynamic:

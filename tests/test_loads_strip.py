@@ -365,3 +365,26 @@ def test_dry_sections_skip_the_wave_sum_without_changing_anything() -> None:
     np.testing.assert_allclose(pts.kinematics.elevation, full.elevation, rtol=0, atol=1e-13)
     for name in ("velocity", "acceleration", "dynamic_pressure"):
         np.testing.assert_array_equal(getattr(pts.kinematics, name), getattr(full, name))
+
+
+def test_element_length_estimate_is_the_secant_sagitta_of_the_wave() -> None:
+    """(k L)²/8 is the small-kL form of the gap a (1 − cos(kL/2)) between a cosine crest
+    and its chord of length L; the warning names the length, the mean wave and a fix."""
+    from floatline.loads import check_element_length
+
+    lam, amp = 14.0, 1.0
+    k = np.array([2.0 * math.pi / lam])
+    for length in (0.5, 1.0):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # below 5 %: silent
+            estimate = check_element_length(length, k, np.array([amp]))
+        sagitta = amp * (1.0 - math.cos(k[0] * length / 2.0))
+        # next term of the series: (kL)⁴/384 against (kL)²/8, 0.4 % at kL = 0.45
+        assert estimate == pytest.approx(sagitta, rel=0.005)
+    with pytest.warns(ValidityWarning, match=r"2 m long in waves of mean length 14 m.*"
+                                              r"10\.1 %.*at most 1\.41 m"):
+        check_element_length(2.0, k, np.array([amp]), name="line 'hose'")
+    # a sea: the energy-weighted mean wave number, so a small short component barely counts
+    two = check_element_length(1.0, np.array([k[0], 20.0 * k[0]]), np.array([1.0, 0.01]))
+    k_mean = (k[0] + 1e-4 * 20.0 * k[0]) / (1.0 + 1e-4)
+    assert two == pytest.approx((k_mean * 1.0) ** 2 / 8.0, rel=1e-12)

@@ -195,3 +195,13 @@ def test_a_motion_table_shorter_than_the_run_is_refused(tmp_path: Path) -> None:
     with pytest.raises(ModelFileError, match=r"forced_motions\[0\]\.motion \(line \d+\).*"
                                              r"covers t = 0 \.\.\. 0\.2 s"):
         loads_model(text, "m.yaml")
+
+
+def test_coarse_floating_line_is_reported_with_the_length_that_would_do() -> None:
+    """tiny_pipe: 5 m elements in a 39 m wave, (kL)²/8 = 8 %; with 2.5 m elements 2 %."""
+    text = (Path(__file__).parent / "models" / "tiny_pipe.yaml").read_text()
+    notes = loads_model(text, "m.yaml").build().notes
+    coarse = [n for n in notes if n.startswith("line 'pipe'")]
+    assert len(coarse) == 1 and "5 m long" in coarse[0] and "8.1 %" in coarse[0]
+    fine = loads_model(text.replace("elements: 8", "elements: 16"), "m.yaml").build().notes
+    assert not [n for n in fine if n.startswith("line 'pipe'")]

@@ -8,6 +8,7 @@ from floatline.loads.end_pressure import EndPressure, element_axial_end_force, e
 from floatline.loads.limits import (
     ValidityMonitor,
     ValidityWarning,
+    check_element_length,
     check_long_wave,
     inclination_to_surface,
 )
@@ -30,6 +31,7 @@ __all__ = [
     "SubElementLoads",
     "ValidityMonitor",
     "ValidityWarning",
+    "check_element_length",
     "check_long_wave",
     "element_axial_end_force",
     "end_pressure",

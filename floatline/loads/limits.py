@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 import logging
+import math
 import warnings
 from dataclasses import dataclass, field
 
@@ -101,6 +102,19 @@ class ValidityMonitor:
         return new
 
 
+def shortest_significant_wavelength(
+    wave_numbers: FloatArray, amplitudes: FloatArray, significant: float = 0.05
+) -> float:
+    """Shortest wave length 2π/k among components whose amplitude is at least ``significant``
+    times the largest one [m] (inf when there are no waves)."""
+    k = np.asarray(wave_numbers, dtype=float)
+    a = np.asarray(amplitudes, dtype=float)
+    if k.size == 0 or not np.any(a > 0):
+        return float("inf")
+    keep = a >= significant * a.max()
+    return float(np.min(2.0 * np.pi / k[keep]))
+
+
 def check_long_wave(
     breadth: float, wave_numbers: FloatArray, amplitudes: FloatArray, name: str = "section",
     significant: float = 0.05,
@@ -110,12 +124,9 @@ def check_long_wave(
     Returns the shortest wave length among components whose amplitude is at least
     ``significant`` times the largest one [m] (inf when there are no waves).
     """
-    k = np.asarray(wave_numbers, dtype=float)
-    a = np.asarray(amplitudes, dtype=float)
-    if k.size == 0 or not np.any(a > 0):
-        return float("inf")
-    keep = a >= significant * a.max()
-    shortest = float(np.min(2.0 * np.pi / k[keep]))
+    shortest = shortest_significant_wavelength(wave_numbers, amplitudes, significant)
+    if not math.isfinite(shortest):
+        return shortest
     ratio = shortest / breadth
     if ratio < MIN_WAVELENGTH_RATIO:
         message = (
@@ -126,3 +137,41 @@ def check_long_wave(
         warnings.warn(message, ValidityWarning, stacklevel=2)
         logger.warning(message)
     return shortest
+
+
+#: Largest acceptable estimate of the secant placement error (see check_element_length).
+MAX_SECANT_ERROR = 0.05
+
+
+def check_element_length(
+    length: float, wave_numbers: FloatArray, amplitudes: FloatArray, name: str = "line",
+    max_error: float = MAX_SECANT_ERROR,
+) -> float:
+    """Warn when elements are long against the waves they follow (seed §6).
+
+    The sub-elements sit on the secant of the deformed element, which misses the bow of an
+    element of length L following a wave of wave number k by (k L)²/8 of that wave's
+    amplitude at a crest (2.6 % for 1 m elements in a 14 m wave, measured; see
+    docs/coupling.md). For a sea the estimate takes the energy-weighted mean wave number
+    k̄ = Σ a_j² k_j / Σ a_j², the waves a floating line mostly follows (the short tail of a
+    spectrum is not followed by any element and would make the figure meaningless).
+    Returns (k̄ L)²/8 for the longest element and warns when it exceeds ``max_error``.
+    """
+    k = np.asarray(wave_numbers, dtype=float)
+    a = np.asarray(amplitudes, dtype=float)
+    if k.size == 0 or not np.any(a > 0.0) or not length > 0.0:
+        return 0.0
+    k_mean = float(np.sum(a * a * k) / np.sum(a * a))
+    error = (k_mean * length) ** 2 / 8.0
+    if error > max_error:
+        advice = length * math.sqrt(max_error / error)  # the estimate grows as L²
+        message = (
+            f"{name}: elements up to {length:.3g} m long in waves of mean length "
+            f"{2.0 * math.pi / k_mean:.3g} m; the sub-elements on the element secant miss the "
+            f"bow of an element following them by about {100.0 * error:.1f} % of the wave "
+            f"amplitude (seed §6). Elements of at most {advice:.3g} m keep it below "
+            f"{100.0 * max_error:g} %"
+        )
+        warnings.warn(message, ValidityWarning, stacklevel=2)
+        logger.warning(message)
+    return error

@@ -652,6 +652,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         ConstantAddedMass,
         FrankRadiation,
         HydroProperties,
+        check_element_length,
         check_long_wave,
     )
 
@@ -750,6 +751,26 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
                 warnings.simplefilter("always")
                 check_long_wave(shape.breadth, sea.wave_numbers, sea.components.amplitude,
                                 name=f"section type {name!r}")
+            notes.extend(str(w.message) for w in caught)
+
+    if props and sea.components is not None:
+        # Seed §6: sub-elements on the element secant need elements short against the waves
+        # that a floating line follows. Lines with most of their nodes clear of the wave zone
+        # (mooring lines hanging from a buoy, say) do not follow the surface and are left out.
+        reach = 2.0 * float(np.max(sea.components.amplitude))
+        for ln in mesh.lines:
+            if ln.section not in type_index:
+                continue
+            ends = mesh.positions[ln.elements]
+            near = np.abs(mesh.positions[ln.nodes, 2]) <= reach + _shape(
+                model.section_types[ln.section].hydrodynamics.shape).breadth
+            if np.mean(near) < 0.5:
+                continue
+            longest = float(np.max(np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)))
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                check_element_length(longest, sea.wave_numbers, sea.components.amplitude,
+                                     name=f"line {ln.name!r}")
             notes.extend(str(w.message) for w in caught)
 
     def types_of(group: list[LineMesh]) -> tuple[IntArray, IntArray]:

@@ -762,8 +762,8 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
             if ln.section not in type_index:
                 continue
             ends = mesh.positions[ln.elements]
-            near = np.abs(mesh.positions[ln.nodes, 2]) <= reach + _shape(
-                model.section_types[ln.section].hydrodynamics.shape).breadth
+            breadth = props[type_index[ln.section]].section.breadth
+            near = np.abs(mesh.positions[ln.nodes, 2]) <= reach + breadth
             if np.mean(near) < 0.5:
                 continue
             longest = float(np.max(np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)))

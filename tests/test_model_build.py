@@ -205,3 +205,40 @@ def test_coarse_floating_line_is_reported_with_the_length_that_would_do() -> Non
     assert len(coarse) == 1 and "5 m long" in coarse[0] and "8.1 %" in coarse[0]
     fine = loads_model(text.replace("elements: 8", "elements: 16"), "m.yaml").build().notes
     assert not [n for n in fine if n.startswith("line 'pipe'")]
+
+
+PIPE_ON_SEABED = """\
+name: laid
+environment: {depth: 20, seabed: {normal_stiffness: 1.0e5}}
+section_types:
+  pipe:
+    structure: {type: pipe, outer_diameter: 0.5, wall_thickness: 0.03, density: 7850,
+                youngs_modulus: 2.1e11}
+    hydrodynamics: {shape: {type: circle, diameter: 0.5}, approach: simplified}
+lines:
+  - {name: pipe, section: pipe, elements: 10,
+     geometry: {type: straight, start: [0, 0, -20], end: [50, 0, -20]}}
+supports:
+  - {node: pipe.start, dofs: [ux, uy, rx, rz]}
+  - {node: pipe.end, dofs: [uy]}
+output:
+  variables: [position]
+"""
+
+
+def test_a_pipe_rests_on_the_bottom_of_its_section() -> None:
+    """A steel pipe laid on the seabed: its axis settles one radius above the bed, less the
+    penalty penetration w / k_n of its submerged weight w per metre (closed form)."""
+    ds = loads_model(PIPE_ON_SEABED, "laid.yaml").run()
+    r_o, r_i = 0.25, 0.22
+    w = (7850.0 * math.pi * (r_o**2 - r_i**2) - 1025.0 * math.pi * r_o**2) * 9.80665
+    z = ds["position"].isel(time=0).values[:, 2]
+    penetration = -20.0 + r_o - z
+    # vertical balance, exact: Σ k_n l_i p_i carries the whole submerged weight (tributary
+    # lengths 2.5 m at the ends, 5 m inside; Newton tolerance 1e-7 of the weight)
+    tributary = np.full(z.size, 5.0)
+    tributary[[0, -1]] = 2.5
+    assert 1.0e5 * np.sum(tributary * penetration) == pytest.approx(w * 50.0, rel=1e-6)
+    # node by node: the consistent end moments of the weight bend the pipe on its elastic
+    # bed by about 0.1 mm; on its axis (offset 0) the nodes would sit 0.25 m lower
+    assert np.allclose(penetration, w / 1.0e5, atol=1e-3)

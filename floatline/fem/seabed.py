@@ -55,17 +55,23 @@ class FlatSeabed:
         Coulomb friction coefficient mu [-] (0 for none).
     slip_velocity : float
         Regularisation velocity v_s [m/s].
-    offset : float
-        Height of the contact point above the node (e.g. the pipe radius) [m].
+    offset : float or array (n_node,)
+        Height of the node above its contact point, e.g. the pipe radius, so that a line
+        rests on the bottom of its section [m]; one value, or one per node.
     """
 
     depth: float
     normal_stiffness: float
     friction: float = 0.0
     slip_velocity: float = 0.01
-    offset: float = 0.0
+    offset: float | FloatArray = 0.0
 
     def __post_init__(self) -> None:
+        off = np.asarray(self.offset, dtype=float)
+        if off.ndim > 1 or not np.all(np.isfinite(off)) or np.any(off < 0.0):
+            raise ValueError(
+                f"offset = {self.offset!r}: expected one height >= 0 [m], or one per node"
+            )
         for name in ("depth", "normal_stiffness", "slip_velocity"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0.0):
@@ -81,7 +87,10 @@ class FlatSeabed:
     ) -> SeabedResponse:
         """Contact forces for nodes at ``position`` (n, 3) moving at ``velocity`` (n, 3)."""
         n = position.shape[0]
-        pen = -self.depth + self.offset - position[:, 2]
+        offset = np.asarray(self.offset, dtype=float)
+        if offset.ndim == 1 and offset.shape[0] != n:
+            raise ValueError(f"offset has {offset.shape[0]} values for {n} nodes")
+        pen = -self.depth + offset - position[:, 2]
         contact = pen >= 0.0  # touching counts: the normal stiffness is there from the start
 
         kn = self.normal_stiffness * tributary_length * contact

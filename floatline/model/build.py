@@ -634,6 +634,19 @@ class BuiltModel:
     notes: list[str] = field(default_factory=list)
 
 
+def _contact_offsets(model: ModelFile, mesh: Mesh) -> FloatArray:
+    """Per node, half the height of the hydrodynamic section of the lines that meet there
+    (the largest): the height of the line axis above the seabed it rests on [m]. Lines
+    without a hydrodynamic shape rest on their axis."""
+    offset = np.zeros(mesh.n_node)
+    for ln in mesh.lines:
+        h = model.section_types[ln.section].hydrodynamics
+        if h is not None:
+            half = 0.5 * float(_shape(h.shape).height)
+            offset[ln.nodes] = np.maximum(offset[ln.nodes], half)
+    return offset
+
+
 def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
                  cache_dir: Path | None = None) -> BuiltModel:
     """Structure, supports, loads, seabed, sea, hydrodynamic coupling and FE system."""
@@ -660,6 +673,13 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
     beam_lines = [ln for ln in mesh.lines if ln.kind == "beam"]
     bar_lines = [ln for ln in mesh.lines if ln.kind == "bar"]
     x = mesh.positions
+    on_seabed = env.seabed is not None and math.isfinite(env.depth)
+    contact = _contact_offsets(model, mesh) if on_seabed else np.zeros(mesh.n_node)
+    if np.any(contact > 0.0):
+        # nodes laid on the seabed (catenaries, anchors) rest on the bottom of their sections
+        laid = x[:, 2] <= -env.depth + 1e-6
+        x = x.copy()
+        x[laid, 2] = -env.depth + contact[laid]
 
     beam_conn = beam_sec = beam_frames = None
     if beam_lines:
@@ -717,7 +737,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
     seabed = None
     if env.seabed is not None and math.isfinite(env.depth):
         seabed = FlatSeabed(env.depth, env.seabed.normal_stiffness, env.seabed.friction,
-                            env.seabed.slip_velocity)
+                            env.seabed.slip_velocity, offset=contact)
 
     sea = make_sea(model, ramp)
     # hydrodynamic properties per section type that has them

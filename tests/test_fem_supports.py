@@ -200,3 +200,15 @@ def test_assembled_tangent_is_the_derivative_of_the_residual():
         kfd[:, col] = -(res[0] - res[1]) / (2 * eps)
     kf = k[np.ix_(free, free)]
     assert np.abs(kf - kfd[free]).max() <= 1e-6 * np.abs(kfd).max()
+
+
+def test_seabed_offset_per_node_lifts_each_contact_point() -> None:
+    """Nodes with an offset touch the seabed that much higher: the force is k_n l (p + r)."""
+    bed = FlatSeabed(depth=10.0, normal_stiffness=1e4, offset=np.array([0.0, 0.3, 0.5]))
+    pos = np.array([[0.0, 0, -10.1], [1.0, 0, -10.1], [2.0, 0, -9.4]])
+    resp = bed.response(pos, None, np.array([1.0, 2.0, 1.0]))
+    np.testing.assert_allclose(resp.force[:, 2], [1e4 * 0.1, 1e4 * 2.0 * 0.4, 0.0])
+    with pytest.raises(ValueError, match="offset .*expected one height >= 0"):
+        FlatSeabed(depth=10.0, normal_stiffness=1e4, offset=np.array([0.1, -0.2]))
+    with pytest.raises(ValueError, match="3 values for 2 nodes"):
+        bed.response(pos[:2], None, np.ones(2))

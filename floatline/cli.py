@@ -259,6 +259,39 @@ def plot(
         console.print(str(p), highlight=False)
 
 
+@app.command()
+def recover(
+    results: Annotated[Path, typer.Argument(
+        help="A results file of an interrupted (killed, crashed) run.")],
+    output: Annotated[Path | None, typer.Option(
+        "-o", "--output", help="Where to write (default: replace the file itself).")] = None,
+) -> None:
+    """Rewrite an interrupted run's results as a plain netCDF file of its complete steps.
+
+    `floatline plot` and `floatline.results.open_results` read such a file as it is; other
+    netCDF readers refuse the HDF5 write flag that a killed writer leaves behind.
+    """
+    import xarray as xr
+
+    from floatline.results import recover as recover_file
+
+    err = Console(stderr=True)
+    if not results.is_file():
+        err.print(f"[red]error:[/red] results file {results} does not exist")
+        raise typer.Exit(EXIT_INVALID_MODEL)
+    try:
+        written = recover_file(results, output)
+    except (OSError, ValueError) as exc:
+        err.print(f"[red]error:[/red] {results} is not a readable results file: {exc}",
+                  highlight=False)
+        raise typer.Exit(EXIT_INVALID_MODEL) from None
+    with xr.open_dataset(written, engine="h5netcdf") as ds:  # plain netCDF now
+        steps = int(ds.attrs.get("recovered_steps", ds.sizes.get("time", 0)))
+        last = float(ds["time"].values[-1]) if ds.sizes.get("time", 0) else float("nan")
+    Console().print(f"{written}: {steps} complete output steps, up to t = {last:.6g} s",
+                    highlight=False)
+
+
 #: Commands that other packages provide: (name, module, function).
 _PLUGGED_COMMANDS = (
     ("coefficients", "floatline.hydro2d.cli", "coefficients_command"),

@@ -251,6 +251,8 @@ def test_recover_writes_a_plain_trimmed_copy(tmp_path: Path) -> None:
         assert "steps_written" not in ds.variables
         np.testing.assert_array_equal(ds["hydro_force"].values[:, 0, 0, 0], -np.arange(4.0))
         assert ds["position"].attrs["units"] == "m"
+    with open_results(out) as ds:  # a plain file opens (and closes) through it too
+        assert ds.sizes["time"] == 4
 
 
 def test_open_results_in_the_writers_own_process_sees_the_flushed_steps(tmp_path: Path) -> None:
@@ -280,3 +282,26 @@ def test_fsync_option_writes_the_same_file(tmp_path: Path) -> None:
     with open_results(tmp_path / "f.nc") as ds:
         np.testing.assert_array_equal(ds["energy"].values, [0.0, 0.5])
 
+
+
+def test_recover_command_reports_the_steps_and_refuses_what_is_not_there(tmp_path: Path) -> None:
+    from typer.testing import CliRunner
+
+    from floatline.cli import app
+
+    path = tmp_path / "r.nc"
+    with _writer(path, flush_every=1) as w:
+        for i in range(3):
+            w.append(0.5 * i, _step(i))
+    runner = CliRunner()
+    result = runner.invoke(app, ["recover", str(path), "-o", str(tmp_path / "plain.nc")])
+    assert result.exit_code == 0, result.output
+    assert "3 complete output steps, up to t = 1 s" in " ".join(result.output.split())
+    with xr.open_dataset(tmp_path / "plain.nc", engine="h5netcdf") as ds:
+        assert ds.sizes["time"] == 3
+    missing = runner.invoke(app, ["recover", str(tmp_path / "nope.nc")])
+    assert missing.exit_code == 2
+    (tmp_path / "junk.nc").write_text("not a results file")
+    junk = runner.invoke(app, ["recover", str(tmp_path / "junk.nc")])
+    assert junk.exit_code == 2
+    assert "not a readable results file" in junk.output

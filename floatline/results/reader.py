@@ -95,7 +95,9 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
         ds.attrs[STEPS_WRITTEN] = n
     ds.attrs["file_state"] = state
     # Derived datasets do not always inherit the closer; closing ``ds`` must close the file.
-    ds.set_close(raw.close)
+    # (Not on ``raw`` itself, a recovered file say: its closer would then call itself.)
+    if ds is not raw:
+        ds.set_close(raw.close)
     return ds
 
 

@@ -34,6 +34,12 @@ class ValidityWarning(UserWarning):
     """A sub-element or a sea state is outside the load model's validity (seed §5)."""
 
 
+def _report(message: str) -> None:
+    """A validity limit passed: a ValidityWarning for the caller, and the log."""
+    warnings.warn(message, ValidityWarning, stacklevel=3)
+    logger.warning(message)
+
+
 def surface_normal(sea: SeaState, x: FloatArray, y: FloatArray, t: float, step: float = 0.05
                    ) -> FloatArray:
     """Unit normal of the wave surface at (x, y), by central differences of η [-], (n, 3)."""
@@ -97,8 +103,7 @@ class ValidityMonitor:
                 f"roll {np.rad2deg(roll[idx]):.1f} deg relative to the wave surface, beyond the "
                 f"±{self.max_inclination_deg:g} deg limit of the Frank coefficients (seed §5)"
             )
-            warnings.warn(message, ValidityWarning, stacklevel=2)
-            logger.warning(message)
+            _report(message)
         return new
 
 
@@ -134,8 +139,7 @@ def check_long_wave(
             f"breadth {breadth:.3g} m; the long-wave approximation needs at least "
             f"{MIN_WAVELENGTH_RATIO:g} (seed §5)"
         )
-        warnings.warn(message, ValidityWarning, stacklevel=2)
-        logger.warning(message)
+        _report(message)
     return shortest
 
 
@@ -172,6 +176,5 @@ def check_element_length(
             f"amplitude (seed §6). Elements of at most {advice:.3g} m keep it below "
             f"{100.0 * max_error:g} %"
         )
-        warnings.warn(message, ValidityWarning, stacklevel=2)
-        logger.warning(message)
+        _report(message)
     return error

@@ -57,25 +57,31 @@ _POLY = {"contract"}  # FMA allowed, no reassociation (the rint trick must survi
 _SUM = {"reassoc", "contract", "nsz"}  # sums over components: any order
 
 
+@njit(inline="always")
+def _reduced(t: float) -> tuple[float, float, float, float]:
+    """sin r, cos r and cos(qπ/2), sin(qπ/2) for θ = r + q π/2, |r| <= π/4 (:mod:`_trig`).
+
+    Inlined into the loops below, so it takes their floating-point flags (FMA, no
+    reassociation)."""
+    qq = (t * _TWO_OVER_PI + _ROUND) - _ROUND  # rint(2θ/π), branch-free
+    rr = t - qq * _PIO2_HI
+    rr = rr - qq * _PIO2_LO  # |rr| <= π/4
+    r2 = rr * rr
+    ss = rr + rr * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (_S5 + r2 * _S6)))))
+    cc = 1.0 + r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (
+        _C5 + r2 * (_C6 + r2 * _C7))))))
+    # q − 4 rint(q/4) in {−2, …, 2}; cos(qπ/2) = 1 − |qm|, sin(qπ/2) = qm (2 − |qm|)
+    # (float arithmetic only: AVX2 has no vector float -> int64 conversion)
+    qm = qq - 4.0 * ((qq * 0.25 + _ROUND) - _ROUND)
+    aq = abs(qm)
+    return ss, cc, 1.0 - aq, qm * (2.0 - aq)
+
+
 @njit(fastmath=_POLY, cache=True, nogil=True)
 def _sincos(x: float, y: float, kx: Any, ky: Any, base: Any, s: Any, c: Any) -> None:
-    """s_j, c_j = sin θ_j, cos θ_j at the point (x, y) (module docstring; :mod:`_trig`)."""
+    """s_j, c_j = sin θ_j, cos θ_j at the point (x, y), θ_j = base_j − kx_j x − ky_j y."""
     for j in range(kx.size):
-        t = base[j] - kx[j] * x - ky[j] * y
-        qq = (t * _TWO_OVER_PI + _ROUND) - _ROUND  # rint(2θ/π), branch-free
-        rr = t - qq * _PIO2_HI
-        rr = rr - qq * _PIO2_LO  # |rr| <= π/4
-        r2 = rr * rr
-        ss = rr + rr * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (
-            _S5 + r2 * _S6)))))
-        cc = 1.0 + r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (
-            _C5 + r2 * (_C6 + r2 * _C7))))))
-        # q − 4 rint(q/4) in {−2, …, 2}; cos(qπ/2) = 1 − |qm|, sin(qπ/2) = qm (2 − |qm|)
-        # (float arithmetic only: AVX2 has no vector float -> int64 conversion)
-        qm = qq - 4.0 * ((qq * 0.25 + _ROUND) - _ROUND)
-        aq = abs(qm)
-        cq = 1.0 - aq
-        sq = qm * (2.0 - aq)
+        ss, cc, cq, sq = _reduced(base[j] - kx[j] * x - ky[j] * y)
         s[j] = ss * cq + cc * sq
         c[j] = cc * cq - ss * sq
 
@@ -84,18 +90,8 @@ def _sincos(x: float, y: float, kx: Any, ky: Any, base: Any, s: Any, c: Any) -> 
 def _cos(x: float, y: float, kx: Any, ky: Any, base: Any, c: Any) -> None:
     """c_j = cos θ_j at the point (x, y), as in :func:`_sincos`."""
     for j in range(kx.size):
-        t = base[j] - kx[j] * x - ky[j] * y
-        qq = (t * _TWO_OVER_PI + _ROUND) - _ROUND
-        rr = t - qq * _PIO2_HI
-        rr = rr - qq * _PIO2_LO
-        r2 = rr * rr
-        ss = rr + rr * r2 * (_S1 + r2 * (_S2 + r2 * (_S3 + r2 * (_S4 + r2 * (
-            _S5 + r2 * _S6)))))
-        cc = 1.0 + r2 * (_C1 + r2 * (_C2 + r2 * (_C3 + r2 * (_C4 + r2 * (
-            _C5 + r2 * (_C6 + r2 * _C7))))))
-        qm = qq - 4.0 * ((qq * 0.25 + _ROUND) - _ROUND)
-        aq = abs(qm)
-        c[j] = cc * (1.0 - aq) - ss * (qm * (2.0 - aq))
+        ss, cc, cq, sq = _reduced(base[j] - kx[j] * x - ky[j] * y)
+        c[j] = cc * cq - ss * sq
 
 
 @njit(fastmath=_SUM, cache=True, nogil=True)

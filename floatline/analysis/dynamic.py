@@ -164,7 +164,6 @@ class _Stepper:
         sysm.apply_increment(s, dd)
         sysm.apply_prescribed(s, t1)
         norms = Norms(np.inf, 0.0, np.inf, np.inf)
-        last_res = np.inf
         c_m = 1.0 / (b_ * dt * dt)
         c_c = (1.0 + a_) * c_ / (b_ * dt)
         c_k = 1.0 + a_
@@ -189,11 +188,14 @@ class _Stepper:
             res = norm(r)
             if not np.isfinite(res):
                 return False, s, g, it, Norms(res, ref, du_t, du_r)
+            # Modified Newton reuses the last step's factorisation for the first iteration of
+            # a step only. Keeping it while each iteration cut the residual 5-fold was tried:
+            # on the hose example it took 2,659 iterations against 1,751 and 17 % more time.
             need = (
                 self.factor is None
                 or not self.opts.modified
                 or self.factor_dt != dt
-                or norms.residual > self.opts.refactor_ratio * last_res
+                or it > 1
             )
             if need:
                 parts, scales = sysm.effective_tangent(ev, c_m, c_c, c_k)
@@ -204,7 +206,6 @@ class _Stepper:
                     log.debug("singular effective tangent at t = %g: %s", t1, exc)
                     return False, s, g, it, Norms(res, ref, du_t, du_r)
                 self.factor_dt = dt
-            last_res = res
             assert self.factor is not None
             delta = self.factor.solve(r) * freef
             du_t, du_r = correction_norms(delta, free)

@@ -37,10 +37,8 @@ class NewtonOptions:
         full Newton steps converge faster on the usual problems, and the static driver
         retries a failed load step with the line search on before it halves the step.
     modified : bool
-        Modified Newton: keep the factorised tangent while the residual falls fast
-        (ratio below ``refactor_ratio``), refactorise otherwise.
-    refactor_ratio : float
-        See ``modified``.
+        Modified Newton (dynamic analysis): the first iteration of a time step reuses the
+        previous step's factorised tangent, the others refactorise.
     """
 
     max_iterations: int = 25
@@ -48,12 +46,11 @@ class NewtonOptions:
     displacement_tolerance: float = 1e-7
     line_search: bool = False
     modified: bool = False
-    refactor_ratio: float = 0.2
 
     def __post_init__(self) -> None:
         if self.max_iterations < 1:
             raise ValueError(f"max_iterations = {self.max_iterations!r}: expected >= 1")
-        for name in ("force_tolerance", "displacement_tolerance", "refactor_ratio"):
+        for name in ("force_tolerance", "displacement_tolerance"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} = {v!r}: expected a positive number")

@@ -720,7 +720,8 @@ class DynamicSettings(Strict):
     )
     tolerance: Positive = Field(1e-6, description="Relative force tolerance [-].")
     modified_newton: bool = Field(
-        True, description="Reuse the factorised tangent while convergence is fast."
+        True, description="Reuse the last step's factorised tangent for the first iteration "
+        "of each step."
     )
 
     @model_validator(mode="after")

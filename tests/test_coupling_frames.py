@@ -15,6 +15,12 @@ def test_turning_v_w_equals_the_frame_product() -> None:
     frame = np.linalg.qr(rng.standard_normal((n, 3, 3)))[0]
     angle = rng.uniform(-1.0, 1.0, n)
     sub = _rotate_about_i1(frame, angle)
+    # the turned frame itself, by Rodrigues' formula about i1 (i2 toward i3)
+    for f, s, ang in zip(frame, sub, angle, strict=True):
+        axis = f[0]
+        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        rot = np.eye(3) + np.sin(ang) * k + (1 - np.cos(ang)) * k @ k
+        np.testing.assert_allclose(s, (rot @ f.T).T, atol=1e-14)
     q = np.zeros((n, 4, 4))
     q[:, :3, :3] = np.einsum("sij,skj->sik", frame, sub)
     q[:, 3, 3] = 1.0

@@ -369,22 +369,31 @@ def test_dry_sections_skip_the_wave_sum_without_changing_anything() -> None:
 
 def test_element_length_estimate_is_the_secant_sagitta_of_the_wave() -> None:
     """(k L)²/8 is the small-kL form of the gap a (1 − cos(kL/2)) between a cosine crest
-    and its chord of length L; the warning names the length, the mean wave and a fix."""
+    and its chord of length L, relative to the amplitude a; an element across the waves sees
+    no phase change; the warning names the element, the phase change and a length that
+    would do."""
     from floatline.loads import check_element_length
 
-    lam, amp = 14.0, 1.0
-    k = np.array([2.0 * math.pi / lam])
+    lam, amp = 14.0, 0.7
+    k, along = np.array([2.0 * math.pi / lam]), np.array([0.0])
     for length in (0.5, 1.0):
         with warnings.catch_warnings():
             warnings.simplefilter("error")  # below 5 %: silent
-            estimate = check_element_length(length, k, np.array([amp]))
-        sagitta = amp * (1.0 - math.cos(k[0] * length / 2.0))
+            estimate = check_element_length(np.array([[length, 0.0, 0.0]]), k, along,
+                                            np.array([amp]))
+        # the crest-to-chord gap of a wave of amplitude amp, measured on the curve itself
+        x = np.linspace(0.0, length, 2001)
+        crest = amp * np.cos(k[0] * (x - length / 2.0))
+        gap = float(np.max(crest - crest[0])) / amp
         # next term of the series: (kL)⁴/384 against (kL)²/8, 0.4 % at kL = 0.45
-        assert estimate == pytest.approx(sagitta, rel=0.005)
-    with pytest.warns(ValidityWarning, match=r"2 m long in waves of mean length 14 m.*"
+        assert estimate == pytest.approx(gap, rel=0.005)
+    across = check_element_length(np.array([[0.0, 3.0, 0.0]]), k, along, np.array([amp]))
+    assert across == pytest.approx(0.0, abs=1e-30)
+    # waves at 45° to an element along X: the phase changes by k L cos 45°
+    oblique = check_element_length(np.array([[1.0, 0.0, 0.0]]), k, np.array([math.pi / 4]),
+                                   np.array([amp]))
+    assert oblique == pytest.approx((k[0] * math.cos(math.pi / 4)) ** 2 / 8.0, rel=1e-12)
+    with pytest.warns(ValidityWarning, match=r"element 1 is 2 m long .* 0\.90 rad.*"
                                               r"10\.1 %.*at most 1\.41 m"):
-        check_element_length(2.0, k, np.array([amp]), name="line 'hose'")
-    # a sea: the energy-weighted mean wave number, so a small short component barely counts
-    two = check_element_length(1.0, np.array([k[0], 20.0 * k[0]]), np.array([1.0, 0.01]))
-    k_mean = (k[0] + 1e-4 * 20.0 * k[0]) / (1.0 + 1e-4)
-    assert two == pytest.approx((k_mean * 1.0) ** 2 / 8.0, rel=1e-12)
+        check_element_length(np.array([[1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]), k, along,
+                             np.array([amp]), name="line 'hose'")

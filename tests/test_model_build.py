@@ -202,7 +202,7 @@ def test_coarse_floating_line_is_reported_with_the_length_that_would_do() -> Non
     text = (Path(__file__).parent / "models" / "tiny_pipe.yaml").read_text()
     notes = loads_model(text, "m.yaml").build().notes
     coarse = [n for n in notes if n.startswith("line 'pipe'")]
-    assert len(coarse) == 1 and "5 m long" in coarse[0] and "8.1 %" in coarse[0]
+    assert len(coarse) == 1 and "is 5 m long" in coarse[0] and "8.1 %" in coarse[0]
     fine = loads_model(text.replace("elements: 8", "elements: 16"), "m.yaml").build().notes
     assert not [n for n in fine if n.startswith("line 'pipe'")]
 
@@ -240,5 +240,37 @@ def test_a_pipe_rests_on_the_bottom_of_its_section() -> None:
     tributary[[0, -1]] = 2.5
     assert 1.0e5 * np.sum(tributary * penetration) == pytest.approx(w * 50.0, rel=1e-6)
     # node by node: the consistent end moments of the weight bend the pipe on its elastic
-    # bed by about 0.1 mm; on its axis (offset 0) the nodes would sit 0.25 m lower
-    assert np.allclose(penetration, w / 1.0e5, atol=1e-3)
+    # bed, by 0.54 mm at the free ends and at most 0.13 mm inside (of a 14 mm penetration);
+    # on its axis (offset 0) the nodes would sit 0.25 m lower
+    assert np.allclose(penetration[1:-1], w / 1.0e5, atol=2e-4)
+    assert np.allclose(penetration[[0, -1]], w / 1.0e5, atol=1e-3)  # 0.54 mm at the ends
+
+
+CHAIN_WITH_TOUCHDOWN = """\
+name: touchdown
+environment: {depth: 30, seabed: {normal_stiffness: 1.0e4}}
+section_types:
+  chain:
+    structure: {type: given, mass_per_length: 200, ea: 5.0e8}
+    hydrodynamics: {shape: {type: circle, diameter: 0.4}, approach: simplified}
+lines:
+  - {name: m, section: chain, element_type: bar, elements: 60,
+     geometry: {type: catenary, start: [0, 0, -5], end: [90, 0, -30], length: 105}}
+supports:
+  - {node: m.start, dofs: [ux, uy, uz]}
+  - {node: m.end, dofs: [ux, uy, uz]}
+"""
+
+
+def test_a_chain_touching_down_starts_and_stays_on_the_bottom_of_its_section() -> None:
+    """Catenary nodes laid on the bed, and those near the touchdown that the 0.2 m radius
+    would put into it, start with their bottom on the bed; in equilibrium no node sinks
+    more than the penalty penetration of the chain's weight."""
+    built = loads_model(CHAIN_WITH_TOUCHDOWN, "m.yaml").build()
+    z0 = built.system.initial_state().position[:, 2]
+    assert z0.min() >= -30.0 + 0.2 - 1e-12
+    assert np.sum(np.isclose(z0, -29.8)) > 10  # a grounded run
+    ds = loads_model(CHAIN_WITH_TOUCHDOWN, "m.yaml").run()
+    z = ds["position"].isel(time=0).values[:, 2]
+    w = (200.0 - 1025.0 * math.pi * 0.2**2) * 9.80665  # submerged weight [N/m]
+    assert z.min() >= -29.8 - 1.5 * w / 1.0e4

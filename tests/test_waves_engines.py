@@ -78,16 +78,24 @@ def _elevation_sum(args) -> float:
     return float(sea.elevation(x, x, 1.0).sum())
 
 
-def test_threaded_kernel_survives_threads_and_fork() -> None:
+def test_threaded_kernel_survives_threads_and_fork(monkeypatch) -> None:
     """Large calls are shared among threads; two Python threads calling at once must get the
     serial answers, and a process forked after a shared call must still be able to compute
     (the parent's pool threads do not exist in the child)."""
     import multiprocessing
     from concurrent.futures import ThreadPoolExecutor
 
+    from floatline.waves import _kernel
+
     sea = Sea.irregular(jonswap(2.0, 8.0), 100, seed=1)
     xs = [np.linspace(0.0, 100.0 * (i + 1), 3000) for i in range(4)]
+    monkeypatch.setattr(_kernel, "THREADS", 1)
     expected = [_elevation_sum((sea, x)) for x in xs]
+    # shared among 3 threads whatever this machine has (the pool then exists)
+    monkeypatch.setattr(_kernel, "THREADS", 3)
+    monkeypatch.setattr(_kernel, "MIN_SHARED_WORK", 1)
+    assert [_elevation_sum((sea, x)) for x in xs] == expected
+    assert _kernel._pool is not None
     with ThreadPoolExecutor(4) as pool:
         assert list(pool.map(_elevation_sum, [(sea, x) for x in xs])) == expected
     if "fork" not in multiprocessing.get_all_start_methods():
@@ -123,3 +131,20 @@ def test_bad_thread_count_names_the_variable(monkeypatch, value) -> None:
     monkeypatch.setenv("FLOATLINE_THREADS", value)
     with pytest.raises(ValueError, match=f"FLOATLINE_THREADS = '{value}'.*>= 1"):
         _kernel._default_threads()
+
+
+def test_exp_without_range_reduction_is_the_reduced_value_bit_for_bit() -> None:
+    """Near the surface e^{kZ} skips the range reduction (n = 0); with a huge k_max the same
+    arguments take the reduced path: every value must be the same double."""
+    from floatline.waves import _wave_numba
+
+    rng = np.random.default_rng(2)
+    k = rng.uniform(0.0, 2.0, 333)
+    k_max = float(k.max())
+    for ze in rng.uniform(-0.5 * 0.6931 / k_max, 0.0, 40):
+        direct, reduced = np.empty(k.size), np.empty(k.size)
+        bits = np.empty(k.size, dtype=np.int64)
+        _wave_numba._exp_kz(k, k_max, ze, direct, bits)
+        _wave_numba._exp_kz(k, 1e300, ze, reduced, bits)
+        np.testing.assert_array_equal(direct, reduced)
+        np.testing.assert_allclose(direct, np.exp(k * ze), rtol=4e-16)

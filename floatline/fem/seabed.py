@@ -9,7 +9,8 @@ penetration ``p_i = -depth + offset - Z_i`` (positive into the seabed)::
 ``k_n`` is a stiffness per unit length of line [N/m/m]; ``v_s`` [m/s] regularises the
 Coulomb law (full friction ``mu F_n`` when sliding much faster than ``v_s``). Friction
 needs a velocity, so it acts in dynamic analysis only; static analysis sees the normal
-force alone.
+force alone. Both act at the node: with an offset (a line resting on the bottom of its
+section) the moment of the friction about the line axis is left out.
 """
 
 from __future__ import annotations
@@ -41,7 +42,7 @@ class SeabedResponse:
     damping: FloatArray
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class FlatSeabed:
     """Flat seabed.
 
@@ -67,11 +68,14 @@ class FlatSeabed:
     offset: float | FloatArray = 0.0
 
     def __post_init__(self) -> None:
-        off = np.asarray(self.offset, dtype=float)
+        off = np.array(self.offset, dtype=float)  # a copy, read-only below
         if off.ndim > 1 or not np.all(np.isfinite(off)) or np.any(off < 0.0):
             raise ValueError(
                 f"offset = {self.offset!r}: expected one height >= 0 [m], or one per node"
             )
+        if off.ndim == 1:
+            off.setflags(write=False)
+            object.__setattr__(self, "offset", off)
         for name in ("depth", "normal_stiffness", "slip_velocity"):
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0.0):

@@ -148,33 +148,40 @@ MAX_SECANT_ERROR = 0.05
 
 
 def check_element_length(
-    length: float, wave_numbers: FloatArray, amplitudes: FloatArray, name: str = "line",
-    max_error: float = MAX_SECANT_ERROR,
+    elements: FloatArray, wave_numbers: FloatArray, directions: FloatArray,
+    amplitudes: FloatArray, name: str = "line", max_error: float = MAX_SECANT_ERROR,
 ) -> float:
     """Warn when elements are long against the waves they follow (seed §6).
 
     The sub-elements sit on the secant of the deformed element, which misses the bow of an
-    element of length L following a wave of wave number k by (k L)²/8 of that wave's
-    amplitude at a crest (2.6 % for 1 m elements in a 14 m wave, measured; see
-    docs/coupling.md). For a sea the estimate takes the energy-weighted mean wave number
-    k̄ = Σ a_j² k_j / Σ a_j², the waves a floating line mostly follows (the short tail of a
-    spectrum is not followed by any element and would make the figure meaningless).
-    Returns (k̄ L)²/8 for the longest element and warns when it exceeds ``max_error``.
+    element following a wave by (k L)²/8 of the wave's amplitude at a crest, with k L the
+    phase change of the wave along the element (2.6 % for 1 m elements along a 14 m wave,
+    measured; see docs/coupling.md). For element ``e`` (vector d_e, ``elements`` (n, 3) [m])
+    in a sea of components (k_j, β_j, a_j) the estimate takes the energy-weighted mean phase
+    change φ_e = Σ a_j² |k_j (d_x cos β_j + d_y sin β_j)| / Σ a_j²: the waves the line mostly
+    follows, along it (an element across the waves sees no phase change; the short tail of a
+    spectrum, which no element follows, is left to the mean). Returns max_e φ_e²/8 and warns
+    when it exceeds ``max_error``.
     """
+    d = np.atleast_2d(np.asarray(elements, dtype=float))
     k = np.asarray(wave_numbers, dtype=float)
+    beta = np.asarray(directions, dtype=float)
     a = np.asarray(amplitudes, dtype=float)
-    if k.size == 0 or not np.any(a > 0.0) or not length > 0.0:
+    if k.size == 0 or not np.any(a > 0.0) or d.shape[0] == 0:
         return 0.0
-    k_mean = float(np.sum(a * a * k) / np.sum(a * a))
-    error = (k_mean * length) ** 2 / 8.0
+    phase = np.abs(np.outer(d[:, 0], k * np.cos(beta)) + np.outer(d[:, 1], k * np.sin(beta)))
+    mean_phase = phase @ (a * a) / np.sum(a * a)
+    worst = int(np.argmax(mean_phase))
+    error = float(mean_phase[worst] ** 2 / 8.0)
     if error > max_error:
+        length = float(np.linalg.norm(d[worst]))
         advice = length * math.sqrt(max_error / error)  # the estimate grows as L²
         message = (
-            f"{name}: elements up to {length:.3g} m long in waves of mean length "
-            f"{2.0 * math.pi / k_mean:.3g} m; the sub-elements on the element secant miss the "
-            f"bow of an element following them by about {100.0 * error:.1f} % of the wave "
-            f"amplitude (seed §6). Elements of at most {advice:.3g} m keep it below "
-            f"{100.0 * max_error:g} %"
+            f"{name}: element {worst} is {length:.3g} m long and the waves change phase by "
+            f"{mean_phase[worst]:.2f} rad along it (energy-weighted mean); the sub-elements on "
+            f"the element secant miss the bow of an element following them by about "
+            f"{100.0 * error:.1f} % of the wave amplitude (seed §6). Elements of at most "
+            f"{advice:.3g} m along the waves keep it below {100.0 * max_error:g} %"
         )
         _report(message)
     return error

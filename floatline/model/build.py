@@ -635,15 +635,21 @@ class BuiltModel:
 
 
 def _contact_offsets(model: ModelFile, mesh: Mesh) -> FloatArray:
-    """Per node, half the height of the hydrodynamic section of the lines that meet there
-    (the largest): the height of the line axis above the seabed it rests on [m]. Lines
-    without a hydrodynamic shape rest on their axis."""
+    """Per node, how far the lowest point of the hydrodynamic section (at the line's roll)
+    lies below the section centre, the largest of the lines that meet there: the height of
+    the line axis above the seabed it rests on [m]. Lines without a hydrodynamic shape rest
+    on their axis."""
     offset = np.zeros(mesh.n_node)
     for ln in mesh.lines:
         h = model.section_types[ln.section].hydrodynamics
-        if h is not None:
-            half = 0.5 * float(_shape(h.shape).height)
-            offset[ln.nodes] = np.maximum(offset[ln.nodes], half)
+        if h is None:
+            continue
+        outline = np.asarray(_shape(h.shape).half_outline(), dtype=float)
+        y, z = outline[:, 0], outline[:, 1]
+        c, s = math.cos(ln.roll), math.sin(ln.roll)
+        # both sides of the symmetric outline, turned by the roll about the local x-axis
+        low = float(max(np.max(-(z * c + y * s)), np.max(-(z * c - y * s)), 0.0))
+        offset[ln.nodes] = np.maximum(offset[ln.nodes], low)
     return offset
 
 
@@ -676,10 +682,11 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
     on_seabed = env.seabed is not None and math.isfinite(env.depth)
     contact = _contact_offsets(model, mesh) if on_seabed else np.zeros(mesh.n_node)
     if np.any(contact > 0.0):
-        # nodes laid on the seabed (catenaries, anchors) rest on the bottom of their sections
-        laid = x[:, 2] <= -env.depth + 1e-6
+        # nodes laid on the seabed (catenaries, anchors) or closer to it than their sections
+        # reach (near a touchdown) start with the bottom of the section on the bed
+        bottom = -env.depth + contact
         x = x.copy()
-        x[laid, 2] = -env.depth + contact[laid]
+        x[:, 2] = np.maximum(x[:, 2], bottom)
 
     beam_conn = beam_sec = beam_frames = None
     if beam_lines:
@@ -777,20 +784,20 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         # Seed §6: sub-elements on the element secant need elements short against the waves
         # that a floating line follows. Lines with most of their nodes clear of the wave zone
         # (mooring lines hanging from a buoy, say) do not follow the surface and are left out.
-        reach = 2.0 * float(np.max(sea.components.amplitude))
+        comps = sea.components
+        reach = 4.0 * math.sqrt(0.5 * float(np.sum(comps.amplitude**2)))  # H_s = 4 sqrt(m0)
         for ln in mesh.lines:
             if ln.section not in type_index:
                 continue
-            ends = mesh.positions[ln.elements]
             breadth = props[type_index[ln.section]].section.breadth
             near = np.abs(mesh.positions[ln.nodes, 2]) <= reach + breadth
             if np.mean(near) < 0.5:
                 continue
-            longest = float(np.max(np.linalg.norm(ends[:, 1] - ends[:, 0], axis=1)))
+            ends = mesh.positions[ln.elements]
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                check_element_length(longest, sea.wave_numbers, sea.components.amplitude,
-                                     name=f"line {ln.name!r}")
+                check_element_length(ends[:, 1] - ends[:, 0], sea.wave_numbers,
+                                     comps.direction, comps.amplitude, name=f"line {ln.name!r}")
             notes.extend(str(w.message) for w in caught)
 
     def types_of(group: list[LineMesh]) -> tuple[IntArray, IntArray]:

@@ -21,7 +21,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import threading
-from concurrent.futures import Future, ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor, wait
 from typing import Any
 
 
@@ -87,7 +87,10 @@ if hasattr(os, "register_at_fork"):
 
 def _shared(kernel: Any, n: int, m: int, per_point: tuple[Any, ...], shared: tuple[Any, ...],
             outputs: tuple[Any, ...]) -> None:
-    """kernel(*per_point, *shared, *outputs) over n points, sliced among ``THREADS``."""
+    """kernel(*per_point, *shared, *outputs) over n points, sliced among ``THREADS``.
+
+    The pool threads run compiled kernels only, which never call back into Python, so a
+    pool thread never waits for the pool (which could deadlock it)."""
     threads = min(THREADS, max(1, n * m // MIN_SHARED_WORK), n)
     if threads <= 1:
         kernel(*per_point, *shared, *outputs)
@@ -103,8 +106,9 @@ def _shared(kernel: Any, n: int, m: int, per_point: tuple[Any, ...], shared: tup
     try:
         kernel(*part(threads - 1))
     finally:
-        for f in futures:
-            f.result()
+        wait(futures)  # every slice has stopped writing before anything is raised
+    for f in futures:
+        f.result()
 
 
 def kinematics_kernel(

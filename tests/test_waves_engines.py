@@ -148,3 +148,20 @@ def test_exp_without_range_reduction_is_the_reduced_value_bit_for_bit() -> None:
         _wave_numba._exp_kz(k, 1e300, ze, reduced, bits)
         np.testing.assert_array_equal(direct, reduced)
         np.testing.assert_allclose(direct, np.exp(k * ze), rtol=4e-16)
+
+
+def test_thread_count_follows_a_container_cpu_limit(tmp_path) -> None:
+    from floatline.waves._kernel import _cgroup_cpu_limit
+
+    (tmp_path / "cpu.max").write_text("150000 100000\n")  # cgroup v2: 1.5 CPUs -> 2 threads
+    assert _cgroup_cpu_limit(str(tmp_path)) == 2
+    (tmp_path / "cpu.max").write_text("max 100000\n")
+    assert _cgroup_cpu_limit(str(tmp_path)) is None
+    v1 = tmp_path / "v1"
+    (v1 / "cpu").mkdir(parents=True)
+    (v1 / "cpu" / "cpu.cfs_quota_us").write_text("50000\n")  # cgroup v1: half a CPU
+    (v1 / "cpu" / "cpu.cfs_period_us").write_text("100000\n")
+    assert _cgroup_cpu_limit(str(v1)) == 1
+    (v1 / "cpu" / "cpu.cfs_quota_us").write_text("-1\n")
+    assert _cgroup_cpu_limit(str(v1)) is None
+    assert _cgroup_cpu_limit(str(tmp_path / "none")) is None

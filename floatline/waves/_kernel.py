@@ -55,9 +55,33 @@ def _default_threads() -> int:
             )
         return threads
     try:
-        return max(1, len(os.sched_getaffinity(0)))
+        cores = len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux
-        return max(1, os.cpu_count() or 1)
+        cores = os.cpu_count() or 1
+    return max(1, min(cores, _cgroup_cpu_limit() or cores))
+
+
+def _cgroup_cpu_limit(root: str = "/sys/fs/cgroup") -> int | None:
+    """CPUs a container's cgroup allows (quota / period, rounded up); None when unlimited or
+    not found. cgroup v2 has "quota period" in cpu.max, v1 two files."""
+    def read(path: str) -> str | None:
+        try:
+            with open(path, encoding="ascii") as fh:
+                return fh.read().strip()
+        except OSError:
+            return None
+
+    v2 = read(f"{root}/cpu.max")
+    if v2 is not None:
+        quota, _, period = v2.partition(" ")
+    else:
+        quota = read(f"{root}/cpu/cpu.cfs_quota_us") or "max"
+        period = read(f"{root}/cpu/cpu.cfs_period_us") or "100000"
+    try:
+        q, p = float(quota), float(period)
+    except ValueError:  # "max": no limit
+        return None
+    return max(1, -int(-q // p)) if q > 0 and p > 0 else None
 
 
 #: Threads that share a large call (the caller included).

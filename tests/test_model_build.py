@@ -55,6 +55,16 @@ def test_catenary_shorter_than_its_span_is_refused() -> None:
         catenary(np.zeros(3), np.array([10.0, 0, 0]), 9.0, 5, None)
 
 
+def test_catenary_too_long_to_lie_taut_is_refused_with_the_limit() -> None:
+    """25 m drop plus 90 m span: 115 m is the longest line that hangs and then lies straight
+    to the anchor; a longer one would have to lie slack, which the initial shape cannot do."""
+    start, end = np.array([0.0, 0, -5]), np.array([90.0, 0, -30])
+    with pytest.raises(ValueError, match=r"length = 120 m: .*\(115 m\).*at most 115 m"):
+        catenary(start, end, 120.0, 60, -30.0)
+    pts = catenary(start, end, 114.0, 60, -30.0)
+    assert np.isclose(pts[:, 2], -30.0).sum() > 30  # mostly grounded, and laid
+
+
 def test_ring_nodes_are_on_the_circle() -> None:
     pts = ring(np.array([1.0, 2.0, 0.0]), 25.0, 32, 0.0)
     assert np.allclose(np.hypot(pts[:, 0] - 1.0, pts[:, 1] - 2.0), 25.0)

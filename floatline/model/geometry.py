@@ -107,6 +107,13 @@ def _touchdown(
         s = a * math.sinh(xs / a)
         return (length - grounded - s + xs) - span
 
+    longest = grounded + h + span  # hanging straight down, then laid out to the far end
+    if length > longest * (1.0 + 1e-9):
+        raise ValueError(
+            f"length = {length:g} m: a line longer than its drop to the seabed plus its span "
+            f"({longest:g} m) would lie slack on the seabed, which this initial shape cannot "
+            f"lay; expected at most {longest:g} m (or move the anchor out)"
+        )
     try:
         a = brentq(resid, 1e-6 * span + 1e-9, 1e6 * span)
         xs = a * math.acosh(1.0 + h / a)

@@ -228,3 +228,20 @@ def test_pipe_section_properties():
     assert s.eiy[0] == pytest.approx(e * inertia)
     assert s.gj[0] == pytest.approx(e / 2.6 * 2 * inertia)
     assert s.mass_per_length[0] == pytest.approx(rho * area + 1025.0 * np.pi * di**2 / 4)
+
+
+@pytest.mark.parametrize("d", [6, 12])
+def test_local_to_global_of_stacked_bar_and_beam_matrices(d: int) -> None:
+    """(k, n, d, d) stacks for bars (d = 6) and beams (d = 12), against L^T A L with L
+    written out block by block from the frames."""
+    rng = np.random.default_rng(5)
+    n = 7
+    t = np.linalg.qr(rng.standard_normal((n, 3, 3)))[0]
+    a = rng.standard_normal((3, n, d, d))
+    lam = np.zeros((n, d, d))
+    for b in range(d // 3):
+        lam[:, 3 * b : 3 * b + 3, 3 * b : 3 * b + 3] = t
+    expected = lam.transpose(0, 2, 1)[None] @ a @ lam[None]
+    np.testing.assert_allclose(local_to_global(a, t), expected, rtol=0, atol=1e-13)
+    with pytest.raises(ValueError, match="multiple of 3"):
+        local_to_global(np.zeros((n, 4, 4)), t)

@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
 from floatline.fem.extra_terms import Contribution, ElementMatrices
+from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import NDOF, State, Structure
 from floatline.loads import HydroProperties, SubElementLoads, ValidityMonitor, sub_element_loads
 from floatline.loads.end_pressure import element_axial_end_force
@@ -366,7 +367,7 @@ class HydroCoupling:
             k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
             local = np.stack([m_local, c_local, load_factor * d_local,
                               load_factor * k_roll_local])
-            mass, damping, drag_tangent, k_roll_global = rot_t @ local @ rot
+            mass, damping, drag_tangent, k_roll_global = local_to_global(local, frame)
             mats["mass"][es.kind] = mass
             mats["damping"][es.kind] = damping
             mats["damping_tangent"][es.kind] = drag_tangent

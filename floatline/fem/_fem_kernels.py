@@ -1,8 +1,8 @@
 """Compiled (numba) helpers of the assembly and of frame rotations; numpy paths are the reference.
 
 * :func:`scatter_add`: ``out[pos[i]] += w[i] * keep[i] * scale`` (one pass, no temporary);
-* :func:`rotate_to_global`: ``L^T A L`` per element with ``L = blockdiag(T, T, T, T)``,
-  done block by block (3x3), 16 small products per element instead of two 12x12 ones;
+* :func:`rotate_to_global`: ``L^T A L`` per element with ``L = blockdiag(T, ..., T)``,
+  done block by block (3x3), two 3x3 products per block instead of two d x d ones;
 * :func:`element_matvec`: ``y[dofs] += A_e x[dofs]`` for batched element matrices.
 
 This module imports numba; callers import it only when numba is installed.
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 from numba import njit
 
 
@@ -23,22 +24,24 @@ def scatter_add(pos: Any, w: Any, keep: Any, scale: float, out: Any) -> None:  #
 
 @njit(cache=True)
 def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - compiled
+    """out_e = L_e^T a_e L_e, L_e = blockdiag(T_e, ...): per 3x3 block T^T (A_b T), in two
+    3x3 products (54 multiply-adds a block)."""
     n = a.shape[0]
     nb = a.shape[1] // 3
+    w = np.empty((3, 3))
     for e in range(n):
         for bi in range(nb):
             for bj in range(nb):
-                # out_block = T^T A_block T
-                for i in range(3):
+                r0 = 3 * bi
+                c0 = 3 * bj
+                for p in range(3):  # W = A_block T
                     for j in range(3):
-                        s = 0.0
-                        for p in range(3):
-                            tp = t[e, p, i]
-                            if tp == 0.0:
-                                continue
-                            for q in range(3):
-                                s += tp * a[e, 3 * bi + p, 3 * bj + q] * t[e, q, j]
-                        out[e, 3 * bi + i, 3 * bj + j] = s
+                        w[p, j] = (a[e, r0 + p, c0] * t[e, 0, j] + a[e, r0 + p, c0 + 1] * t[e, 1, j]
+                                   + a[e, r0 + p, c0 + 2] * t[e, 2, j])
+                for i in range(3):  # T^T W
+                    for j in range(3):
+                        out[e, r0 + i, c0 + j] = (t[e, 0, i] * w[0, j] + t[e, 1, i] * w[1, j]
+                                                  + t[e, 2, i] * w[2, j])
 
 
 @njit(cache=True)

@@ -141,24 +141,34 @@ def local_to_global(matrices: ArrayLike, frames: ArrayLike) -> FloatArray:
 
     Parameters
     ----------
-    matrices : array (n, 12, 12)
-        Element matrices in local DOF order and local axes.
+    matrices : array (..., n, d, d)
+        Element matrices in local DOF order and local axes; d = 12 for beams, 6 for bars
+        (any multiple of 3: L is blockdiag(T, ..., T)). Leading axes stack several matrices
+        of the same elements (mass and damping, say).
     frames : array (n, 3, 3)
         Element frames ``T`` (rows i1, i2, i3).
     """
     a = np.asarray(matrices, dtype=float)
     t = np.asarray(frames, dtype=float)
-    if a.ndim != 3 or a.shape[1:] != (12, 12) or t.shape != (a.shape[0], 3, 3):
+    if (a.ndim < 3 or a.shape[-1] != a.shape[-2] or a.shape[-1] % 3 != 0
+            or t.shape != (a.shape[-3], 3, 3)):
         raise ValueError(
-            f"matrices {a.shape} and frames {t.shape}: expected (n, 12, 12) and (n, 3, 3)"
+            f"matrices {a.shape} and frames {t.shape}: expected (..., n, d, d) with d a "
+            "multiple of 3 and (n, 3, 3)"
         )
+    n, d = a.shape[-3], a.shape[-1]
     if NUMBA_AVAILABLE:
         from floatline.fem._fem_kernels import rotate_to_global
 
-        out = np.empty_like(a)
-        rotate_to_global(np.ascontiguousarray(a), np.ascontiguousarray(t), out)
-        return out
-    lam = frame_transformation(t)
+        flat = np.ascontiguousarray(a.reshape(-1, d, d))
+        copies = flat.shape[0] // max(n, 1)
+        tt = np.ascontiguousarray(t) if copies == 1 else np.tile(t, (copies, 1, 1))
+        out = np.empty_like(flat)
+        rotate_to_global(flat, np.ascontiguousarray(tt), out)
+        return out.reshape(a.shape)
+    lam = np.zeros((n, d, d))
+    for k in range(d // 3):
+        lam[:, 3 * k : 3 * k + 3, 3 * k : 3 * k + 3] = t
     return np.matmul(np.matmul(lam.transpose(0, 2, 1), a), lam)
 
 

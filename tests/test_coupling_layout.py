@@ -86,7 +86,8 @@ def test_bad_layout_input_is_rejected() -> None:
         SubElementLayout.build([1.0], 2, rule="simpson")
 
 
-@pytest.mark.parametrize("lengths", [[4.0, 4.0, 2.5, 4.0, 2.5], list(np.linspace(1.0, 3.0, 20))])
+@pytest.mark.parametrize("lengths", [[3.0] * 5, [4.0, 4.0, 2.5, 4.0, 2.5],
+                                     list(np.linspace(1.0, 3.0, 20))])
 def test_mass_integration_against_the_textbook_matrix_per_element(lengths) -> None:
     """Elements of a few lengths (one product per length) and of many lengths (one per
     element): each element's block is its own textbook consistent mass, with m varying

@@ -142,8 +142,12 @@ class SubElementLayout:
     @property
     def _uniform_count(self) -> int:
         """Sub-elements per element when every element has the same number, else 0."""
-        counts = np.bincount(self.element)
-        return int(counts[0]) if counts.size and np.all(counts == counts[0]) else 0
+        cache = self.__dict__.setdefault("_basis_cache", {})
+        if "uniform" not in cache:
+            counts = np.bincount(self.element)
+            cache["uniform"] = (int(counts[0]) if counts.size and np.all(counts == counts[0])
+                                else 0)
+        return cache["uniform"]  # type: ignore[no-any-return]
 
     @property
     def _length_groups(self) -> list[tuple[IntArray, int]] | None:
@@ -198,6 +202,9 @@ class SubElementLayout:
             c_el = coeff.reshape(k, n_el, per * 9)
             groups = self._length_groups
             if groups is not None:  # few distinct lengths: one matrix product per length
+                if len(groups) == 1:
+                    w = basis[:per].reshape(per * 9, d * d)
+                    return (c_el @ w).reshape(*lead, n_el, d, d)
                 out_el = np.empty((k, n_el, d * d))
                 for members, first in groups:
                     w = basis[first * per:(first + 1) * per].reshape(per * 9, d * d)

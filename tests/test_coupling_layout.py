@@ -89,9 +89,9 @@ def test_bad_layout_input_is_rejected() -> None:
 @pytest.mark.parametrize("lengths", [[3.0] * 5, [4.0, 4.0, 2.5, 4.0, 2.5],
                                      list(np.linspace(1.0, 3.0, 20))])
 def test_mass_integration_against_the_textbook_matrix_per_element(lengths) -> None:
-    """Elements of a few lengths (one product per length) and of many lengths (one per
-    element): each element's block is its own textbook consistent mass, with m varying
-    from element to element."""
+    """Elements of one length (one product), of a few lengths (one per length) and of many
+    lengths (one per element): each element's block is its own textbook consistent mass,
+    with m varying from element to element."""
     n_sub = 3
     lay = SubElementLayout.build(lengths, n_sub, "beam")
     m = 10.0 + np.arange(len(lengths), dtype=float)

@@ -9,8 +9,8 @@ tests compare the two.
 The kernels release the GIL, so the points of a large call are cut into one contiguous slice
 per thread: the caller computes the last slice, a small pool of threads the others. Our own
 pool rather than numba's ``parallel=True``: on this two-core machine numba's fork-safe
-"workqueue" layer made the median load evaluation 25 % slower and twice as scattered (its
-idle workers compete with the numpy work between calls), and its "omp" layer (GNU OpenMP)
+"workqueue" layer made the median load evaluation 25 % slower and far more scattered
+(quartiles 16–23 ms against 15.8–16.7 ms), and its "omp" layer (GNU OpenMP)
 hangs any process forked after the first call. The pool is dropped in a forked child, which
 starts its own. ``FLOATLINE_THREADS`` sets the number of threads (default: the cores this
 process may run on); 1 computes everything in the calling thread.

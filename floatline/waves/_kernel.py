@@ -13,7 +13,8 @@ pool rather than numba's ``parallel=True``: on this two-core machine numba's for
 (quartiles 16–23 ms against 15.8–16.7 ms), and its "omp" layer (GNU OpenMP)
 hangs any process forked after the first call. The pool is dropped in a forked child, which
 starts its own. ``FLOATLINE_THREADS`` sets the number of threads (default: the cores this
-process may run on); 1 computes everything in the calling thread.
+process may run on, capped by a container's CPU quota); 1 computes everything in the
+calling thread.
 """
 
 from __future__ import annotations

@@ -230,10 +230,17 @@ def test_pipe_section_properties():
     assert s.mass_per_length[0] == pytest.approx(rho * area + 1025.0 * np.pi * di**2 / 4)
 
 
+@pytest.mark.parametrize("compiled", [True, False])
 @pytest.mark.parametrize("d", [6, 12])
-def test_local_to_global_of_stacked_bar_and_beam_matrices(d: int) -> None:
-    """(k, n, d, d) stacks for bars (d = 6) and beams (d = 12), against L^T A L with L
-    written out block by block from the frames."""
+def test_local_to_global_of_stacked_bar_and_beam_matrices(d: int, compiled: bool,
+                                                         monkeypatch) -> None:
+    """(k, n, d, d) stacks for bars (d = 6) and beams (d = 12), compiled and numpy paths, a
+    non-contiguous input, against L^T A L with L written out block by block."""
+    from floatline.fem import shape_functions
+
+    if compiled and not shape_functions.NUMBA_AVAILABLE:
+        pytest.skip("numba not installed")
+    monkeypatch.setattr(shape_functions, "NUMBA_AVAILABLE", compiled)
     rng = np.random.default_rng(5)
     n = 7
     t = np.linalg.qr(rng.standard_normal((n, 3, 3)))[0]
@@ -243,5 +250,7 @@ def test_local_to_global_of_stacked_bar_and_beam_matrices(d: int) -> None:
         lam[:, 3 * b : 3 * b + 3, 3 * b : 3 * b + 3] = t
     expected = lam.transpose(0, 2, 1)[None] @ a @ lam[None]
     np.testing.assert_allclose(local_to_global(a, t), expected, rtol=0, atol=1e-13)
+    strided = np.swapaxes(np.swapaxes(a, -1, -2).copy(), -1, -2)  # same values, F-ordered
+    np.testing.assert_allclose(local_to_global(strided, t), expected, rtol=0, atol=1e-13)
     with pytest.raises(ValueError, match="multiple of 3"):
         local_to_global(np.zeros((n, 4, 4)), t)

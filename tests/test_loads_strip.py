@@ -393,6 +393,12 @@ def test_element_length_estimate_is_the_secant_sagitta_of_the_wave() -> None:
     oblique = check_element_length(np.array([[1.0, 0.0, 0.0]]), k, np.array([math.pi / 4]),
                                    np.array([amp]))
     assert oblique == pytest.approx((k[0] * math.cos(math.pi / 4)) ** 2 / 8.0, rel=1e-12)
+    # two components, the second shorter and at 90° to the first: the phase change along X
+    # is the energy-weighted mean Σ a_j² |k_j d·e_j| / Σ a_j²
+    k2, b2, a2 = np.array([k[0], 3.0 * k[0]]), np.array([0.0, 0.5]), np.array([amp, 0.3])
+    mean = (amp**2 * k[0] + 0.3**2 * 3.0 * k[0] * math.cos(0.5)) / (amp**2 + 0.3**2)
+    two = check_element_length(np.array([[1.0, 0.0, 0.0]]), k2, b2, a2)
+    assert two == pytest.approx(mean**2 / 8.0, rel=1e-12)
     with pytest.warns(ValidityWarning, match=r"element 1 is 2 m long .* 0\.90 rad.*"
                                               r"10\.1 %.*at most 1\.41 m"):
         check_element_length(np.array([[1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]), k, along,

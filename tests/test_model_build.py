@@ -63,6 +63,19 @@ def test_catenary_too_long_to_lie_taut_is_refused_with_the_limit() -> None:
         catenary(start, end, 120.0, 60, -30.0)
     pts = catenary(start, end, 114.0, 60, -30.0)
     assert np.isclose(pts[:, 2], -30.0).sum() > 30  # mostly grounded, and laid
+    # at the limit itself: the tautest laid shape, not a straight line
+    at_limit = catenary(start, end, 115.0, 60, -30.0)
+    assert np.isclose(at_limit[:, 2], -30.0).sum() > 30
+    # an anchor 5 m off the bottom: the line drops 5 m to the bed there, so 25 + 5 + 90 m
+    off = np.array([90.0, 0, -25])
+    with pytest.raises(ValueError, match=r"at most 120 m"):
+        catenary(start, off, 121.0, 60, -30.0)
+    for length in (100.0, 119.0):
+        pts = catenary(start, off, length, 60, -30.0)
+        seg = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+        assert np.allclose(pts[-1], off) and pts[:, 2].min() >= -30.0 - 1e-9
+        # equal arcs of the guess: no element stretched to reach an end it missed
+        assert seg.max() < 1.2 * length / 60 and seg.sum() == pytest.approx(length, rel=1e-2)
 
 
 def test_ring_nodes_are_on_the_circle() -> None:

@@ -94,6 +94,7 @@ def test_threaded_kernel_survives_threads_and_fork(monkeypatch) -> None:
     # shared among 3 threads whatever this machine has (the pool then exists)
     monkeypatch.setattr(_kernel, "THREADS", 3)
     monkeypatch.setattr(_kernel, "MIN_SHARED_WORK", 1)
+    monkeypatch.setattr(_kernel, "_pool", None)  # a pool of 2 made by this test
     assert [_elevation_sum((sea, x)) for x in xs] == expected
     assert _kernel._pool is not None
     with ThreadPoolExecutor(4) as pool:

@@ -160,7 +160,7 @@ class SubElementLayout:
             groups: list[tuple[IntArray, int]] | None = None
             if per:
                 length = self.dx0[::per] * per
-                key = np.round(length / length.max(), 9)
+                key = np.round(np.log(length), 9)  # equal to 1e-9 of each length
                 values, inverse = np.unique(key, return_inverse=True)
                 if values.size <= 16:
                     groups = []

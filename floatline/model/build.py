@@ -646,7 +646,8 @@ def _contact_offsets(model: ModelFile, mesh: Mesh) -> FloatArray:
             continue
         outline = np.asarray(_shape(h.shape).half_outline(), dtype=float)
         y, z = outline[:, 0], outline[:, 1]
-        c, s = math.cos(ln.roll), math.sin(ln.roll)
+        roll = ln.roll if ln.kind == "beam" else 0.0  # bars have no roll of their section
+        c, s = math.cos(roll), math.sin(roll)
         # both sides of the symmetric outline, turned by the roll about the local x-axis
         low = float(max(np.max(-(z * c + y * s)), np.max(-(z * c - y * s)), 0.0))
         offset[ln.nodes] = np.maximum(offset[ln.nodes], low)

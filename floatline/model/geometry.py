@@ -98,7 +98,7 @@ def _touchdown(
     """Planar (x from start, z from start) shape lying on the seabed from the lower end."""
     low_is_start = start[2] <= end[2]
     low, high = (start, end) if low_is_start else (end, start)
-    h = float(high[2] - max(seabed_z, low[2]))
+    h = float(high[2] - seabed_z)  # the suspended part rises from the bed to the high end
     h = max(h, 1e-9)
     grounded = float(max(0.0, low[2] - seabed_z))  # low end above the seabed: drop first
     # measured from the low end: suspended part over horizontal distance x_s
@@ -114,13 +114,14 @@ def _touchdown(
             f"({longest:g} m) would lie slack on the seabed, which this initial shape cannot "
             f"lay; expected at most {longest:g} m (or move the anchor out)"
         )
-    try:
-        a = brentq(resid, 1e-6 * span + 1e-9, 1e6 * span)
-        xs = a * math.acosh(1.0 + h / a)
-    except ValueError:
+    a_lo, a_hi = 1e-6 * span + 1e-9, 1e6 * span
+    if resid(a_hi) < 0.0:
         # too short to touch down: a straight line is the best simple guess
         xq = np.linspace(0.0, span, dense)
         return xq, (end[2] - start[2]) * xq / span
+    # within a hair of the longest length the root lies below a_lo: take the tautest shape
+    a = a_lo if resid(a_lo) > 0.0 else brentq(resid, a_lo, a_hi)
+    xs = a * math.acosh(1.0 + h / a)
     x_td = span - xs  # from the low end
     xq = np.linspace(0.0, span, dense)
     zq = np.where(xq <= x_td, seabed_z, seabed_z + a * (np.cosh(np.clip(xq - x_td, 0, None) / a)

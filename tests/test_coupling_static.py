@@ -107,3 +107,38 @@ def test_submerged_mooring_line_hangs_as_the_elastic_catenary_of_its_wet_weight(
     t_ref = np.hypot(h, v0 + w_wet * s_mid)
     # Effective tension (end pressures included) against the closed form, 0.5 %.
     np.testing.assert_allclose(tension, t_ref, rtol=0.005)
+
+
+def test_splitting_a_line_into_section_types_changes_nothing() -> None:
+    """The same section under two type indices (boolean masks over the elements) gives the
+    forces and matrices of one type (a slice over all of them); an element without
+    hydrodynamics (type -1) gets nothing, and the others what they got before."""
+    from floatline.waves import jonswap
+
+    n_el = 8
+    nodes = line_nodes([0.0, 0.0, 0.0], [40.0, 0.0, 0.0], n_el)
+    beam = BeamSection.from_stiffness(120.0, 1e8, 1e6, gj=1e6, inertia_x=1.0)
+    structure = Structure.build(nodes, chain(n_el + 1), beam)
+    props = HydroProperties(Circle(0.5), ConstantAddedMass(1.0, 1.0, rho=RHO), cd_y=1.0,
+                            cd_z=1.0, cd_x=0.02, rho=RHO, gravity=G)
+    sea = Sea.irregular(jonswap(1.5, 6.0), 30, seed=4)
+    state = FESystem(structure, Supports(n_el + 1)).initial_state()
+    state.position[:, 2] += 0.1 * np.sin(np.arange(n_el + 1))
+    state.velocity[:, :3] = 0.2
+
+    def evaluate(types: np.ndarray):
+        coupling = HydroCoupling(structure, sea, [props, props], beam_section_type=types,
+                                 reuse_kinematics=0.0)
+        FESystem(structure, Supports(n_el + 1), extra=coupling).evaluate(state, 3.0)
+        return coupling.evaluate(state, 3.0)
+
+    one = evaluate(np.zeros(n_el, dtype=int))
+    two = evaluate(np.array([0, 1, 1, 0, 0, 1, 0, 1]))
+    np.testing.assert_allclose(two.force, one.force, rtol=1e-13, atol=1e-9)
+    for name in ("stiffness", "mass", "damping", "damping_tangent"):
+        np.testing.assert_allclose(getattr(two, name).beam, getattr(one, name).beam,
+                                   rtol=1e-13, atol=1e-9)
+    dry = evaluate(np.array([0, 0, 0, -1, 0, 0, 0, 0]))
+    assert np.all(dry.mass.beam[3] == 0.0) and np.all(dry.stiffness.beam[3] == 0.0)
+    np.testing.assert_allclose(dry.mass.beam[[0, 1, 2, 4, 5, 6, 7]],
+                               one.mass.beam[[0, 1, 2, 4, 5, 6, 7]], rtol=1e-13, atol=1e-9)

@@ -78,8 +78,9 @@ class _ElementSet:
     connectivity: IntArray  # (n_el, 2) node numbers
     section_type: IntArray  # (n_el,) index into the properties; -1 = no hydrodynamics
     layout: SubElementLayout
-    # (section type, mask over sub-elements, mask over elements) per section type present
-    groups: tuple[tuple[int, NDArray[np.bool_], NDArray[np.bool_]], ...]
+    # (section type, mask over sub-elements, mask over elements) per section type present;
+    # a section type that covers every element has slice(None) for both (views, not copies)
+    groups: tuple[tuple[int, NDArray[np.bool_] | slice, NDArray[np.bool_] | slice], ...]
 
     @property
     def n_el(self) -> int:
@@ -112,9 +113,13 @@ def _make_set(
         )
     layout = SubElementLayout.build(length0, n_sub, kind, rule)
     sub_type = types[layout.element]
-    groups = tuple(
-        (int(t), sub_type == t, types == t) for t in np.unique(types) if t >= 0
-    )
+    groups: tuple[tuple[int, NDArray[np.bool_] | slice, NDArray[np.bool_] | slice], ...]
+    if types.size and np.all(types == types[0]) and types[0] >= 0:
+        groups = ((int(types[0]), slice(None), slice(None)),)
+    else:
+        groups = tuple(
+            (int(t), sub_type == t, types == t) for t in np.unique(types) if t >= 0
+        )
     return _ElementSet(kind, conn, types, layout, groups)
 
 
@@ -264,7 +269,8 @@ class HydroCoupling:
         end_force = np.zeros(es.n_el)
         for type_index, sub_mask, el_mask in es.groups:
             props = self.properties[type_index]
-            n_group = int(np.count_nonzero(sub_mask))
+            n_group = (lay.n_sub if isinstance(sub_mask, slice)
+                       else int(np.count_nonzero(sub_mask)))
             # One call to the sections and one to the sea for sub-elements and element ends.
             ends = state.position[es.connectivity[el_mask]]
             end_frames = np.concatenate([frame[el_mask], frame[el_mask]])

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from floatline.fem.assembly import NUMBA_AVAILABLE, Assembler, SolverKind, matvec, scatter_vector
 from floatline.fem.extra_terms import Contribution, ElementMatrices, ExtraTerms
 from floatline.fem.loads import Gravity, NodalLoads
-from floatline.fem.rotations import exp_so3, inverse_tangent_operator, tangent_operator
+from floatline.fem.rotations import exp_so3, inverse_tangent_operator, log_so3, tangent_operator
 from floatline.fem.seabed import FlatSeabed
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import State, Structure
@@ -150,6 +150,8 @@ class FESystem:
         springs[:, np.arange(6), np.arange(6)] = self.supports.springs
         self.spring_matrix = springs
         self.has_springs = bool(np.any(self.supports.springs > 0.0))
+        #: nodes with a spring to ground (only their displacements are needed for it)
+        self.spring_nodes = np.flatnonzero(np.any(self.supports.springs > 0.0, axis=1))
         self.tributary = structure.tributary_length()
         self._weight: FloatArray | None = None
         self._rotate_nodes = None
@@ -259,13 +261,15 @@ class FESystem:
             ev.n_structural_stiffness = len(ev.stiffness)
         # springs to ground
         if self.has_springs:
-            disp = state.displacement(st)
-            f_int += (self.supports.springs * disp).reshape(-1)
+            sn = self.spring_nodes
+            disp = np.concatenate([state.position[sn] - st.nodes[sn],
+                                   log_so3(state.rotation[sn])], axis=1)
+            k_sn = self.supports.springs[sn]
+            f_int.reshape(-1, 6)[sn] += k_sn * disp
             if matrices:
                 # the moment k theta with theta = log(R): d theta / d(spin) = T_s^{-1}(theta)
                 ks = self.spring_matrix.copy()
-                kr = self.supports.springs[:, 3:]
-                ks[:, 3:, 3:] = kr[:, :, None] * inverse_tangent_operator(disp[:, 3:])
+                ks[sn, 3:, 3:] = k_sn[:, 3:, None] * inverse_tangent_operator(disp[:, 3:])
                 ev.stiffness.append(("node", ks))
 
         # gravity and point loads

@@ -404,25 +404,23 @@ class HydroCoupling:
         half = d // 2
         lin = np.stack([1.0 - lay.xi, lay.xi], axis=1)  # (n_sub, 2)
         nn = (lin[:, :, None] * lin[:, None, :] * lay.dx0[:, None, None]).reshape(-1, 4)
-        both = np.asarray(lay.summation @ np.concatenate(
-            [nn * k_z[:, None], nn * k_roll[:, None]], axis=1))
-        kz_el = both[:, :4].reshape(-1, 2, 2)
-        kr_el = both[:, 4:].reshape(-1, 2, 2)
         z_dofs = np.array([2, half + 2])
         k_z_global = np.zeros((es.n_el, d, d))
         if self.water_plane == "consistent":
-            # Buoyancy direction without its axial part, element frame: (0, T23, T33, 0).
-            direction = np.zeros((lay.n_sub, 4))
-            direction[:, 1] = frame[lay.element, 1, 2]
-            direction[:, 2] = frame[lay.element, 2, 2]
-            g = np.einsum("sri,sr->si", lay.vector_shape, direction)  # ∫ N^T t dx (n_sub, d)
+            # Buoyancy direction without its axial part, element frame: (0, T23, T33, 0), so
+            # ∫ N^T t dx takes the v and w rows of the shape functions only.
+            t23 = frame[lay.element, 1, 2][:, None]
+            t33 = frame[lay.element, 2, 2][:, None]
+            g = lay.vector_shape[:, 1, :] * t23 + lay.vector_shape[:, 2, :] * t33  # (n_sub, d)
             cols = g[:, :, None] * (k_z[:, None] * lin)[:, None, :]  # (n_sub, d, 2)
             per_el = np.asarray(lay.summation @ cols.reshape(lay.n_sub, 2 * d))
             k_z_global[:, :, z_dofs] = rot_t @ per_el.reshape(-1, d, 2)
         else:
+            kz_el = np.asarray(lay.summation @ (nn * k_z[:, None])).reshape(-1, 2, 2)
             k_z_global[:, z_dofs[:, None], z_dofs[None, :]] = kz_el
         k_roll_local = np.zeros((es.n_el, d, d))
         if es.kind == "beam":
+            kr_el = np.asarray(lay.summation @ (nn * k_roll[:, None])).reshape(-1, 2, 2)
             r_dofs = np.array([3, half + 3])
             k_roll_local[:, r_dofs[:, None], r_dofs[None, :]] = kr_el
         return k_z_global, k_roll_local

@@ -98,6 +98,18 @@ def info() -> None:
         defaults.add_row(name, f"{value:g}", units.get(name, ""))
     console.print(defaults)
 
+    from floatline.fem.engine import NUMBA_AVAILABLE
+    from floatline.waves import _kernel
+
+    compute = Table(title="compute")
+    compute.add_column("setting")
+    compute.add_column("value")
+    compute.add_row("compiled kernels (numba)",
+                    _installed_version("numba") if _kernel.AVAILABLE else "no: numpy only")
+    compute.add_row("FE kernels", "numba" if NUMBA_AVAILABLE else "numpy (FLOATLINE_NUMBA=0?)")
+    compute.add_row("wave-kernel threads (FLOATLINE_THREADS)", str(_kernel.THREADS))
+    console.print(compute)
+
 
 def _progress(console: Console, enabled: bool) -> tuple[Any, Any]:
     """A rich progress bar (simulated time, real-time factor, time left) and its hooks."""

@@ -22,6 +22,10 @@ def test_info_lists_dependencies_and_defaults() -> None:
         assert name in result.stdout
     assert "gravity" in result.stdout and "9.80665" in result.stdout
     assert "water_density" in result.stdout and "1025" in result.stdout
+    from floatline.waves import _kernel
+
+    line = next(ln for ln in result.stdout.splitlines() if "FLOATLINE_THREADS" in ln)
+    assert str(_kernel.THREADS) in line.split("FLOATLINE_THREADS", 1)[1]
 
 
 def test_no_arguments_shows_help() -> None:

@@ -16,7 +16,7 @@ def test_version_prints_the_package_version() -> None:
 
 
 def test_info_lists_dependencies_and_defaults() -> None:
-    result = runner.invoke(app, ["info"])
+    result = runner.invoke(app, ["info"], env={"COLUMNS": "160"})  # no wrapped table rows
     assert result.exit_code == 0
     for name in ("numpy", "scipy", "xarray", "pydantic"):
         assert name in result.stdout

@@ -2,8 +2,16 @@
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Sequence
 from dataclasses import dataclass
+
+
+def unknown_key(key: str, known: Sequence[str]) -> str:
+    """The message for an unknown key: the keys expected there and the close matches."""
+    close = difflib.get_close_matches(key, list(known), n=3, cutoff=0.6)
+    hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+    return f"unknown key: expected one of {', '.join(known)}{hint}"
 
 
 def format_path(loc: Sequence[str | int]) -> str:

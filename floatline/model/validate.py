@@ -8,7 +8,6 @@ closest known keys of its mapping as a suggestion.
 
 from __future__ import annotations
 
-import difflib
 import types
 import typing
 from collections.abc import Sequence
@@ -17,7 +16,7 @@ from typing import Any
 import pydantic
 from pydantic import BaseModel
 
-from floatline.model.errors import ModelFileError, Problem, format_path
+from floatline.model.errors import ModelFileError, Problem, format_path, unknown_key
 from floatline.model.schema import ModelFile
 from floatline.model.yamlio import Located, load_yaml
 
@@ -146,10 +145,7 @@ def _message(err: Any, loc: Sequence[str | int]) -> str:
         model = _model_at(list(err["loc"])[:-1])
         key = str(loc[-1]) if loc else ""
         if model is not None:
-            known = list(model.model_fields)
-            close = difflib.get_close_matches(key, known, n=3, cutoff=0.6)
-            hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
-            return f"unknown key: expected one of {', '.join(known)}{hint}"
+            return unknown_key(key, list(model.model_fields))
         return "unknown key"
     if kind == "missing":
         return "required key is missing"

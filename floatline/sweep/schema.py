@@ -30,7 +30,7 @@ from typing import Any
 import pydantic
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from floatline.model.errors import Problem, format_path
+from floatline.model.errors import Problem, format_path, unknown_key
 from floatline.model.yamlio import Located, load_yaml
 
 __all__ = ["StatisticsSettings", "SweepFile", "SweepFileError", "parse_key", "validate_sweep_text"]
@@ -186,14 +186,8 @@ def _message(err: Any, model: type[BaseModel] | None) -> str:
     kind = err["type"]
     msg = str(err["msg"])
     if kind == "extra_forbidden":
-        import difflib
-
-        key = str(err["loc"][-1])
         if model is not None:
-            known = list(model.model_fields)
-            close = difflib.get_close_matches(key, known, n=3, cutoff=0.6)
-            hint = f"; did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
-            return f"unknown key: expected one of {', '.join(known)}{hint}"
+            return unknown_key(str(err["loc"][-1]), list(model.model_fields))
         return "unknown key"
     if kind == "missing":
         return "required key is missing"

@@ -147,7 +147,8 @@ def _flatten(prefix: str, settings: Mapping[str, Any], out: dict[str, Any]) -> N
             out[name] = _attr_value(name, value)
 
 
-def _pid_alive(pid: int) -> bool:
+def pid_alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists on this host (one owned by another user counts)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -161,7 +162,7 @@ def _remove_stale_partials(path: Path) -> None:
     """Delete set-up temporaries of ``path`` left by killed writers (their pid is gone)."""
     for stale in path.parent.glob(f".{path.name}.partial-*"):
         pid = stale.name.rsplit("-", 1)[-1]
-        if pid.isdigit() and int(pid) != os.getpid() and not _pid_alive(int(pid)):
+        if pid.isdigit() and int(pid) != os.getpid() and not pid_alive(int(pid)):
             stale.unlink(missing_ok=True)
 
 

@@ -42,6 +42,7 @@ from typing import Any
 
 import xarray as xr
 
+from floatline.results.writer import pid_alive
 from floatline.sweep.cases import Case, Sweep
 from floatline.sweep.store import results_complete, save_dataset
 
@@ -437,7 +438,7 @@ def _lock(out: Path) -> Path:
                 holder = {}
             pid = holder.get("pid")
             same_host = holder.get("host") == socket.gethostname()
-            if isinstance(pid, int) and same_host and not _alive(pid):
+            if isinstance(pid, int) and same_host and not pid_alive(pid):
                 path.unlink(missing_ok=True)
                 continue
             raise RuntimeError(
@@ -450,13 +451,6 @@ def _lock(out: Path) -> Path:
     raise RuntimeError(f"could not take the lock {path}")
 
 
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
     return True
 
 

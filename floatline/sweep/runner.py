@@ -451,9 +451,6 @@ def _lock(out: Path) -> Path:
     raise RuntimeError(f"could not take the lock {path}")
 
 
-    return True
-
-
 def _write_case_file(task: CaseTask, case: Case) -> None:
     """The case's model file beside its results (to read, or to run one case again)."""
     path = task.path(".yaml")

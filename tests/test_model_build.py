@@ -296,4 +296,7 @@ def test_a_chain_touching_down_starts_and_stays_on_the_bottom_of_its_section() -
     ds = loads_model(CHAIN_WITH_TOUCHDOWN, "m.yaml").run()
     z = ds["position"].isel(time=0).values[:, 2]
     w = (200.0 - 1025.0 * math.pi * 0.2**2) * 9.80665  # submerged weight [N/m]
-    assert z.min() >= -29.8 - 1.5 * w / 1.0e4
+    # a grounded node carries the weight of its own tributary length on its own contact
+    # spring: it sinks w / k_n exactly (Newton tolerance 1e-7 of the weight: far below a
+    # micrometre), and none sinks more
+    assert z.min() == pytest.approx(-29.8 - w / 1.0e4, abs=1e-6)

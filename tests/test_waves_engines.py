@@ -148,6 +148,8 @@ def test_exp_without_range_reduction_is_the_reduced_value_bit_for_bit() -> None:
         _wave_numba._exp_kz(k, k_max, ze, direct, bits)
         _wave_numba._exp_kz(k, 1e300, ze, reduced, bits)
         np.testing.assert_array_equal(direct, reduced)
+        # Taylor truncation 6e-18 at |r| = ln2/2; the rest is the rounding of ~15 FMAs and
+        # of libm's own exp: two ulps
         np.testing.assert_allclose(direct, np.exp(k * ze), rtol=4e-16)
 
 

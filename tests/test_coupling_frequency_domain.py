@@ -9,9 +9,16 @@ excitation of the seed evaluated with deep-water Airy kinematics at the buoyancy
     [−ω² (M + A) + iω B + C] X = F,
     F_y = (ρ A_S + A22) iω u_y + B22 u_y,
     F_z = ρ g b_w a + (ρ A_S + A33) iω u_z + B33 u_z,
-    M_x = −z_B F_y            (the excitation acting through the buoyancy centre, §4),
+    M_x = −ρ K_0 iω u_y + A42 iω u_y + B42 u_y,
 
-with u_y = a ω e^{k z_B} sin β, u_z = i a ω e^{k z_B} (complex amplitudes, e^{iωt}).
+with u_y = a ω e^{k z_B} sin β, u_z = i a ω e^{k z_B} (complex amplitudes, e^{iωt}) and
+K_0 = b³/12 + A_S z_B the still-water roll stiffness per ρ g (zero for a circle). The roll
+excitation is the linearisation, worked out by hand, of the load model's moment: the
+section cut by the tangent of the surface (slope s) and the incident pressure of uniform
+gradient −ρ G, G = g I3 + u̇, on its wetted outline. To first order the cut moves the
+buoyancy centre by y_B = s I_w/A_S, so ρ A_S (r_B × G) = ρ g s I_w − ρ A_S z_B u̇_y, and the
+chord term −ρ G_t I_w with G_t = u̇_y + g s removes ρ g s I_w again, leaving −ρ K_0 u̇_y: in
+long waves, where u̇_y → −g s, the moment ρ g K_0 s that rolls the section with the slope.
 The structure's bending and torsion stiffness are made negligible against the hydrostatics,
 so every section responds as the 2D model says, with the local wave phase e^{−i k x cos β}.
 Two numerical devices keep the comparison clean, neither of which changes the steady
@@ -75,7 +82,9 @@ def _frequency_domain(section, kind: str, mass: float, inertia_x: float, omega: 
     u_z = 1j * amplitude * omega * math.exp(k * z_b)
     f_y = (RHO * area_s + c.a22) * 1j * omega * u_y + c.b22 * u_y
     f_z = RHO * G * b_w * amplitude + (RHO * area_s + c.a33) * 1j * omega * u_z + c.b33 * u_z
-    force = np.array([f_y, f_z, -z_b * f_y])
+    k_0 = c44 / (RHO * G)
+    m_x = (-RHO * k_0 + c.a24) * 1j * omega * u_y + c.b24 * u_y
+    force = np.array([f_y, f_z, m_x])
     impedance = -(omega**2) * (structural + added) + 1j * omega * damping + stiffness
     dofs = slice(0, 2) if kind == "circle" else slice(0, 3)  # a circle's roll is not excited
     mass_total = (structural + added)[dofs, dofs]

@@ -332,7 +332,9 @@ def test_block_processing_matches_a_single_block() -> None:
         sea_module._BLOCK_ELEMENTS = saved
     # Only the summation order of the matrix products differs: rounding of the 1 m/s scale.
     np.testing.assert_allclose(split.velocity, whole.velocity, rtol=0, atol=1e-15)
-    np.testing.assert_allclose(split.dynamic_pressure, whole.dynamic_pressure, rtol=1e-14)
+    # p_dyn sums 10^4-Pa terms: a different summation order moves it by a few ulp of that
+    # scale (1.4e-14 relative seen on one machine), hence 1e-13.
+    np.testing.assert_allclose(split.dynamic_pressure, whole.dynamic_pressure, rtol=1e-13)
 
 
 def test_regular_wave_direction_convention() -> None:

@@ -282,10 +282,10 @@ class HydroCoupling:
             )
             loads: SubElementLoads = sub_element_loads(
                 props, centre[sub_mask], sub_frame[sub_mask], velocity[sub_mask], self.sea, t,
-                points[:n_group],
+                points[:n_group], axial_froude_krylov=not self.end_pressure,
             )
             excitation = loads.excitation
-            f4[sub_mask, 0] = loads.drag[:, 0]
+            f4[sub_mask, 0] = excitation[:, 0]
             f4[sub_mask, 1:3] = excitation[:, 1:3]
             f4[sub_mask, 3] = loads.moment
             m4[sub_mask, 1:, 1:] = loads.radiation.mass_matrix()
@@ -436,8 +436,13 @@ class HydroCoupling:
             _, sub_frame = self._frames(es, state)
             centre, _ = self._sub_points(es, state)
             wet = self.last[es.kind].area > 0.0
+            # a section whose immersion does not depend on its roll (a circle) has no roll limit
+            roll_matters = np.ones(es.layout.n_sub, dtype=bool)
+            for type_index, sub_mask, _ in es.groups:
+                if getattr(self.properties[type_index].section, "axisymmetric", False):
+                    roll_matters[sub_mask] = False
             new += monitor.check_inclination(es.layout.element, sub_frame, centre, wet,
-                                             self.sea, t)
+                                             self.sea, t, roll_matters)
         return new
 
     def hydro_state(self, kind: str = "beam") -> HydroState:

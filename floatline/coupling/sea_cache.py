@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from floatline.loads.strip import Kinematics, SeaState
+from floatline.loads.strip import Kinematics, SeaState, surface_slope
 
 FloatArray = NDArray[np.float64]
 
@@ -90,6 +90,16 @@ class StepCachedSea:
         if hit is not None:
             return hit  # type: ignore[no-any-return]
         return self._store("elevation", points, self.sea.elevation(x, y, t))  # type: ignore[no-any-return]
+
+    def elevation_slope(
+        self, x: FloatArray, y: FloatArray, t: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """η(X, Y, t) and its slopes ∂η/∂X, ∂η/∂Y, reused within the tolerance."""
+        points = np.column_stack([np.ravel(x), np.ravel(y)])
+        hit = self._lookup("slope", t, points)
+        if hit is not None:
+            return hit  # type: ignore[no-any-return]
+        return self._store("slope", points, surface_slope(self.sea, x, y, t))  # type: ignore[no-any-return]
 
     def kinematics(self, points: FloatArray, t: float) -> Kinematics:
         """Wave kinematics at ``points`` (n, 3), reused within the tolerance."""

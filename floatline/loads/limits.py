@@ -1,7 +1,8 @@
-"""The validity limits of the load model (seed §5), checked and reported once.
+"""The validity limits of the load model, checked and reported once.
 
-* Frank close-fit coefficients are computed for a horizontal member; the seed keeps the
-  instantaneous pitch and roll relative to the surface within ±30°.
+* Frank close-fit coefficients are computed for a horizontal member; the floating-element
+  model (Ormberg 1991) keeps the instantaneous pitch and roll relative to the surface
+  within ±30°.
 * The long-wave approximation normally needs wave length / breadth > 5.
 
 :class:`ValidityMonitor` warns once per run and element (not per step), with the numbers.
@@ -17,21 +18,21 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from floatline.loads.strip import SeaState
+from floatline.loads.strip import SeaState, surface_slope
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int_]
 
 logger = logging.getLogger(__name__)
 
-#: The seed's practical limit on pitch and roll relative to the surface [deg].
+#: The practical limit on pitch and roll relative to the surface (Ormberg 1991) [deg].
 MAX_INCLINATION_DEG = 30.0
 #: The long-wave approximation: wave length over section breadth at least this [-].
 MIN_WAVELENGTH_RATIO = 5.0
 
 
 class ValidityWarning(UserWarning):
-    """A sub-element or a sea state is outside the load model's validity (seed §5)."""
+    """A sub-element or a sea state is outside the load model's validity."""
 
 
 def _report(message: str) -> None:
@@ -40,13 +41,11 @@ def _report(message: str) -> None:
     logger.warning(message)
 
 
-def surface_normal(sea: SeaState, x: FloatArray, y: FloatArray, t: float, step: float = 0.05
-                   ) -> FloatArray:
-    """Unit normal of the wave surface at (x, y), by central differences of η [-], (n, 3)."""
+def surface_normal(sea: SeaState, x: FloatArray, y: FloatArray, t: float) -> FloatArray:
+    """Unit normal of the wave surface at (x, y) [-], (n, 3), from its slope ∇η."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
-    deta_dx = (sea.elevation(x + step, y, t) - sea.elevation(x - step, y, t)) / (2 * step)
-    deta_dy = (sea.elevation(x, y + step, t) - sea.elevation(x, y - step, t)) / (2 * step)
+    _, deta_dx, deta_dy = surface_slope(sea, x, y, t)
     normal = np.stack([-deta_dx, -deta_dy, np.ones_like(x)], axis=-1)
     return normal / np.linalg.norm(normal, axis=-1, keepdims=True)
 
@@ -81,8 +80,14 @@ class ValidityMonitor:
         wet: NDArray[np.bool_],
         sea: SeaState,
         t: float,
+        roll_matters: NDArray[np.bool_] | None = None,
     ) -> list[int]:
-        """Warn for wet sub-elements inclined more than the limit; returns newly warned ids."""
+        """Warn for wet sub-elements inclined more than the limit; returns newly warned ids.
+
+        Pitch and roll are measured against the local wave surface. ``roll_matters`` (per
+        sub-element, default all True) is False for sections whose immersion and
+        coefficients do not depend on their roll (circles): only their pitch is checked.
+        """
         if not np.any(wet):
             return []
         normal = surface_normal(sea, centre[:, 0], centre[:, 1], t)
@@ -90,7 +95,10 @@ class ValidityMonitor:
         limit = np.deg2rad(self.max_inclination_deg)
         # A roll of 180° is a section upside down: fold roll to the nearest of 0 and ±180° only
         # for symmetric use would hide it, so the plain angle is kept.
-        bad = wet & ((np.abs(pitch) > limit) | (np.abs(roll) > limit))
+        rolled = np.abs(roll) > limit
+        if roll_matters is not None:
+            rolled &= roll_matters
+        bad = wet & ((np.abs(pitch) > limit) | rolled)
         new: list[int] = []
         for idx in np.flatnonzero(bad):
             el = int(element[idx])
@@ -101,7 +109,8 @@ class ValidityMonitor:
             message = (
                 f"element {el} at t = {t:.3f} s: pitch {np.rad2deg(pitch[idx]):.1f} deg, "
                 f"roll {np.rad2deg(roll[idx]):.1f} deg relative to the wave surface, beyond the "
-                f"±{self.max_inclination_deg:g} deg limit of the Frank coefficients (seed §5)"
+                f"±{self.max_inclination_deg:g} deg limit of the Frank coefficients "
+                f"(computed for a section upright in the surface)"
             )
             _report(message)
         return new
@@ -124,7 +133,7 @@ def check_long_wave(
     breadth: float, wave_numbers: FloatArray, amplitudes: FloatArray, name: str = "section",
     significant: float = 0.05,
 ) -> float:
-    """Warn when waves shorter than 5 × breadth carry significant amplitude (seed §5).
+    """Warn when waves shorter than 5 × breadth carry significant amplitude.
 
     Returns the shortest wave length among components whose amplitude is at least
     ``significant`` times the largest one [m] (inf when there are no waves).
@@ -137,7 +146,7 @@ def check_long_wave(
         message = (
             f"{name}: shortest significant wave length {shortest:.2f} m is {ratio:.2f} times the "
             f"breadth {breadth:.3g} m; the long-wave approximation needs at least "
-            f"{MIN_WAVELENGTH_RATIO:g} (seed §5)"
+            f"{MIN_WAVELENGTH_RATIO:g} (Ormberg 1991)"
         )
         _report(message)
     return shortest
@@ -151,7 +160,7 @@ def check_element_length(
     elements: FloatArray, wave_numbers: FloatArray, directions: FloatArray,
     amplitudes: FloatArray, name: str = "line", max_error: float = MAX_SECANT_ERROR,
 ) -> float:
-    """Warn when elements are long against the waves they follow (seed §6).
+    """Warn when elements are long against the waves they follow.
 
     The sub-elements sit on the secant of the deformed element, which misses the bow of an
     element following a wave by (k L)²/8 of the wave's amplitude at a crest, with k L the
@@ -180,7 +189,7 @@ def check_element_length(
             f"{name}: element {worst} is {length:.3g} m long and the waves change phase by "
             f"{mean_phase[worst]:.2f} rad along it (energy-weighted mean); the sub-elements on "
             f"the element secant miss the bow of an element following them by about "
-            f"{100.0 * error:.1f} % of the wave amplitude (seed §6). Elements of at most "
+            f"{100.0 * error:.1f} % of the wave amplitude. Elements of at most "
             f"{advice:.3g} m along the waves keep it below {100.0 * max_error:g} %"
         )
         _report(message)

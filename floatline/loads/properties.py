@@ -54,6 +54,14 @@ class RadiationCoefficients:
     b44: FloatArray
     b24: FloatArray
 
+    def without_roll(self) -> RadiationCoefficients:
+        """The same with the roll terms (44, 24) zero: exact for a circle about its centre,
+        whose radiation and diffraction pressures pass through it; a Frank table of the
+        inscribed polygon leaves only discretisation noise there."""
+        zero = np.zeros_like(self.a44)
+        return RadiationCoefficients(self.a22, self.a33, zero, zero,
+                                     self.b22, self.b33, zero, zero)
+
     def mass_matrix(self) -> FloatArray:
         """Added-mass matrices over (v_y, v_z, θ_x), shape ``(..., 3, 3)`` (seed eq. §1.4)."""
         return _matrix(self.a22, self.a33, self.a44, self.a24)
@@ -167,6 +175,13 @@ class HydroProperties:
         Water density [kg/m^3].
     gravity : float
         Acceleration due to gravity [m/s^2].
+    moments : {"pressure", "buoyancy_centre"}
+        The moment about the local x-axis. "pressure" (default): each potential term's own
+        moment about the section centre — the incident-wave pressure on the wetted outline
+        for Froude–Krylov, A42 u̇_y + B42 u_y for diffraction — and the drag through the
+        buoyancy centre (through the centre of a circle). "buoyancy_centre": every transverse
+        force through the buoyancy centre, r_B × (f^FK + f^S + f^D), as the theory document
+        of the floating element writes it (docs/loads.md compares the two).
     """
 
     section: Section
@@ -176,8 +191,13 @@ class HydroProperties:
     cd_x: float = 0.0
     rho: float = DEFAULTS.water_density
     gravity: float = DEFAULTS.gravity
+    moments: str = "pressure"
 
     def __post_init__(self) -> None:
+        if self.moments not in ("pressure", "buoyancy_centre"):
+            raise ValueError(
+                f"moments = {self.moments!r}: expected 'pressure' or 'buoyancy_centre'"
+            )
         for name in ("cd_y", "cd_z", "cd_x"):
             value = getattr(self, name)
             if not np.isfinite(value) or value < 0.0:

@@ -1,31 +1,47 @@
-"""Strip-theory loads on sub-elements at their instantaneous position (seed §1.2–§4).
+"""Strip-theory loads on sub-elements at their instantaneous position relative to the waves.
 
 Every sub-element is a short piece of a member with constant section. Its loads per unit
 length are evaluated at the section's instantaneous pose relative to the local wave surface
-and assumed constant along the sub-element, acting through the buoyancy centre. All arrays run
-over the sub-elements of one section type at once; nothing here loops over sub-elements.
+and assumed constant along the sub-element. All arrays run over the sub-elements of one
+section type at once; nothing here loops over sub-elements. The model is the floating-element
+load model of Aarsnes et al. (1988) and Ormberg (1991) (RIFLEX theory manual, floating
+elements); where it departs from the theory document's moment, ``docs/loads.md`` says why.
 
 Notation (local frame of the member, ``T`` holds i1, i2, i3 as rows, ``v_loc = T @ v_glob``):
 
-* relative immersion Z_rel = Z_c − η(X_c, Y_c, t) of the section centre c;
-* A_S, L_W, r_B = (y_B, z_B): immersed area, wetted perimeter and buoyancy centre
+* the local wave surface is the tangent plane Z = η + ∇η·(X − X_c) at the section centre c:
+  Z_rel = Z_c − η(X_c, Y_c, t), and a point c + y i2 + z i3 of the section plane is wet when
+  t'_2 y + t'_3 z < −Z_rel with the surface's up-direction seen in the section plane
+  t'_j = T_j3 − ∇η·i_j (j = 2, 3; ∇η the horizontal slope). In still water t' = (T23, T33);
+* A_S, L_W, r_B = (y_B, z_B), b_w and the roll stiffness K: the section cut by that line
   (:mod:`floatline.sections`); kinematics u, u̇ are taken at the buoyancy centre;
-* Froude–Krylov with buoyancy (§1.2):
-  f_y^FK = ρ g A_S T23 + ρ A_S u̇_y,  f_z^FK = ρ g A_S T33 + ρ A_S u̇_z
-  (the axial part of the buoyancy is left to the end pressures of §1.1);
-* diffraction by the long-wave approximation (§1.3, and §2 for the simplified model):
-  f_y^S = A22 u̇_y + B22 u_y,  f_z^S = A33 u̇_z + B33 u_z
-  (with the simplified model A22 = ρ A_S C_my, A33 = ρ A_S C_mz and B = 0);
-* drag (§3) on u_r = u_c + u_w − v̇:
+* Froude–Krylov with buoyancy (Kaplan & Hue; Dixon et al.): the pressure of the incident
+  wave integrated over the immersed part, −∇p = ρ G with the effective gravity
+  G = g I3 + u̇, gives f_n^FK = ρ A_S G_n, i.e.
+  f_y^FK = ρ A_S (g T23 + u̇_y),  f_z^FK = ρ A_S (g T33 + u̇_z);
+  the axial part ρ A_S (g T13 + u̇_x) is left to the end pressures unless they are off;
+* its moment about the section centre is that of this pressure on the wetted outline, with
+  the pressure zero on the cut: M^FK = ρ A_S (r_B × G) − ρ G_t I_w, G_t = G·e_v the part of G
+  along the water line, I_w = ∫v² dl its second moment. On a circle it is zero (the pressure
+  passes through the centre); in still water it is the buoyancy moment ρ g A_S (r_B × I3);
+* diffraction by the long-wave approximation:
+  f_y^S = A22 u̇_y + B22 u_y,  f_z^S = A33 u̇_z + B33 u_z,  f_θx^S = A42 u̇_y + B42 u_y
+  (2D potential flow: the moment of the diffraction pressure about the section centre is
+  given by the same coefficients); with the simplified model A22 = ρ A_S C_my,
+  A33 = ρ A_S C_mz, no roll terms, no damping;
+* drag on u_r = u_c + u_w − v̇ (Morison, cross-flow principle):
   f_x^D = ½ ρ C_Dx L_W |u_rx| u_rx,
   f_y^D = ½ ρ C_Dy h_rel |u_rn| u_ry,  f_z^D = ½ ρ C_Dz b_rel |u_rn| u_rz,
-  h_rel = (A_S/A) h, b_rel = (A_S/A) b;
-* moment about the local x-axis (§4): f_θx = r_B × f_n^h = y_B f_z^h − z_B f_y^h,
-  f_n^h = f_n^FK + f_n^S + f_n^D;
-* radiation (§1.4) as coefficient matrices over (v_y, v_z, θ_x): the force on the structure
-  is −(A v̈ + B v̇), so these go to the left-hand side as mass and damping;
-* water-plane (buoyancy-spring) stiffness (§6.3): k_Z = −∂(ρ g A_S)/∂Z = −ρ g dA_S/dZ_rel and
-  the torsional hydrostatic stiffness ρ g · (roll stiffness of the section).
+  h_rel = (A_S/A) h, b_rel = (A_S/A) b, acting through the buoyancy centre (through the
+  centre of a circle, where form drag is a pressure resultant);
+* radiation as coefficient matrices over (v_y, v_z, θ_x) about the section centre: the force
+  on the structure is −(A v̈ + B v̇), so these go to the left-hand side as mass and damping.
+  The Frank table is entered at the immersion measured in the section plane, Z_rel / |t'|;
+* water-plane (buoyancy-spring) stiffness: k_Z = −ρ g dA_S/dZ_rel = ρ g b_w/|t'| and the
+  torsional hydrostatic stiffness ρ g K.
+
+``moments="buoyancy_centre"`` (:class:`~floatline.loads.HydroProperties`) instead takes the
+theory document's f_θx = r_B × (f_n^FK + f_n^S + f_n^D) for every shape.
 """
 
 from __future__ import annotations
@@ -86,24 +102,27 @@ class SubElementLoads:
     fluid_velocity, fluid_acceleration : ndarray (n, 3)
         Wave (plus current, for the velocity) kinematics at the buoyancy centre, local frame.
     froude_krylov : ndarray (n, 3)
-        Froude–Krylov force with buoyancy, §1.2 (no axial part).
+        Froude–Krylov force with buoyancy (axial part only when asked for).
     diffraction : ndarray (n, 3)
-        Long-wave diffraction force, §1.3 / §2 (no axial part).
+        Long-wave diffraction force (no axial part).
     drag : ndarray (n, 3)
-        Axial skin friction and cross-flow drag, §3.
+        Axial skin friction and cross-flow drag.
     moment : ndarray (n,)
-        r_B × (f_n^FK + f_n^S + f_n^D), §4.
+        f_θx^h about the section centre: the sum of the three parts below [N m/m].
     radiation : RadiationCoefficients
-        A_ij, B_ij at the instantaneous immersion, §1.4.
+        A_ij, B_ij at the instantaneous immersion (roll terms zero on a circle).
     drag_damping : ndarray (n, 3, 3)
         ∂f^D/∂u_r in the local frame [kg/(m s)]: the tangent of the drag with respect to the
         relative velocity, i.e. minus its derivative with respect to the structure velocity,
         usable as a linearised damping in Newton iterations.
     water_plane_stiffness : ndarray (n,)
-        −∂f_Z^Buoy/∂Z = −ρ g dA_S/dZ_rel, §6.3 [N/m^2].
+        −∂f_Z^Buoy/∂Z = −ρ g dA_S/dZ_rel, the buoyancy spring [N/m^2].
     roll_stiffness : ndarray (n,)
-        ρ g × ``Immersion.roll_stiffness``, §6.3 [N m/m per rad] (sign as in
+        ρ g × ``Immersion.roll_stiffness`` [N m/m per rad] (sign as in
         :mod:`floatline.sections`).
+    froude_krylov_moment, diffraction_moment, drag_moment : ndarray (n,)
+        The parts of ``moment`` [N m/m]: incident-wave pressure (:func:`froude_krylov_moment`),
+        A42 u̇_y + B42 u_y, and the drag through the buoyancy centre (zero on a circle).
     """
 
     z_rel: FloatArray
@@ -119,6 +138,9 @@ class SubElementLoads:
     drag_damping: FloatArray
     water_plane_stiffness: FloatArray
     roll_stiffness: FloatArray
+    froude_krylov_moment: FloatArray | None = None
+    diffraction_moment: FloatArray | None = None
+    drag_moment: FloatArray | None = None
 
     @property
     def excitation(self) -> FloatArray:
@@ -152,6 +174,31 @@ def relative_immersion(
     return centre[:, 2] - eta, eta
 
 
+#: Step of the central differences of η where a sea gives no slope of its own [m].
+SLOPE_STEP = 0.01
+
+
+def surface_slope(
+    sea: SeaState, x: FloatArray, y: FloatArray, t: float
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """η and the slopes ∂η/∂X, ∂η/∂Y of the wave surface at (x, y).
+
+    Taken from ``sea.elevation_slope`` (:meth:`floatline.waves.Sea.elevation_slope`, exact)
+    when the sea has it, otherwise by central differences of η with a step of
+    :data:`SLOPE_STEP` (relative error (k h)²/6, below 2·10⁻⁵ for waves longer than 6 m).
+    """
+    fn = getattr(sea, "elevation_slope", None)
+    if fn is not None:
+        eta, gx, gy = fn(x, y, t)
+        return (np.asarray(eta, dtype=float), np.asarray(gx, dtype=float),
+                np.asarray(gy, dtype=float))
+    h = SLOPE_STEP
+    eta = np.asarray(sea.elevation(x, y, t), dtype=float)
+    gx = (np.asarray(sea.elevation(x + h, y, t)) - np.asarray(sea.elevation(x - h, y, t))) / (2 * h)
+    gy = (np.asarray(sea.elevation(x, y + h, t)) - np.asarray(sea.elevation(x, y - h, t))) / (2 * h)
+    return eta, gx, gy
+
+
 @dataclass(frozen=True)
 class ImmersedPoints:
     """Sections at their instantaneous pose: immersion and kinematics at the buoyancy centre.
@@ -164,17 +211,21 @@ class ImmersedPoints:
     z_rel : (n,)
         Z_c − η(X_c, Y_c, t) [m].
     immersion : Immersion
-        The immersed part at (Z_rel, T23, T33).
+        The section cut by the local wave surface (tangent plane) at (Z_rel, t'_2, t'_3).
     buoyancy_centre : (n, 3)
         c + y_B i2 + z_B i3 (the centre itself when dry) [m].
     kinematics : Kinematics
         Waves at the buoyancy centres (velocity, acceleration, dynamic pressure).
+    up : (n, 2)
+        t' = (t'_2, t'_3): the local surface's up-direction seen in the section plane
+        (T_j3 − ∇η·i_j); its norm is 1 for a level member in still water [-].
     """
 
     z_rel: FloatArray
     immersion: Immersion
     buoyancy_centre: FloatArray
     kinematics: Kinematics
+    up: FloatArray
 
     def __getitem__(self, index: slice) -> ImmersedPoints:
         """The points ``index`` (a slice) of these."""
@@ -187,7 +238,15 @@ class ImmersedPoints:
             _SlicedKinematics(np.asarray(k.elevation)[index], np.asarray(k.velocity)[index],
                               np.asarray(k.acceleration)[index],
                               np.asarray(k.dynamic_pressure)[index]),
+            self.up[index],
         )
+
+    @property
+    def table_immersion(self) -> FloatArray:
+        """Z_rel / |t'|: the immersion in the section plane, at which 2D coefficients of the
+        upright section are read [m] (Z_rel itself for a vertical section, |t'| = 0)."""
+        norm = np.hypot(self.up[:, 0], self.up[:, 1])
+        return np.divide(self.z_rel, norm, out=self.z_rel.copy(), where=norm > 0.0)
 
 
 _IMMERSION_FIELDS = ("area", "wetted_perimeter", "y_b", "z_b", "waterline", "darea_dzrel",
@@ -205,17 +264,28 @@ class _SlicedKinematics:
 def immersed_points(
     props: HydroProperties, centre: FloatArray, frame: FloatArray, sea: SeaState, t: float
 ) -> ImmersedPoints:
-    """Immersion of sections with centres ``centre`` (n, 3) and frames (n, 3, 3), and the
-    wave kinematics at their buoyancy centres (seed: "calculated at the buoyancy center")."""
+    """Immersion of sections with centres ``centre`` (n, 3) and frames (n, 3, 3) cut by the
+    local wave surface, and the wave kinematics at their buoyancy centres.
+
+    The surface near the section is its tangent plane Z = η + ∇η·(X − X_c); in the section
+    plane it is the line t'_2 y + t'_3 z = −Z_rel with t'_j = T_j3 − ∇η·i_j, which the sections
+    take as their water line. In a wave the cut is tilted with the surface (a section rolled
+    with the wave slope is cut level with itself); kinematics are taken at the buoyancy
+    centre (Ormberg 1991).
+    """
     centre, frame = _check_pose(centre, frame)
-    z_rel, eta = relative_immersion(sea, centre, t)
-    imm = props.section.immersion(z_rel, frame[:, 1, 2], frame[:, 2, 2])
+    eta, gx, gy = surface_slope(sea, centre[:, 0], centre[:, 1], t)
+    z_rel = centre[:, 2] - eta
+    up = np.empty((centre.shape[0], 2))
+    up[:, 0] = frame[:, 1, 2] - gx * frame[:, 1, 0] - gy * frame[:, 1, 1]
+    up[:, 1] = frame[:, 2, 2] - gx * frame[:, 2, 0] - gy * frame[:, 2, 1]
+    imm = props.section.immersion(z_rel, up[:, 0], up[:, 1])
     y_b = np.asarray(imm.y_b, dtype=float)
     z_b = np.asarray(imm.z_b, dtype=float)
     buoyancy_centre = centre + y_b[:, None] * frame[:, 1, :] + z_b[:, None] * frame[:, 2, :]
     return ImmersedPoints(z_rel, imm, buoyancy_centre,
                           _wetted_kinematics(sea, buoyancy_centre, eta,
-                                             np.asarray(imm.area) > 0.0, t))
+                                             np.asarray(imm.area) > 0.0, t), up)
 
 
 def _wetted_kinematics(
@@ -251,8 +321,9 @@ def sub_element_loads(
     sea: SeaState,
     t: float,
     points: ImmersedPoints | None = None,
+    axial_froude_krylov: bool = False,
 ) -> SubElementLoads:
-    """Loads per unit length on sub-elements of one section type (seed §1.2–§4, §6.3).
+    """Loads per unit length on sub-elements of one section type.
 
     Parameters
     ----------
@@ -270,6 +341,10 @@ def sub_element_loads(
         Time [s].
     points : ImmersedPoints or None
         :func:`immersed_points` of these sections, when the caller has it already.
+    axial_froude_krylov : bool
+        Keep the axial part ρ A_S (g T13 + u̇_x) of the Froude–Krylov force on the
+        sub-elements: for models without end pressures, where nothing else would carry the
+        axial buoyancy of an inclined member.
     """
     centre, frame = _check_pose(centre, frame)
     velocity = np.asarray(velocity, dtype=float)
@@ -280,8 +355,6 @@ def sub_element_loads(
         points = immersed_points(props, centre, frame, sea, t)
     z_rel, imm, buoyancy_centre, kin = (points.z_rel, points.immersion,
                                         points.buoyancy_centre, points.kinematics)
-    t23 = frame[:, 1, 2]
-    t33 = frame[:, 2, 2]
     area = np.asarray(imm.area, dtype=float)
     y_b = np.asarray(imm.y_b, dtype=float)
     z_b = np.asarray(imm.z_b, dtype=float)
@@ -294,24 +367,39 @@ def sub_element_loads(
     v_s = np.einsum("nij,nj->ni", frame, velocity)
 
     n = centre.shape[0]
-    # §1.2 Froude–Krylov with buoyancy, no axial part.
-    fk = np.zeros((n, 3))
-    fk[:, 1] = rho * area * (g * t23 + du_w[:, 1])
-    fk[:, 2] = rho * area * (g * t33 + du_w[:, 2])
+    # Froude–Krylov with buoyancy: ρ A_S G, G = g I3 + u̇ in local axes.
+    grav = np.empty((n, 3))
+    grav[:, 0] = g * frame[:, 0, 2] + du_w[:, 0]
+    grav[:, 1] = g * frame[:, 1, 2] + du_w[:, 1]
+    grav[:, 2] = g * frame[:, 2, 2] + du_w[:, 2]
+    fk = rho * area[:, None] * grav
+    if not axial_froude_krylov:
+        fk[:, 0] = 0.0
 
-    # §1.3 / §2 diffraction by the long-wave approximation.
-    rad = props.radiation.coefficients(z_rel, imm)
+    # Diffraction by the long-wave approximation, coefficients at the section-plane immersion.
+    rad = props.radiation.coefficients(points.table_immersion, imm)
+    axisymmetric = bool(getattr(props.section, "axisymmetric", False))
+    if axisymmetric:
+        rad = rad.without_roll()
     diffraction = np.zeros((n, 3))
     diffraction[:, 1] = rad.a22 * du_w[:, 1] + rad.b22 * u_w[:, 1]
     diffraction[:, 2] = rad.a33 * du_w[:, 2] + rad.b33 * u_w[:, 2]
 
-    # §3 drag on the relative velocity.
+    # Drag on the relative velocity.
     u_r = u_c + u_w - v_s
     drag, drag_damping = _drag(props, imm, u_r)
 
-    # §4 moment about the local x-axis of the excitation acting at r_B.
-    f_n = fk + diffraction + drag
-    moment = y_b * f_n[:, 2] - z_b * f_n[:, 1]
+    if props.moments == "buoyancy_centre":
+        fk_moment = y_b * fk[:, 2] - z_b * fk[:, 1]
+        diffraction_moment = y_b * diffraction[:, 2] - z_b * diffraction[:, 1]
+        drag_moment = y_b * drag[:, 2] - z_b * drag[:, 1]
+    else:
+        fk_moment = froude_krylov_moment(imm, points.up, grav, rho)
+        diffraction_moment = rad.a24 * du_w[:, 1] + rad.b24 * u_w[:, 1]
+        if axisymmetric:
+            drag_moment = np.zeros(n)
+        else:
+            drag_moment = y_b * drag[:, 2] - z_b * drag[:, 1]
 
     return SubElementLoads(
         z_rel=z_rel,
@@ -322,18 +410,64 @@ def sub_element_loads(
         froude_krylov=fk,
         diffraction=diffraction,
         drag=drag,
-        moment=moment,
+        moment=fk_moment + diffraction_moment + drag_moment,
         radiation=rad,
         drag_damping=drag_damping,
         water_plane_stiffness=-rho * g * np.asarray(imm.darea_dzrel, dtype=float),
         roll_stiffness=rho * g * np.asarray(imm.roll_stiffness, dtype=float),
+        froude_krylov_moment=fk_moment,
+        diffraction_moment=diffraction_moment,
+        drag_moment=drag_moment,
     )
+
+
+def froude_krylov_moment(
+    imm: Immersion, up: FloatArray, grav: FloatArray, rho: float
+) -> FloatArray:
+    """Moment about the section centre of the incident-wave pressure on the wetted outline
+    [N m/m], for a pressure field of uniform gradient −ρ G that is zero on the water line.
+
+    With n = t'/|t'| the water line's up-direction in the section plane, e_v = (n_z, −n_y)
+    along it and G_t = G·e_v, Green's theorem over the immersed part closed by its water-line
+    chord(s) gives
+
+        M = ρ A_S (r_B × G) − ρ G_t I_w,     I_w = ∫ v² dl over the chord(s),
+
+    with I_w = K/|t'| − A_S u_B from the section's roll stiffness K = |t'| (I_w + ∫u dA)
+    (:class:`floatline.sections.Immersion`), u_B = n·r_B. The chord term is what makes the
+    moment on a circle vanish for any G (the pressure on a circle passes through its centre),
+    and in still water (G_t = 0) M is the buoyancy moment ρ g A_S (r_B × I3).
+
+    Parameters
+    ----------
+    imm : Immersion
+        The section cut by the local surface.
+    up : (n, 2)
+        t' of :class:`ImmersedPoints`.
+    grav : (n, 3)
+        G = g I3 + u̇ in local axes [m/s²].
+    rho : float
+        Water density [kg/m³].
+    """
+    area = np.asarray(imm.area, dtype=float)
+    y_b = np.asarray(imm.y_b, dtype=float)
+    z_b = np.asarray(imm.z_b, dtype=float)
+    norm = np.hypot(up[:, 0], up[:, 1])
+    inv = np.divide(1.0, norm, out=np.zeros_like(norm), where=norm > 0.0)
+    n_y = up[:, 0] * inv
+    n_z = up[:, 1] * inv
+    g_y, g_z = grav[:, 1], grav[:, 2]
+    g_t = g_y * n_z - g_z * n_y
+    u_b = n_y * y_b + n_z * z_b
+    i_w = np.asarray(imm.roll_stiffness, dtype=float) * inv - area * u_b
+    i_w = np.where(norm > 0.0, i_w, 0.0)
+    return rho * (area * (y_b * g_z - z_b * g_y) - g_t * i_w)
 
 
 def _drag(
     props: HydroProperties, imm: Immersion, u_r: FloatArray
 ) -> tuple[FloatArray, FloatArray]:
-    """Drag (seed §3) and its tangent ∂f/∂u_r, both in the local frame."""
+    """Morison drag (cross-flow principle) and its tangent ∂f/∂u_r, both in the local frame."""
     rho = props.rho
     section = props.section
     fraction = np.asarray(imm.area, dtype=float) / section.area  # A_S / A

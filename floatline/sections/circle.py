@@ -76,7 +76,12 @@ class Circle:
         D/2 [m].
     centroid : tuple of float
         (0, 0): the centre is the geometric centre.
+    axisymmetric : bool
+        True: every pressure on the outline passes through the centre, so the load model
+        gives a circle no pressure moment about it (:mod:`floatline.loads.strip`).
     """
+
+    axisymmetric = True
 
     def __init__(self, diameter: float) -> None:
         d = float(diameter)

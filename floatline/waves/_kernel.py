@@ -155,3 +155,13 @@ def elevation_kernel(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, r: flo
     from floatline.waves import _wave_numba
 
     _shared(_wave_numba.elevation, x.size, a.size, (x, y), (kx, ky, base, a, r), (eta,))
+
+
+def elevation_slope_kernel(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, akx: Any,
+                           aky: Any, r: float, eta: Any, gx: Any, gy: Any) -> None:
+    """Fill η, ∂η/∂X, ∂η/∂Y at points (arguments of
+    :func:`floatline.waves._wave_numba.elevation_slope`)."""
+    from floatline.waves import _wave_numba
+
+    _shared(_wave_numba.elevation_slope, x.size, a.size, (x, y), (kx, ky, base, a, akx, aky, r),
+            (eta, gx, gy))

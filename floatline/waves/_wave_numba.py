@@ -247,3 +247,17 @@ def elevation(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, r: float, eta
     for i in range(x.size):
         _cos(x[i], y[i], kx, ky, base, c)
         eta[i] = r * _dot(a, c)
+
+
+@njit(cache=True, nogil=True)
+def elevation_slope(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, akx: Any, aky: Any,
+                    r: float, eta: Any, gx: Any, gy: Any) -> None:
+    """η_i = r Σ_j a_j cos θ_ij and its slope ∂η/∂X = r Σ_j a_j k_x,j sin θ_ij (and the same
+    in Y) at the points (x_i, y_i); ``akx``, ``aky`` are a_j k_x,j and a_j k_y,j."""
+    s = np.empty(a.size)
+    c = np.empty(a.size)
+    for i in range(x.size):
+        _sincos(x[i], y[i], kx, ky, base, s, c)
+        eta[i] = r * _dot(a, c)
+        gx[i] = r * _dot(akx, s)
+        gy[i] = r * _dot(aky, s)

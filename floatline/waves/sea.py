@@ -194,6 +194,8 @@ class Sea:
         self._k = k
         self._kx, self._ky = k * np.cos(beta), k * np.sin(beta)
         self._neg_kx, self._neg_ky = -self._kx, -self._ky
+        self._akx = np.ascontiguousarray(self._a * self._kx)
+        self._aky = np.ascontiguousarray(self._a * self._ky)
         cb, sb = np.cos(beta), np.sin(beta)
         rho_g = self.water_density * self.gravity
         aw, aw2 = a * w, a * w * w
@@ -308,6 +310,43 @@ class Sea:
                 np.matmul(cos_theta, self._a, out=eta[sl])
             eta *= r
         return eta.reshape(xa.shape)
+
+    def elevation_slope(
+        self, x: ArrayLike, y: ArrayLike, t: float
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """η(X, Y, t) and its slopes ∂η/∂X, ∂η/∂Y [m], [-] at points (n,) (ramp included).
+
+        With θ_j = ω_j t + φ_j − k_x,j X − k_y,j Y and η = r Σ a_j cos θ_j, the slope is
+        ∂η/∂X = r Σ a_j k_x,j sin θ_j (and the same with k_y in Y): the tangent plane of the
+        local wave surface, which the sections are cut by (:mod:`floatline.loads.strip`).
+        """
+        xa = np.atleast_1d(np.asarray(x, dtype=float))
+        ya = np.atleast_1d(np.asarray(y, dtype=float))
+        xa, ya = np.broadcast_arrays(xa, ya)
+        t = float(t)
+        r, _ = self.ramp(t)
+        x1, y1 = np.ascontiguousarray(xa.ravel()), np.ascontiguousarray(ya.ravel())
+        eta = np.zeros(x1.size)
+        gx = np.zeros(x1.size)
+        gy = np.zeros(x1.size)
+        if self.n_components == 0:
+            pass
+        elif self.engine == "numba":
+            base = np.remainder(self._omega * t + self._phase, _TWO_PI)
+            _kernel.elevation_slope_kernel(x1, y1, self._kx, self._ky, base, self._a, self._akx,
+                                           self._aky, r, eta, gx, gy)
+        else:
+            rows = max(1, _BLOCK_ELEMENTS // max(1, self.n_components))
+            for i0 in range(0, x1.size, rows):
+                sl = slice(i0, min(x1.size, i0 + rows))
+                sin_theta, cos_theta = sincos(self._phase_matrix(x1[sl], y1[sl], t))
+                np.matmul(cos_theta, self._a, out=eta[sl])
+                np.matmul(sin_theta, self._akx, out=gx[sl])
+                np.matmul(sin_theta, self._aky, out=gy[sl])
+            eta *= r
+            gx *= r
+            gy *= r
+        return eta.reshape(xa.shape), gx.reshape(xa.shape), gy.reshape(xa.shape)
 
     def current_velocity(self, z: ArrayLike) -> NDArray[np.float64]:
         """Current velocity (n, 3) [m/s] at heights Z (n,) [m]; zeros without current."""

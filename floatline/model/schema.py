@@ -17,9 +17,11 @@ from typing import Annotated, Any, Literal
 from pydantic import (
     AfterValidator,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     PlainValidator,
+    field_validator,
     model_validator,
 )
 
@@ -72,10 +74,26 @@ NodeRef = Annotated[
         json_schema_extra={"pattern": NODE_REF.pattern},
     ),
 ]
-Vector3 = Annotated[list[float], Field(min_length=3, max_length=3)]
-Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+def _not_bool(value: Any) -> Any:
+    """Refuse true/false where a number is expected (YAML reads yes/no/on/off as those)."""
+    if isinstance(value, bool):
+        raise ValueError(
+            f"expected a number, not {str(value).lower()} (YAML reads true/false, yes/no and "
+            "on/off as true/false)"
+        )
+    return value
+
+
+#: A number (YAML true/false/yes/no are refused, not read as 1 and 0).
+Number = Annotated[float, BeforeValidator(_not_bool)]
+#: A whole number (YAML true/false/yes/no are refused).
+Integer = Annotated[int, BeforeValidator(_not_bool)]
+Finite = Annotated[Number, Field(allow_inf_nan=False)]
+Positive = Annotated[Number, Field(gt=0.0, allow_inf_nan=False)]
+NonNegative = Annotated[Number, Field(ge=0.0, allow_inf_nan=False)]
+Vector3 = Annotated[list[Finite], Field(min_length=3, max_length=3)]
 
 
 class Strict(BaseModel):
@@ -107,7 +125,7 @@ class JonswapSpectrum(Strict):
     type: Literal["jonswap"]
     hs: Positive = Field(description="Significant wave height H_s [m].")
     tp: Positive = Field(description="Peak period T_p [s].")
-    gamma: Annotated[float, Field(ge=1.0, le=10.0)] | None = Field(
+    gamma: Annotated[Number, Field(ge=1.0, le=10.0)] | None = Field(
         None,
         description="Peak enhancement factor gamma [-]; default from DNV-RP-C205 "
         "(from T_p / sqrt(H_s)).",
@@ -152,6 +170,14 @@ class TabulatedSpectrumSpec(Strict):
             raise ValueError("omega: expected strictly increasing frequencies")
         return self
 
+    @field_validator("density")
+    @classmethod
+    def _some_energy(cls, density: list[float]) -> list[float]:
+        if not any(d > 0.0 for d in density):
+            raise ValueError("every value is 0: expected a spectrum with some energy "
+                             "(some density > 0)")
+        return density
+
 
 SpectrumSpec = Annotated[
     JonswapSpectrum | PiersonMoskowitzSpectrum | TorsethaugenSpectrum | TabulatedSpectrumSpec,
@@ -163,7 +189,7 @@ class Spreading(Strict):
     """Directional spreading cos^(2s)(theta - mean direction)."""
 
     s: Positive = Field(description="Spreading exponent s [-] (larger is narrower).")
-    n_directions: Annotated[int, Field(ge=1, le=101)] = Field(
+    n_directions: Annotated[Integer, Field(ge=1, le=101)] = Field(
         9, description="Number of discrete directions [-]."
     )
 
@@ -191,10 +217,10 @@ class IrregularWaves(Strict):
 
     type: Literal["irregular"]
     spectrum: SpectrumSpec = Field(description="The wave spectrum.")
-    n_components: Annotated[int, Field(ge=1, le=10000)] = Field(
+    n_components: Annotated[Integer, Field(ge=1, le=10000)] = Field(
         100, description="Frequency components per direction [-]."
     )
-    seed: Annotated[int, Field(ge=0)] = Field(
+    seed: Annotated[Integer, Field(ge=0)] = Field(
         1, description="Seed of the random phases; the same seed gives the same sea."
     )
     direction_deg: Finite = Field(
@@ -214,6 +240,13 @@ class IrregularWaves(Strict):
         "spectrum's energy.",
     )
 
+    @field_validator("omega_range")
+    @classmethod
+    def _range(cls, omega_range: list[float] | None) -> list[float] | None:
+        if omega_range is not None and not omega_range[0] < omega_range[1]:
+            raise ValueError("expected [omega_min, omega_max] with omega_min < omega_max")
+        return omega_range
+
 
 WavesSpec = Annotated[NoWaves | RegularWaves | IrregularWaves, Field(discriminator="type")]
 
@@ -221,7 +254,7 @@ WavesSpec = Annotated[NoWaves | RegularWaves | IrregularWaves, Field(discriminat
 class CurrentLevel(Strict):
     """One level of a current profile."""
 
-    z: Annotated[float, Field(le=0.0)] = Field(description="Level Z [m] (<= 0).")
+    z: Annotated[Number, Field(le=0.0, allow_inf_nan=False)] = Field(description="Level Z [m] (<= 0).")
     speed: NonNegative = Field(description="Current speed at this level [m/s].")
     direction_deg: Finite | None = Field(
         None,
@@ -262,7 +295,7 @@ class CurrentSpec(Strict):
 class Environment(Strict):
     """Water, seabed, waves and current."""
 
-    depth: Annotated[float, Field(gt=0.0)] = Field(
+    depth: Annotated[Number, Field(gt=0.0)] = Field(
         description="Water depth h [m]; `inf` for deep water (then no seabed)."
     )
     water_density: Positive = Field(
@@ -297,7 +330,7 @@ class PipeStructure(Strict):
     wall_thickness: Positive = Field(description="Wall thickness t [m] (<= D/2).")
     density: NonNegative = Field(description="Wall material density [kg/m^3].")
     youngs_modulus: Positive = Field(description="Young's modulus E [Pa].")
-    poisson_ratio: Annotated[float, Field(gt=-1.0, lt=0.5)] = Field(
+    poisson_ratio: Annotated[Number, Field(gt=-1.0, lt=0.5)] = Field(
         0.3, description="Poisson's ratio nu [-] (gives the shear modulus)."
     )
     content_density: NonNegative = Field(
@@ -372,11 +405,22 @@ class PolygonShape(Strict):
     """A section symmetric about local z, given by its half offsets."""
 
     type: Literal["polygon"]
-    half_offsets: list[Annotated[list[float], Field(min_length=2, max_length=2)]] = Field(
+    half_offsets: list[Annotated[list[Finite], Field(min_length=2, max_length=2)]] = Field(
         min_length=3,
         description="Points [y, z] (y >= 0) of the starboard half outline from keel to top, "
         "from the section centre [m].",
     )
+
+    @field_validator("half_offsets")
+    @classmethod
+    def _starboard(cls, half_offsets: list[list[float]]) -> list[list[float]]:
+        for k, (y, z) in enumerate(half_offsets):
+            if y < 0.0:
+                raise ValueError(
+                    f"point {k} = [{y:g}, {z:g}]: expected y >= 0 (points of the starboard "
+                    "half, y measured from the centre plane)"
+                )
+        return half_offsets
 
 
 ShapeSpec = Annotated[CircleShape | RectangleShape | PolygonShape, Field(discriminator="type")]
@@ -391,10 +435,10 @@ class FrankSettings(Strict):
         "the irregular sea, or the regular wave's frequency; in still water the heave "
         "frequency sqrt(2 g / breadth) of a half-immersed section.",
     )
-    n_segments: Annotated[int, Field(ge=8, le=400)] = Field(
+    n_segments: Annotated[Integer, Field(ge=8, le=400)] = Field(
         40, description="Segments on the wetted contour [-]."
     )
-    n_immersions: Annotated[int, Field(ge=8, le=401)] = Field(
+    n_immersions: Annotated[Integer, Field(ge=8, le=401)] = Field(
         41, description="Immersion levels in the table, from just touching to just submerged [-]."
     )
 
@@ -494,7 +538,7 @@ class Line(Strict):
     element_type: Literal["beam", "bar"] = Field(
         "beam", description="`beam` (bending, torsion) or `bar` (axial only, e.g. mooring)."
     )
-    elements: Annotated[int, Field(ge=1, le=100000)] | None = Field(
+    elements: Annotated[Integer, Field(ge=1, le=100000)] | None = Field(
         None,
         description="Number of elements (or give `element_length`; default 20; a "
         "`nodes` geometry has one element per segment).",
@@ -502,7 +546,7 @@ class Line(Strict):
     element_length: Positive | None = Field(
         None, description="Target element length [m] (instead of `elements`)."
     )
-    sub_elements: Annotated[int, Field(ge=1, le=100)] = Field(
+    sub_elements: Annotated[Integer, Field(ge=1, le=100)] = Field(
         4, description="Sub-elements per element for the hydrodynamic loads [-]."
     )
     roll_deg: Finite = Field(
@@ -538,10 +582,10 @@ class MooringLine(Strict):
     anchor: Vector3 = Field(description="Anchor position [x, y, z] [m] (held fixed).")
     length: Positive = Field(description="Unstretched length [m].")
     section: str = Field(description="Section type (structure with `ea`, mass, hydrodynamics).")
-    elements: Annotated[int, Field(ge=1, le=10000)] = Field(
+    elements: Annotated[Integer, Field(ge=1, le=10000)] = Field(
         10, description="Number of bar elements."
     )
-    sub_elements: Annotated[int, Field(ge=1, le=100)] = Field(
+    sub_elements: Annotated[Integer, Field(ge=1, le=100)] = Field(
         1, description="Sub-elements per element for the hydrodynamic loads."
     )
     no_compression: bool = Field(True, description="No axial force when slack.")
@@ -621,7 +665,7 @@ class TableMotionSpec(Strict):
 
     type: Literal["table"]
     time: list[Finite] | None = Field(None, description="Times [s], increasing (inline table).")
-    values: list[Annotated[list[float], Field(min_length=6, max_length=6)]] | None = Field(
+    values: list[Annotated[list[Finite], Field(min_length=6, max_length=6)]] | None = Field(
         None, description="Per time [ux, uy, uz, rx, ry, rz] [m, deg] (inline table)."
     )
     csv: str | None = Field(
@@ -671,7 +715,7 @@ class Hht(Strict):
     """HHT-alpha integrator (numerical damping of high frequencies)."""
 
     type: Literal["hht"]
-    alpha: Annotated[float, Field(ge=-1.0 / 3.0, le=0.0)] = Field(
+    alpha: Annotated[Number, Field(ge=-1.0 / 3.0, le=0.0)] = Field(
         -0.05, description="alpha in [-1/3, 0]; 0 is Newmark's average acceleration."
     )
 
@@ -688,10 +732,10 @@ IntegratorSpec = Annotated[Hht | Newmark, Field(discriminator="type")]
 class StaticSettings(Strict):
     """Static equilibrium (always computed first)."""
 
-    load_steps: Annotated[int, Field(ge=1, le=10000)] = Field(
+    load_steps: Annotated[Integer, Field(ge=1, le=10000)] = Field(
         10, description="Initial number of load increments [-]."
     )
-    max_iterations: Annotated[int, Field(ge=1, le=1000)] = Field(
+    max_iterations: Annotated[Integer, Field(ge=1, le=1000)] = Field(
         25, description="Newton iterations per load step [-]."
     )
     tolerance: Positive = Field(1e-7, description="Relative force tolerance [-].")
@@ -715,7 +759,7 @@ class DynamicSettings(Strict):
         description="Time between output steps [s] (a multiple of `time_step`; "
         "default every step).",
     )
-    max_iterations: Annotated[int, Field(ge=1, le=1000)] = Field(
+    max_iterations: Annotated[Integer, Field(ge=1, le=1000)] = Field(
         25, description="Newton iterations per step before it is halved [-]."
     )
     tolerance: Positive = Field(1e-6, description="Relative force tolerance [-].")

@@ -124,11 +124,11 @@ CASES = {
 }
 
 
-@pytest.mark.parametrize("case", sorted(CASES))
-def test_small_wave_response_matches_the_linear_frequency_domain_model(case, tmp_path) -> None:
-    kind, period, beta_deg = CASES[case]
+def run_case(kind: str, period: float, beta_deg: float, amplitude: float, cache_dir
+             ) -> tuple[np.ndarray, np.ndarray, object]:
+    """Time-domain (sway, heave, roll) complex amplitudes at mid-line and the frequency-domain
+    ones with the local wave phase, and the dynamic history."""
     omega, beta = 2 * math.pi / period, math.radians(beta_deg)
-    amplitude = 0.005
     if kind == "circle":
         section = Circle(0.5)
         mass = RHO * math.pi * 0.25**2 / 2  # half immersed
@@ -148,7 +148,7 @@ def test_small_wave_response_matches_the_linear_frequency_domain_model(case, tmp
     beam = BeamSection.from_stiffness(mass, 1e8, 20.0, gj=gj, inertia_x=inertia_x)
     structure = Structure.build(nodes, chain(n_el + 1), beam)
     supports = Supports(n_el + 1).spring(0, soft).spring(n_el, soft)
-    table = ImmersionTable.build(section, omega, rho=RHO, g=G, cache_dir=tmp_path)
+    table = ImmersionTable.build(section, omega, rho=RHO, g=G, cache_dir=cache_dir)
     props = HydroProperties(section, FrankRadiation(table), cd_y=0.0, cd_z=0.0, rho=RHO,
                             gravity=G)
     still = Sea.still_water()
@@ -160,7 +160,9 @@ def test_small_wave_response_matches_the_linear_frequency_domain_model(case, tmp
                       gravity=G, water_density=RHO)
     coupling = HydroCoupling(structure, sea, [props], beam_section_type=np.zeros(n_el, dtype=int))
     system = FESystem(structure, supports, Gravity(G), extra=coupling, rayleigh=(0.0, 0.5))
-    history = solve_dynamic(system, 12 * period, period / 32, state=start)
+    # a step of at most a third of a second resolves the roll and heave free periods (2-3 s)
+    n_per_period = max(32, math.ceil(period / 0.3))
+    history = solve_dynamic(system, 12 * period, period / n_per_period, state=start)
 
     window = history.time >= 4 * period  # the last 8 periods, after the ramp
     t = history.time[window]
@@ -175,6 +177,10 @@ def test_small_wave_response_matches_the_linear_frequency_domain_model(case, tmp
         _harmonic(t, history.position[window, node, 2] - start.position[node, 2], omega, modes),
         _harmonic(t, np.arctan2(rot[:, 2, 1], rot[:, 1, 1]), omega, modes),
     ])
+    return measured, expected, history
+
+
+def _check(case: str, kind: str, measured: np.ndarray, expected: np.ndarray) -> None:
     checked = ["sway", "heave"] if kind == "circle" else ["sway", "heave", "roll"]
     for index, name in enumerate(("sway", "heave", "roll")):
         if name not in checked:
@@ -182,6 +188,38 @@ def test_small_wave_response_matches_the_linear_frequency_domain_model(case, tmp
         error = abs(measured[index] - expected[index]) / abs(expected[index])
         print(f"{case} {name}: |X| {abs(measured[index]):.4g} vs {abs(expected[index]):.4g},"
               f" complex error {error:.2%}")
-        # The issue's 3 %, on the complex amplitude (magnitude and phase together).
+        # 3 % on the complex amplitude (magnitude and phase together).
         assert error < 0.03, (name, measured[index], expected[index])
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_small_wave_response_matches_the_linear_frequency_domain_model(case, tmp_path) -> None:
+    kind, period, beta_deg = CASES[case]
+    measured, expected, history = run_case(kind, period, beta_deg, 0.005, tmp_path)
+    _check(case, kind, measured, expected)
     assert not history.events  # no step halving
+
+
+@pytest.mark.parametrize("period", [5.0, 8.0, 12.0, 20.0])
+def test_pontoon_roll_heave_sway_raos_from_3_to_20_s(period: float, tmp_path) -> None:
+    """The box's RAOs across the periods of a sea, beam waves (3 s is in CASES)."""
+    measured, expected, history = run_case("box", period, 90.0, 0.01, tmp_path)
+    _check(f"pontoon {period:g} s", "box", measured, expected)
+    assert not history.events
+
+
+def test_pontoon_rolls_with_the_wave_slope_in_long_waves(tmp_path) -> None:
+    """Any floating body follows the surface in waves long against it: roll → ∂η/∂y, in phase
+    (beam sea: the same phase all along the line).
+
+    At T = 40 s the box's roll resonance (2.2 s) amplifies the static roll by
+    1/(1 − (2.2/40)²) − 1 = 0.3 %, so 1 % and 1° bound the difference from the slope.
+    """
+    period, amplitude = 40.0, 0.5
+    measured, _, history = run_case("box", period, 90.0, amplitude, tmp_path)
+    k = (2 * math.pi / period) ** 2 / G
+    slope = -1j * k * amplitude  # ∂η/∂y of a cos(ωt − ky) at y = 0, as Re(X e^{iωt})
+    roll = measured[2]
+    assert abs(roll) / abs(slope) == pytest.approx(1.0, abs=0.01)
+    assert abs(math.degrees(np.angle(roll / slope))) < 1.0
+    assert not history.events

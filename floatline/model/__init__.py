@@ -21,7 +21,7 @@ from typing import Any
 from floatline.model.errors import ModelFileError, Problem
 from floatline.model.schema import ModelFile
 from floatline.model.validate import validate_text
-from floatline.model.yamlio import Located
+from floatline.model.yamlio import Located, check_size, decode_model_bytes
 
 __all__ = ["Model", "ModelFileError", "Problem", "load_model", "loads_model"]
 
@@ -39,11 +39,15 @@ class Model:
         Where it was read from (relative file names in it are relative to its folder).
     mesh : floatline.model.build.Mesh
         Nodes, elements and boundary conditions (already checked).
+    warnings : list of Problem
+        What :mod:`floatline.model.checks` found implausible (steep waves, periods outside
+        any sea, ...): the model runs, but probably not as meant.
     """
 
     def __init__(self, spec: ModelFile, text: str, path: Path | None, located: Located | None,
                  source: str) -> None:
         from floatline.model.build import build_mesh
+        from floatline.model.checks import check_model
 
         self.spec = spec
         self.text = text
@@ -51,6 +55,8 @@ class Model:
         self.source = source
         self.base_dir = path.parent if path is not None else None
         self.mesh = build_mesh(spec, located, source, self.base_dir)
+        #: Plausibility warnings (the model runs, but probably not as meant).
+        self.warnings: list[Problem] = check_model(spec, self.mesh, located, source)
 
     @property
     def name(self) -> str:
@@ -81,19 +87,24 @@ class Model:
         the dataset is opened from it lazily; without, they go to a temporary file and are
         loaded into memory. The dataset equals what ``floatline run`` writes.
         """
+        from floatline.analysis import ConvergenceError
+        from floatline.model.checks import explain_convergence
         from floatline.model.run import run_built
         from floatline.results import open_results
 
         built = self.build(cache_dir)
-        if output is not None:
-            run_built(built, output, model_text=self.text, progress=progress,
-                      overwrite=overwrite)
-            return open_results(output)
-        with tempfile.TemporaryDirectory(prefix="floatline-") as tmp:
-            path = Path(tmp) / f"{self.name}.nc"
-            run_built(built, path, model_text=self.text, progress=progress)
-            with open_results(path) as ds:
-                return ds.load()
+        try:
+            if output is not None:
+                run_built(built, output, model_text=self.text, progress=progress,
+                          overwrite=overwrite)
+                return open_results(output)
+            with tempfile.TemporaryDirectory(prefix="floatline-") as tmp:
+                path = Path(tmp) / f"{self.name}.nc"
+                run_built(built, path, model_text=self.text, progress=progress)
+                with open_results(path) as ds:
+                    return ds.load()
+        except ConvergenceError as exc:
+            raise ConvergenceError(explain_convergence(str(exc), self.spec)) from exc
 
     def __repr__(self) -> str:
         m = self.mesh
@@ -116,13 +127,14 @@ def load_model(path: str | os.PathLike[str]) -> Model:
     ------
     ModelFileError
         Listing every problem (key path, line, value, what was expected), before any
-        computation.
+        computation; also for a file that is too large or not UTF-8 text.
     FileNotFoundError
         If there is no such file.
     """
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"model file {p} does not exist")
-    text = p.read_text(encoding="utf-8")
+    check_size(p.stat().st_size, str(p))
+    text = decode_model_bytes(p.read_bytes(), str(p))
     spec, located = validate_text(text, str(p))
     return Model(spec, text, p, located, str(p))

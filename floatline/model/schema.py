@@ -254,7 +254,9 @@ WavesSpec = Annotated[NoWaves | RegularWaves | IrregularWaves, Field(discriminat
 class CurrentLevel(Strict):
     """One level of a current profile."""
 
-    z: Annotated[Number, Field(le=0.0, allow_inf_nan=False)] = Field(description="Level Z [m] (<= 0).")
+    z: Annotated[Number, Field(le=0.0, allow_inf_nan=False)] = Field(
+        description="Level Z [m] (<= 0)."
+    )
     speed: NonNegative = Field(description="Current speed at this level [m/s].")
     direction_deg: Finite | None = Field(
         None,

@@ -111,8 +111,38 @@ def _n_elements(line: Line, length: float) -> int:
     if line.elements is not None:
         return line.elements
     if line.element_length is not None:
-        return max(1, int(math.ceil(length / line.element_length - 1e-9)))
+        n = length / line.element_length - 1e-9
+        return max(1, int(math.ceil(n))) if n < MAX_MODEL_ELEMENTS else MAX_MODEL_ELEMENTS + 1
     return DEFAULT_ELEMENTS
+
+
+#: Most elements of one line (as the schema allows for `elements`).
+MAX_LINE_ELEMENTS = 100_000
+#: Most elements of a whole model (the memory check refuses far fewer on most machines).
+MAX_MODEL_ELEMENTS = 1_000_000
+
+
+class _ElementBudget:
+    """Refuses a line, before its nodes are made, whose element count is beyond the limits."""
+
+    def __init__(self, pr: _Problems) -> None:
+        self.pr = pr
+        self.used = 0
+
+    def take(self, line: Line, n: int, loc: list[str | int]) -> bool:
+        """Whether ``n`` more elements of ``line`` (at ``loc``) fit; else a problem there."""
+        key = "element_length" if line.element_length is not None else "elements"
+        if n > MAX_LINE_ELEMENTS:
+            shown = f"{n}" if n <= MAX_MODEL_ELEMENTS else f"more than {MAX_MODEL_ELEMENTS}"
+            self.pr.add([*loc, key], f"gives {shown} elements on this line: expected at most "
+                        f"{MAX_LINE_ELEMENTS} (a longer element_length or fewer elements)")
+            return False
+        if self.used + n > MAX_MODEL_ELEMENTS:
+            self.pr.add([*loc, key], f"brings the model to more than {MAX_MODEL_ELEMENTS} "
+                        "elements: expected fewer (longer elements)")
+            return False
+        self.used += n
+        return True
 
 
 def build_mesh(model: ModelFile, located: Located | None = None, source: str = "<model>",
@@ -168,6 +198,7 @@ def build_mesh(model: ModelFile, located: Located | None = None, source: str = "
 
     sections = model.section_types
     names_seen: dict[str, int] = {}
+    budget = _ElementBudget(pr)
 
     def add_line(name: str, kind: str, section: str, pts: FloatArray, first: int | None,
                  last: int | None, closed: bool, unstretched: FloatArray | None, n_sub: int,
@@ -223,9 +254,13 @@ def build_mesh(model: ModelFile, located: Located | None = None, source: str = "
                 continue
             if isinstance(g, StraightGeometry):
                 n = _n_elements(line, float(np.linalg.norm(b - a)))
+                if not budget.take(line, n, loc):
+                    continue
                 pts = geometry.straight(a, b, n)
             else:
                 n = _n_elements(line, g.length)
+                if not budget.take(line, n, loc):
+                    continue
                 try:
                     pts = geometry.catenary(a, b, g.length, n, seabed_z)
                 except ValueError as exc:
@@ -242,6 +277,8 @@ def build_mesh(model: ModelFile, located: Located | None = None, source: str = "
                 continue
         elif isinstance(g, RingGeometry):
             n = _n_elements(line, 2.0 * math.pi * g.radius)
+            if not budget.take(line, n, loc):
+                continue
             if n < 3:
                 pr.add([*loc, "elements"], f"a ring needs at least 3 elements, got {n}")
                 continue

@@ -7,14 +7,18 @@ OUT.nc`` draws time series, envelopes and 3D snapshots (and optionally an animat
 
 from __future__ import annotations
 
+import functools
 import math
+import os
 import platform
 import sys
 import time
+from collections.abc import Callable
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, TypeVar
 
+import click
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -44,10 +48,80 @@ _MAIN_DEPENDENCIES = (
     "distributed",
 )
 
-#: Exit codes of ``floatline run``.
+#: Exit codes of ``floatline run`` and ``floatline check``.
 EXIT_INVALID_MODEL = 2
 EXIT_NOT_CONVERGED = 3
+EXIT_INTERNAL_ERROR = 70
 EXIT_STOPPED = 130
+#: Set to 1 (or use ``floatline --debug``) for the full traceback of an internal error.
+DEBUG_ENV = "FLOATLINE_DEBUG"
+_debug = {"on": False}
+
+
+def _issue_tracker() -> str:
+    """Where to report an internal error: the package's issue-tracker URL, if it has one."""
+    try:
+        from importlib.metadata import metadata
+
+        urls = metadata("floatline").get_all("Project-URL") or []
+    except PackageNotFoundError:  # pragma: no cover - running from a bare checkout
+        urls = []
+    for entry in urls:
+        label, _, url = entry.partition(",")
+        if any(word in label.lower() for word in ("issue", "bug", "tracker")):
+            return url.strip()
+    return "the floatline issue tracker"
+
+
+def _debugging() -> bool:
+    return _debug["on"] or os.environ.get(DEBUG_ENV, "") not in ("", "0")
+
+
+def _internal_error(exc: BaseException) -> None:
+    """Report an unexpected exception: one line of cause, where to report it, exit 70."""
+    err = Console(stderr=True)
+    if _debugging():
+        err.print_exception()
+    where = ""
+    tb = exc.__traceback__
+    while tb is not None and tb.tb_next is not None:
+        tb = tb.tb_next
+    if tb is not None:
+        where = f" (in {Path(tb.tb_frame.f_code.co_filename).name}:{tb.tb_lineno})"
+    cause = str(exc).strip().splitlines()[0] if str(exc).strip() else ""
+    err.print(Text("internal error: ", style="red")
+              + Text(f"floatline {__version__} stopped on an unexpected "
+                     f"{type(exc).__name__}{where}" + (f": {cause}" if cause else "")),
+              highlight=False)
+    hint = "" if _debugging() else (f" with the output of `floatline --debug ...` (or "
+                                    f"{DEBUG_ENV}=1), which shows the full traceback")
+    err.print(f"This is a bug in floatline, not in your model file. Please report it at "
+              f"{_issue_tracker()}, with the model file and the command{hint}.",
+              highlight=False)
+    raise typer.Exit(EXIT_INTERNAL_ERROR)
+
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def _reported(command: F) -> F:
+    """A command whose unexpected exceptions end in :func:`_internal_error`, not a traceback."""
+
+    @functools.wraps(command)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return command(*args, **kwargs)
+        except (typer.Exit, typer.Abort, click.exceptions.ClickException, KeyboardInterrupt):
+            raise
+        except MemoryError as exc:
+            Console(stderr=True).print(
+                "[red]error:[/red] out of memory; `floatline check MODEL.yaml` estimates the "
+                "memory of a run", highlight=False)
+            raise typer.Exit(EXIT_INTERNAL_ERROR) from exc
+        except Exception as exc:  # noqa: BLE001 - the point: no traceback for the user
+            _internal_error(exc)
+
+    return wrapper  # type: ignore[return-value]
 
 
 def _installed_version(name: str) -> str:
@@ -72,8 +146,11 @@ def main(
         is_eager=True,
         help="Print the version and exit.",
     ),
+    debug: bool = typer.Option(
+        False, "--debug", help=f"Full traceback of an internal error (or {DEBUG_ENV}=1)."),
 ) -> None:
     """floatline: strip-theory loads on floating slender structures, in the time domain."""
+    _debug["on"] = debug
 
 
 @app.command()
@@ -152,7 +229,63 @@ def _progress(console: Console, enabled: bool) -> tuple[Any, Any]:
     return bar, hooks
 
 
+def _load(model_file: Path, err: Console) -> Any:
+    """The checked model, its warnings printed; exit 2 with the problems if it is invalid."""
+    from floatline.model import ModelFileError, load_model
+
+    try:
+        model = load_model(model_file)
+    except FileNotFoundError as exc:
+        err.print(f"[red]error:[/red] {exc}", highlight=False)
+        raise typer.Exit(EXIT_INVALID_MODEL) from None
+    except ModelFileError as exc:
+        # The message itself holds brackets (units, lists): no markup in it.
+        err.print(Text("invalid model file ", style="red") + Text(str(exc)), highlight=False)
+        raise typer.Exit(EXIT_INVALID_MODEL) from None
+    except OSError as exc:
+        err.print(Text("error: ", style="red")
+                  + Text(f"cannot read the model file {model_file}: {exc.strerror or exc}"),
+                  highlight=False)
+        raise typer.Exit(EXIT_INVALID_MODEL) from None
+    for w in model.warnings:
+        err.print(Text("warning: ", style="yellow") + Text(str(w)), highlight=False)
+    return model
+
+
 @app.command()
+@_reported
+def check(
+    model_file: Annotated[Path, typer.Argument(help="The model file (YAML).")],
+) -> None:
+    """Check a model file: every problem and warning, the size and memory of its run.
+
+    The same checks as `floatline run` makes before it computes anything; nothing is built
+    or solved. Exit code 0 for a valid file (warnings included), 2 for an invalid one.
+    """
+    from floatline.model.checks import estimate_memory, memory_limit
+
+    err = Console(stderr=True)
+    model = _load(model_file, err)
+    m = model.mesh
+    n_el = sum(len(ln.elements) for ln in m.lines)
+    n_sub = sum(len(ln.elements) * ln.n_sub for ln in m.lines)
+    need, _ = estimate_memory(model.spec, m)
+    limit, _ = memory_limit()
+    dyn = model.spec.analysis.dynamic
+    what = "static only"
+    if dyn is not None:
+        steps = math.ceil(dyn.duration / dyn.time_step - 1e-9)
+        what = f"static and {dyn.duration:g} s dynamic in {steps} steps"
+    warned = f", {len(model.warnings)} warning{'s' if len(model.warnings) != 1 else ''}" \
+        if model.warnings else ""
+    Console().print(f"{model_file}: valid{warned}. {model.name!r}: {len(m.lines)} lines, "
+                    f"{m.n_node} nodes, {n_el} elements, {n_sub} sub-elements; {what}; "
+                    f"estimated memory {need / 1e9:.2g} GB (limit {limit / 1e9:.3g} GB)",
+                    highlight=False)
+
+
+@app.command()
+@_reported
 def run(
     model_file: Annotated[Path, typer.Argument(help="The model file (YAML).")],
     output: Annotated[Path | None, typer.Option(
@@ -165,22 +298,14 @@ def run(
     progress: Annotated[bool, typer.Option(
         "--progress/--no-progress", help="Progress bar.")] = True,
 ) -> None:
-    """Static equilibrium, then the dynamic run; results written as they come."""
+    """Check the model, static equilibrium, then the dynamic run; results written as they come."""
     from floatline.analysis import ConvergenceError
-    from floatline.model import ModelFileError, load_model
+    from floatline.model.checks import explain_convergence
     from floatline.model.run import run_built
 
     console = Console(stderr=False)
     err = Console(stderr=True)
-    try:
-        model = load_model(model_file)
-    except FileNotFoundError as exc:
-        err.print(f"[red]error:[/red] {exc}", highlight=False)
-        raise typer.Exit(EXIT_INVALID_MODEL) from None
-    except ModelFileError as exc:
-        # The message itself holds brackets (units, lists): no markup in it.
-        err.print(Text("invalid model file ", style="red") + Text(str(exc)), highlight=False)
-        raise typer.Exit(EXIT_INVALID_MODEL) from None
+    model = _load(model_file, err)
     if duration is not None:
         dyn = model.spec.analysis.dynamic
         if dyn is None or not (math.isfinite(duration) and duration >= dyn.time_step):
@@ -204,7 +329,8 @@ def run(
     except ConvergenceError as exc:
         if bar is not None:
             bar.stop()
-        err.print(f"[red]the analysis did not converge:[/red] {exc}", highlight=False)
+        err.print(Text("the analysis did not converge: ", style="red")
+                  + Text(explain_convergence(str(exc), model.spec)), highlight=False)
         err.print(f"the results up to that point are in {out}", highlight=False)
         raise typer.Exit(EXIT_NOT_CONVERGED) from None
     table = Table(title=f"{model.name}: extremes over t = 0 ... {result.t_end:.4g} s")
@@ -226,6 +352,7 @@ def run(
 
 
 @app.command()
+@_reported
 def plot(
     results: Annotated[Path, typer.Argument(help="A results file written by `floatline run`.")],
     out_dir: Annotated[Path | None, typer.Option(
@@ -272,6 +399,7 @@ def plot(
 
 
 @app.command()
+@_reported
 def recover(
     results: Annotated[Path, typer.Argument(
         help="A results file of an interrupted (killed, crashed) run.")],
@@ -322,7 +450,7 @@ def _register_plugged_commands() -> None:
             continue
         command = getattr(mod, function, None)
         if command is not None:
-            app.command(name=name)(command)
+            app.command(name=name)(_reported(command))
 
 
 _register_plugged_commands()

@@ -132,6 +132,8 @@ def load_model(path: str | os.PathLike[str]) -> Model:
         If there is no such file.
     """
     p = Path(path)
+    if p.is_dir():
+        raise FileNotFoundError(f"{p} is a folder: expected a model file (YAML)")
     if not p.is_file():
         raise FileNotFoundError(f"model file {p} does not exist")
     check_size(p.stat().st_size, str(p))

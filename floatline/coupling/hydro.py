@@ -211,9 +211,21 @@ class HydroCoupling:
                                        structure.bars.length0, bar_section_type, bar_n_sub,
                                        n_types, integration))
         self._dofs = [s.global_dofs() for s in self.sets]
+        # Sub-elements of circular sections: their loads do not depend on the section's roll,
+        # so they take the frame of their axis with i3 as near vertical as it goes, whatever
+        # the structure's twist (a rolled circle keeps its sway and heave axes).
+        self._round = {es.kind: self._round_mask(es) for es in self.sets}
         self.last: dict[str, HydroState] = {}
 
     # ------------------------------------------------------------------ geometry
+    def _round_mask(self, es: _ElementSet) -> NDArray[np.bool_] | None:
+        """Sub-elements whose section is axisymmetric (None when there are none)."""
+        mask = np.zeros(es.layout.n_sub, dtype=bool)
+        for type_index, sub_mask, _ in es.groups:
+            if getattr(self.properties[type_index].section, "axisymmetric", False):
+                mask[sub_mask] = True
+        return mask if mask.any() else None
+
     def _frames(self, es: _ElementSet, state: State) -> tuple[FloatArray, FloatArray]:
         """Element frames and sub-element frames (with the interpolated twist)."""
         frame, sub_frame, _ = self._frames_and_twist(es, state)
@@ -230,6 +242,14 @@ class HydroCoupling:
             frame = kin.frame
             twist = kin.local_rotation[:, :, 0]  # (n_el, 2) θx of the two ends
             angle = (1.0 - lay.xi) * twist[lay.element, 0] + lay.xi * twist[lay.element, 1]
+            round_ = self._round.get(es.kind)
+            if round_ is not None:
+                # the turn about i1 that brings i3 nearest to +Z: tan φ = −i2_Z / i3_Z
+                el = frame[lay.element[round_]]
+                e2z, e3z = el[:, 1, 2], el[:, 2, 2]
+                level = np.arctan2(-e2z, e3z)
+                angle = angle.copy()
+                angle[round_] = np.where(np.hypot(e2z, e3z) > 1e-12, level, angle[round_])
             return frame, _rotate_about_i1(frame[lay.element], angle), angle
         d = state.position[es.connectivity[:, 1]] - state.position[es.connectivity[:, 0]]
         frame = _vertical_frames(d / np.linalg.norm(d, axis=1)[:, None])

@@ -11,6 +11,7 @@ after how many iterations, and with which residual it stopped.
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -71,7 +72,10 @@ def newton_static(
     """
     asm = system.assembler
     free = system.free
-    ev = system.evaluate(state, t, load_factor)
+    try:
+        ev = system.evaluate(state, t, load_factor)
+    except CollapsedElementError:
+        return False, 0, Norms(np.inf, 0.0, np.inf, np.inf)
     du: FloatArray | None = None
     fac = None
     norms = _norms(system, ev, None)
@@ -86,9 +90,14 @@ def newton_static(
         du = np.where(free, fac.solve(r), 0.0)
         if not np.all(np.isfinite(du)):
             return False, it, norms
+        if float(np.max(np.abs(du.reshape(-1, 6)[:, :3]))) > system.length_scale:
+            # a correction larger than the structure itself: diverging (or a mechanism)
+            return False, it, replace(norms, translation=correction_norms(du, free)[0])
         g0 = float(du @ r)
         trial = state.copy()
         system.apply_increment(trial, du)
+        if not _finite(trial):
+            return False, it, norms
         try:
             ev_new = system.evaluate(trial, t, load_factor)
         except CollapsedElementError:
@@ -116,6 +125,10 @@ def newton_static(
         if not np.isfinite(norms.residual):
             return False, it, norms
     return False, options.max_iterations, norms
+
+
+def _finite(state: State) -> bool:
+    return bool(np.all(np.isfinite(state.position)) and np.all(np.isfinite(state.rotation)))
 
 
 def _copy_into(dst: State, src: State) -> None:
@@ -191,4 +204,57 @@ def solve_static(
                     "state, or check for a mechanism (unsupported DOF)."
                 )
     system.evaluate(st, t, 1.0, matrices=False)
+    return result
+
+
+def solve_homotopy(
+    make_system: Callable[[float], FESystem],
+    state: State,
+    scales: Sequence[float],
+    t: float = 0.0,
+    options: NewtonOptions | None = None,
+    max_cuts: int = 16,
+    start_scale: float | None = None,
+) -> StaticResult:
+    """Equilibrium at full load while a parameter ``s`` of the system goes through ``scales``.
+
+    ``make_system(s)`` gives the system at ``s`` (e.g. auxiliary start springs times ``s``,
+    ``s = 0`` the real system); each equilibrium is the start of the next. A step from ``s0``
+    to ``s1`` that does not converge is split at the geometric mean (the arithmetic mean
+    when ``s1 = 0``: then at ``s0 / 10``), up to ``max_cuts`` times in all. ``start_scale``
+    is the ``s`` at which ``state`` is in equilibrium (None: not in equilibrium).
+    """
+    opts = options or NewtonOptions()
+    st = state.copy()
+    result = StaticResult(state=st)
+    todo = list(scales)
+    s0 = start_scale
+    cuts = 0
+    while todo:
+        s1 = todo[0]
+        system = make_system(s1)
+        trial = st.copy()
+        system.apply_prescribed(trial, t, scale=1.0, kinematics=False)
+        ok, its, norms = newton_static(system, trial, t, 1.0, opts)
+        if not ok and not opts.line_search:
+            trial = st.copy()
+            system.apply_prescribed(trial, t, scale=1.0, kinematics=False)
+            ok, its, norms = newton_static(system, trial, t, 1.0, replace(opts, line_search=True))
+        if ok:
+            _copy_into(st, trial)
+            result.iterations.append(its)
+            result.load_factors.append(1.0)
+            todo.pop(0)
+            s0 = s1
+            continue
+        cuts += 1
+        result.cuts = cuts
+        if s0 is None or cuts > max_cuts:
+            raise ConvergenceError(
+                f"static equilibrium did not converge while the start springs were taken away "
+                f"(at {s1:.3g} times their value, after {cuts} cuts); {norms.describe()}"
+            )
+        mid = (s0 * s1) ** 0.5 if s1 > 0.0 else s0 / 10.0
+        todo.insert(0, mid)
+    make_system(0.0).evaluate(st, t, 1.0, matrices=False)
     return result

@@ -80,6 +80,17 @@ def bar_kernel(
         d2 = pos[b, 2] - pos[a, 2]
         ln = (d0 * d0 + d1 * d1 + d2 * d2) ** 0.5
         length[e] = ln
+        if ln <= 0.0:  # collapsed: the caller raises CollapsedElementError (no division)
+            for i in range(3):
+                direction[e, i] = 0.0
+            tension[e] = 0.0
+            slack[e] = True
+            for i in range(6):
+                f[e, i] = 0.0
+                if tangent:
+                    for j in range(6):
+                        k[e, i, j] = 0.0
+            continue
         ev = (d0 / ln, d1 / ln, d2 / ln)
         for i in range(3):
             direction[e, i] = ev[i]

@@ -7,10 +7,20 @@ penetration ``p_i = -depth + offset - Z_i`` (positive into the seabed)::
     F_t = -mu F_n v_t / sqrt(|v_t|^2 + v_s^2)      (horizontal, opposing the sliding velocity)
 
 ``k_n`` is a stiffness per unit length of line [N/m/m]; ``v_s`` [m/s] regularises the
-Coulomb law (full friction ``mu F_n`` when sliding much faster than ``v_s``). Friction
-needs a velocity, so it acts in dynamic analysis only; static analysis sees the normal
-force alone. Both act at the node: with an offset (a line resting on the bottom of its
-section) the moment of the friction about the line axis is left out.
+Coulomb law (full friction ``mu F_n`` when sliding much faster than ``v_s``).
+
+Static analysis has no velocity; there the same regularised law acts on the horizontal
+displacement ``d_t`` from the reference (laid-out) position, with a slip distance ``d_s``::
+
+    F_t = -mu F_n d_t / sqrt(|d_t|^2 + d_s^2)        (static)
+
+It is bounded by ``mu F_n`` like the dynamic law, so a line whose tension drags it over
+the bed slides; but a length of line lying on the bed with no tension (a slack catenary at
+or beyond its taut limit, whose horizontal tension is zero) is held where it was laid, with
+the stiffness ``mu F_n / d_s`` per node instead of none (a singular tangent). With the
+default ``d_s = 1 m`` a line stretched by a few centimetres under tension sees a few
+per cent of ``mu F_n``. Both act at the node: with an offset (a line resting on the bottom
+of its section) the moment of the friction about the line axis is left out.
 """
 
 from __future__ import annotations
@@ -59,6 +69,8 @@ class FlatSeabed:
     offset : float or array (n_node,)
         Height of the node above its contact point, e.g. the pipe radius, so that a line
         rests on the bottom of its section [m]; one value, or one per node.
+    static_slip_distance : float
+        Slip distance d_s of the static friction law [m] (0: no friction in statics).
     """
 
     depth: float
@@ -66,6 +78,7 @@ class FlatSeabed:
     friction: float = 0.0
     slip_velocity: float = 0.01
     offset: float | FloatArray = 0.0
+    static_slip_distance: float = 1.0
 
     def __post_init__(self) -> None:
         off = np.array(self.offset, dtype=float)  # a copy, read-only below
@@ -80,6 +93,9 @@ class FlatSeabed:
             v = getattr(self, name)
             if not (np.isfinite(v) and v > 0.0):
                 raise ValueError(f"{name} = {v!r}: expected a positive number")
+        if not (np.isfinite(self.static_slip_distance) and self.static_slip_distance >= 0.0):
+            raise ValueError(f"static_slip_distance = {self.static_slip_distance!r}: expected a "
+                             "non-negative distance [m]")
         if not (np.isfinite(self.friction) and self.friction >= 0.0):
             raise ValueError(f"friction = {self.friction!r}: expected a non-negative number")
 
@@ -88,8 +104,14 @@ class FlatSeabed:
         position: FloatArray,
         velocity: FloatArray | None,
         tributary_length: FloatArray,
+        reference: FloatArray | None = None,
     ) -> SeabedResponse:
-        """Contact forces for nodes at ``position`` (n, 3) moving at ``velocity`` (n, 3)."""
+        """Contact forces for nodes at ``position`` (n, 3) moving at ``velocity`` (n, 3).
+
+        Without a velocity (static analysis) and with ``reference`` positions (n, 3), the
+        friction acts on the horizontal displacement from ``reference`` (slip distance
+        ``static_slip_distance``).
+        """
         n = position.shape[0]
         offset = np.asarray(self.offset, dtype=float)
         if offset.ndim == 1 and offset.shape[0] != n:
@@ -104,9 +126,16 @@ class FlatSeabed:
         stiff = np.zeros((n, 3, 3))
         stiff[:, 2, 2] = kn
         damp = np.zeros((n, 3, 3))
-        if velocity is not None and self.friction > 0.0:
-            vt = velocity[:, :2]
-            s = np.sqrt(np.einsum("ni,ni->n", vt, vt) + self.slip_velocity**2)
+        static = velocity is None and reference is not None and self.static_slip_distance > 0.0
+        if self.friction > 0.0 and (velocity is not None or static):
+            if velocity is not None:
+                vt = velocity[:, :2]
+                reg = self.slip_velocity
+            else:
+                assert reference is not None
+                vt = position[:, :2] - reference[:, :2]
+                reg = self.static_slip_distance
+            s = np.sqrt(np.einsum("ni,ni->n", vt, vt) + reg**2)
             mu = self.friction
             force[:, :2] = -(mu * fn / s)[:, None] * vt
             # d(F_t)/d(v_t) = -mu F_n (I/s - v v^T/s^3)
@@ -114,7 +143,10 @@ class FlatSeabed:
             dv = (mu * fn / s)[:, None, None] * (
                 eye - np.einsum("ni,nj->nij", vt, vt) / (s**2)[:, None, None]
             )
-            damp[:, :2, :2] = dv
+            if velocity is not None:
+                damp[:, :2, :2] = dv
+            else:  # static: the same law in the displacement, so its derivative is a stiffness
+                stiff[:, :2, :2] = dv
             # d(F_t)/dZ = mu kn v_t / s   (F_n falls as Z rises) -> stiffness -dF/dZ
             stiff[:, :2, 2] = -(mu * kn / s)[:, None] * vt
         return SeabedResponse(force, stiff, damp)

@@ -287,7 +287,8 @@ class FESystem:
         # seabed
         if self.seabed is not None:
             resp = self.seabed.response(
-                state.position, state.velocity[:, :3] if dynamic else None, self.tributary
+                state.position, state.velocity[:, :3] if dynamic else None, self.tributary,
+                reference=None if dynamic else st.nodes,
             )
             f_ext[self.groups["node"][:, :3].ravel()] += resp.force.ravel()
             if matrices:

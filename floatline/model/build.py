@@ -493,6 +493,12 @@ def beam_section(st: SectionType) -> Any:
     return BeamSection.from_stiffness(s.mass_per_length, s.ea, eiy, eiz, gj, inertia_x=roll)
 
 
+def _is_circle(st: SectionType) -> bool:
+    """A circular (or no) hydrodynamic section: no roll moment from pressure or weight."""
+    h = st.hydrodynamics
+    return h is None or getattr(h.shape, "type", None) == "circle"
+
+
 def _shape(spec: Any) -> Any:
     from floatline.sections import Circle, Rectangle, SymmetricPolygon
 
@@ -667,6 +673,9 @@ class BuiltModel:
     #: the system with soft start springs on cable nodes (models with bars), see
     #: :func:`_start_springs`
     start_system: Any = None
+    #: ``start_scaled(s)``: the system with the start springs times ``s`` (0 < s <= 1), for
+    #: removing them gradually (see :func:`floatline.model.run._static`)
+    start_scaled: Any = None
     #: validity warnings found while building (seed section 5 limits)
     notes: list[str] = field(default_factory=list)
 
@@ -773,6 +782,20 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
             motion = RampedMotion(motion, ramp)
         supports = supports.prescribe(node, motion, dofs)
 
+    if beam_lines:
+        from floatline.model.mechanisms import roll_restraints
+
+        circ = np.concatenate([
+            np.full(len(ln.elements), _is_circle(model.section_types[ln.section]))
+            for ln in beam_lines])
+        supports, roll_notes = roll_restraints(
+            structure, supports, circ,
+            lambda n: f"{mesh.node_line[n]}[{mesh.node_index[n]}]")
+        for note in roll_notes:
+            log.warning("%s", note)
+    else:
+        roll_notes = []
+
     loads = []
     if np.any(mesh.forces != 0.0):
         nodes = np.flatnonzero(np.any(mesh.forces != 0.0, axis=1))
@@ -787,7 +810,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
     sea = make_sea(model, ramp)
     # hydrodynamic properties per section type that has them
     props: list[Any] = []
-    notes: list[str] = []
+    notes: list[str] = list(roll_notes)
     type_index: dict[str, int] = {}
     omega_used: dict[str, float] = {}
     w_sea = wave_omega(model)
@@ -859,34 +882,56 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
     system = FESystem(structure, supports, Gravity(env.gravity), loads, seabed, coupling,
                       **common)
     start_system = None
+    start_scaled = None
     if bar_lines:
-        start_system = FESystem(structure, _start_springs(structure, supports, env.gravity),
-                                Gravity(env.gravity), loads, seabed, coupling, **common)
+        start_sup = _start_springs(structure, supports, env.gravity)
+        start_system = FESystem(structure, start_sup, Gravity(env.gravity), loads, seabed,
+                                coupling, **common)
+
+        def start_scaled(scale: float) -> Any:
+            from dataclasses import replace
+
+            sup = replace(supports, springs=supports.springs
+                          + scale * (start_sup.springs - supports.springs))
+            return FESystem(structure, sup, Gravity(env.gravity), loads, seabed, coupling,
+                            **common)
+
     return BuiltModel(model, mesh, structure, system, sea, coupling, beam_lines, bar_lines,
-                      omega_used, ramp, start_system, notes)
+                      omega_used, ramp, start_system, start_scaled, notes)
 
 
-#: Sag [m] of a bar-only node under its own weight against the start springs.
+#: Sag [m] of a node under its own weight against the start springs.
 START_SPRING_SAG = 1.0
 
 
 def _start_springs(structure: Any, supports: Any, gravity: float) -> Any:
-    """Supports plus soft springs on every node that only bars reach.
+    """Supports plus soft springs on the translations of every node not held.
 
     A cable (bar) node has no stiffness across the line until the line carries tension, so
-    the first Newton iteration from a slack guess is singular. These springs, of stiffness
-    ``k = (weight of the node's share of line) / START_SPRING_SAG``, give the first static
-    solution; the runner then removes them and solves again from there.
+    the first Newton iteration from a slack guess is singular; so is a floating line held
+    only by cables (it is free to move sideways while they are slack, e.g. chains in its own
+    vertical plane). These springs, of stiffness
+    ``k = (weight of the node's share of line and point mass) / START_SPRING_SAG``, give the
+    first static solution; the runner then removes them and solves again from there.
     """
-    bar_only = ~structure.rotation_free
+    w = np.zeros(structure.n_node)
     bars = structure.bars
-    weight = np.zeros(structure.n_node)
-    half = np.repeat(bars.mass_per_length * bars.length0 / 2.0, 2)
-    weight += np.bincount(bars.connectivity.ravel(), weights=half * gravity,
-                          minlength=structure.n_node)
-    floor = 1e-6 * float(np.min(bars.ea / bars.length0))
+    floor = 0.0
+    if bars is not None and bars.n:
+        half = np.repeat(bars.mass_per_length * bars.length0 / 2.0, 2)
+        w += np.bincount(bars.connectivity.ravel(), weights=half, minlength=structure.n_node)
+        floor = 1e-6 * float(np.min(bars.ea / bars.length0))
+    beams = structure.beams
+    if beams is not None and beams.n:
+        half = np.repeat(beams.section.mass_per_length * beams.length0 / 2.0, 2)
+        w += np.bincount(beams.connectivity.ravel(), weights=half, minlength=structure.n_node)
+    w += structure.point_mass[:, 0]
+    weight = w * gravity
+    if floor == 0.0:
+        floor = 1e-6 * float(np.max(weight, initial=1.0))
     out = supports
-    for node in np.flatnonzero(bar_only & ~supports.fixed[:, :3].all(axis=1)):
-        k = max(weight[node] / START_SPRING_SAG, floor)
+    held = supports.fixed[:, :3].all(axis=1)
+    for node in np.flatnonzero(~held):
+        k = max(float(weight[node]) / START_SPRING_SAG, floor)
         out = out.spring(int(node), [k, k, k, 0.0, 0.0, 0.0])
     return out

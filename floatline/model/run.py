@@ -295,17 +295,29 @@ class Progress:
 
 
 def _static(built: BuiltModel, n_steps: int, options: Any) -> Any:
-    """Static equilibrium; with cables, first against soft start springs, then without."""
+    """Static equilibrium; with cables, first against soft start springs, then without.
+
+    The springs are removed at once; if that does not converge (cables slack in the first
+    solution, whose nodes then have no stiffness of their own), they are scaled down in
+    steps (1, 0.1, 0.01, ..., then 0; see :func:`floatline.analysis.static.solve_homotopy`),
+    each solution the start of the next.
+    """
     from floatline.analysis import ConvergenceError, solve_static
+    from floatline.analysis.static import solve_homotopy
 
     if built.start_system is None:
         return solve_static(built.system, n_steps=n_steps, t=0.0, options=options)
     first = solve_static(built.start_system, n_steps=n_steps, t=0.0, options=options)
-    try:
-        final = solve_static(built.system, state=first.state, n_steps=1, t=0.0, options=options)
-    except ConvergenceError:
-        final = solve_static(built.system, state=first.state, n_steps=n_steps, t=0.0,
-                             options=options)
+    if built.start_scaled is None:
+        try:
+            final = solve_static(built.system, state=first.state, n_steps=1, t=0.0,
+                                 options=options)
+        except ConvergenceError:
+            final = solve_static(built.system, state=first.state, n_steps=n_steps, t=0.0,
+                                 options=options)
+    else:
+        final = solve_homotopy(lambda s: built.start_scaled(s) if s > 0.0 else built.system,
+                               first.state, (0.0,), t=0.0, options=options, start_scale=1.0)
     final.iterations = first.iterations + final.iterations
     return final
 

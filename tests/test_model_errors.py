@@ -48,8 +48,8 @@ CASES = [
     ("end: [40, 0, 0]", "end: [40, 0]", "lines[0].geometry.end", 13, "three finite numbers"),
     ("elements: 8", "elements: 0", "lines[0].elements", 14, "greater than or equal to 1"),
     ("section: pipe", "section: pipes", "lines[0].section", 12, "expected one of pipe"),
-    ("wall_thickness: 0.03", "wall_thickness: 0.3", "section_types.pipe.structure", 6,
-     "at most outer_diameter/2"),
+    ("wall_thickness: 0.03", "wall_thickness: 0.3",
+     "section_types.pipe.structure.wall_thickness", 6, "at most outer_diameter/2"),
     ("elements: 8", "elements: 8\nsupports:\n  - {node: 'pipe[9]'}", "supports[0].node", 16,
      "nodes 0 to 8"),
     ("elements: 8", "elements: 8\nsupports:\n  - {node: hose.start}", "supports[0].node", 16,
@@ -59,7 +59,8 @@ CASES = [
     ("depth: 50", "depth: 50\n  waves: {type: regular, height: 1}", "environment.waves.period",
      4, "required key is missing"),
     ("elements: 8", "elements: 8\nanalysis:\n  dynamic: {duration: 10, time_step: 0.3, "
-     "output_interval: 0.5}", "analysis.dynamic", 16, "whole multiple of time_step"),
+     "output_interval: 0.5}", "analysis.dynamic.output_interval", 16,
+     "whole multiple of time_step"),
     ("depth: 50", "depth: 50\n  current: {speed: 0.5, profile: [{z: 0, speed: 1}]}",
      "environment.current", 4, "exactly one of 'speed'"),
     ("elements: 8", "elements: 8\nforced_motions:\n  - node: pipe.start\n    dofs: [ux, rx]\n"

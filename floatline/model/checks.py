@@ -522,7 +522,7 @@ def estimate_memory(model: ModelFile, mesh: Any) -> tuple[float, list[tuple[floa
         b = n_el * MEMORY_PER_ELEMENT + n_sub * MEMORY_PER_SUB_ELEMENT \
             + (n_sub * n_comp * MEMORY_PER_SUB_COMPONENT if has_hydro else 0.0)
         share.append((b, li))
-    share.sort(reverse=True)
+    share.sort(key=lambda item: (-item[0], item[1]))
     return MEMORY_BASE + sum(b for b, _ in share), share
 
 

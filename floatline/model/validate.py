@@ -8,6 +8,7 @@ closest known keys of its mapping as a suggestion.
 
 from __future__ import annotations
 
+import re
 import types
 import typing
 from collections.abc import Sequence
@@ -163,6 +164,23 @@ def _message(err: Any, loc: Sequence[str | int]) -> str:
     return msg
 
 
+_NAMED = re.compile(r"^(?:Value error, )?(?P<key>[a-z_]+)(?: = |: )")
+
+
+def _named_key(loc: list[str | int], raw_loc: Sequence[str | int], msg: str,
+               located: Located) -> list[str | int]:
+    """A mapping's check that names one of its keys first (``wall_thickness = 0.3: ...``) is
+    a problem of that key: its path goes down to it when the key is in the file."""
+    m = _NAMED.match(msg)
+    model = _model_at(list(raw_loc))
+    if m is None or model is None or m.group("key") not in model.model_fields:
+        return loc
+    found, value = located.value_at(loc)
+    if found and isinstance(value, dict) and m.group("key") in value:
+        return [*loc, m.group("key")]
+    return loc
+
+
 def _problems(exc: pydantic.ValidationError, located: Located) -> list[Problem]:
     out: list[Problem] = []
     seen: set[tuple[str, str]] = set()
@@ -171,6 +189,8 @@ def _problems(exc: pydantic.ValidationError, located: Located) -> list[Problem]:
         loc = _clean_loc(raw_loc, located)
         if err["type"] == "union_tag_invalid":
             loc = [*loc, "type"]
+        elif err["type"] == "value_error":
+            loc = _named_key(loc, raw_loc, str(err["msg"]), located)
         path = format_path(loc)
         msg = _message(err, loc)
         if (path, msg) in seen:

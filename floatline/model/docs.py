@@ -145,6 +145,12 @@ def reference() -> str:
         "reference* is `LINE.start`, `LINE.end` or `LINE[i]` (0-based index along the line,",
         "negative from the end). See [model.md](model.md) for a guided tour.",
         "",
+        "A *number* is never `true`/`false` (nor `yes`/`no`, `on`/`off`, which YAML reads as",
+        "those); numbers in lists (points, offsets, forces, tables) are finite. Beyond these",
+        "types and constraints, `floatline check` and `floatline run` check the physics and the",
+        "size of a model before they compute anything; see the checks and limits in",
+        "[model.md](model.md#checks-and-limits).",
+        "",
     ]
     for cls in _collect(ModelFile):
         lines.append(f"## {cls.__name__}")

@@ -1,6 +1,7 @@
-"""Draw the whole-system validation figures of docs/validation.md (issue 8).
+"""Draw the whole-system validation figures of docs/validation.md.
 
-Run from the repository root: ``python docs/validation/make_figures.py``. Every figure
+Run from the repository root: ``python docs/validation/make_figures.py [name ...]`` (names
+as the functions below, without ``_figure``; all when none is given). Every figure
 compares floatline's time-domain chain with a reference computed independently in
 ``tests/`` (closed forms, a linear frequency-domain model, a damped oscillator).
 """
@@ -15,6 +16,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
@@ -35,7 +37,12 @@ from floatline.loads import ConstantAddedMass, FrankRadiation, HydroProperties  
 from floatline.sections import Circle  # noqa: E402
 from floatline.waves import Sea  # noqa: E402
 from tests.closed_forms import elastic_catenary, segment_area  # noqa: E402
-from tests.test_coupling_frequency_domain import _frequency_domain, _harmonic  # noqa: E402
+from floatline.sections import Rectangle  # noqa: E402
+from tests.test_coupling_frequency_domain import (  # noqa: E402
+    _frequency_domain,
+    _harmonic,
+    run_case,
+)
 from tests.test_coupling_mooring_motion import LINE, fairlead_reference, surge_case  # noqa: E402
 
 OUT = Path(__file__).resolve().parent
@@ -218,11 +225,67 @@ def mooring_motion_figure() -> None:
     plt.close(fig)
 
 
+def pontoon_rao_figure() -> None:
+    """Roll, heave and sway of a box pontoon in beam seas, 3-40 s: time domain vs frequency
+    domain, and roll against the wave slope."""
+    section = Rectangle(2.0, 1.0)
+    mass = RHO * 2.0 * 0.5
+    inertia_x = mass * (2.0**2 + 1.0**2) / 12
+    amplitude = 0.01
+    periods_fd = np.geomspace(2.0, 40.0, 80)
+    fd = np.array([_frequency_domain(section, "box", mass, inertia_x, 2 * math.pi / p,
+                                     math.pi / 2, amplitude)[0] for p in periods_fd])
+    periods_td = np.array([3.0, 5.0, 8.0, 12.0, 20.0, 40.0])
+    td = np.array([run_case("box", p, 90.0, amplitude, CACHE)[0] for p in periods_td])
+    slope_fd = (2 * math.pi / periods_fd) ** 2 / G * amplitude
+    slope_td = (2 * math.pi / periods_td) ** 2 / G * amplitude
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8))
+    ax1.plot(periods_fd, np.abs(fd[:, 1]) / amplitude, "k-", label="heave, frequency domain")
+    ax1.plot(periods_fd, np.abs(fd[:, 0]) / amplitude, "k--", label="sway, frequency domain")
+    ax1.plot(periods_td, np.abs(td[:, 1]) / amplitude, "o", label="heave, floatline")
+    ax1.plot(periods_td, np.abs(td[:, 0]) / amplitude, "s", label="sway, floatline")
+    ax1.set_xscale("log")
+    ax1.set_xlabel("wave period [s]")
+    ax1.set_ylabel("motion / wave amplitude [-]")
+    ax1.legend(fontsize=8)
+    ax2.plot(periods_fd, np.abs(fd[:, 2]) / slope_fd, "k-", label="|roll| / ka, frequency domain")
+    ax2.plot(periods_td, np.abs(td[:, 2]) / slope_td, "o", label="|roll| / ka, floatline")
+    phase_fd = np.degrees(np.angle(fd[:, 2] / (-1j * slope_fd)))
+    phase_td = np.degrees(np.angle(td[:, 2] / (-1j * slope_td)))
+    ax2b = ax2.twinx()
+    ax2b.plot(periods_fd, phase_fd, "C3:", label="phase to the slope, frequency domain")
+    ax2b.plot(periods_td, phase_td, "C3^", label="phase to the slope, floatline")
+    ax2b.set_ylabel("roll phase relative to the wave slope [deg]")
+    ax2.set_xscale("log")
+    ax2.set_xlabel("wave period [s]")
+    ax2.set_ylabel("roll / wave slope [-]")
+    ax2.legend(fontsize=8, loc="upper right")
+    ax2b.legend(fontsize=8, loc="lower right")
+    ax2.set_yscale("log")
+    for ax in (ax1, ax2):
+        ax.set_xticks([2, 3, 5, 10, 20, 40])
+        ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    fig.suptitle("Box 2 m x 1 m, draft 0.5 m, in small beam-sea waves (a = 1 cm); roll "
+                 "resonance at 2.6 s, no drag")
+    fig.tight_layout()
+    fig.savefig(OUT / "rao_pontoon_beam.png", dpi=120)
+    plt.close(fig)
+
+
+FIGURES = {
+    "draft": draft_figure, "catenary": catenary_figure, "decay": decay_figure,
+    "mooring_motion": mooring_motion_figure, "rao": rao_figure,
+    "pontoon_rao": pontoon_rao_figure,
+}
+
+
 def main() -> None:
     CACHE.mkdir(parents=True, exist_ok=True)
-    for make in (draft_figure, catenary_figure, decay_figure, mooring_motion_figure, rao_figure):
-        make()
-        print(f"{make.__name__}: done")
+    names = sys.argv[1:] or list(FIGURES)
+    for name in names:
+        FIGURES[name]()
+        print(f"{name}: done")
 
 
 if __name__ == "__main__":

@@ -16,8 +16,8 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.ticker  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.optimize import brentq  # noqa: E402
 
@@ -34,10 +34,9 @@ from floatline.fem.supports import Supports  # noqa: E402
 from floatline.fem.system import FESystem  # noqa: E402
 from floatline.hydro2d import ImmersionTable, frank_coefficients  # noqa: E402
 from floatline.loads import ConstantAddedMass, FrankRadiation, HydroProperties  # noqa: E402
-from floatline.sections import Circle  # noqa: E402
+from floatline.sections import Circle, Rectangle  # noqa: E402
 from floatline.waves import Sea  # noqa: E402
 from tests.closed_forms import elastic_catenary, segment_area  # noqa: E402
-from floatline.sections import Rectangle  # noqa: E402
 from tests.test_coupling_frequency_domain import (  # noqa: E402
     _frequency_domain,
     _harmonic,

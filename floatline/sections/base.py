@@ -4,9 +4,11 @@ Conventions (seed §1.2, §3, §4, §6.3; ``docs/sections.md``)
 ----------------------------------------------------------
 Section coordinates ``(y, z)`` run along the local axes i2 and i3 from the section centre.
 A pose is given by ``Z_rel`` (height of the section centre above the local wave surface,
-negative below) and the global-Z components of the local axes, ``T23 = i2·I3`` and
-``T33 = i3·I3``. Their norm ``c = sqrt(T23² + T33²)`` is the cosine of the pitch of the
-element. The water line in the section plane is
+negative below) and the up-direction of the water surface seen in the section plane: in
+still water the global-Z components of the local axes, ``T23 = i2·I3`` and ``T33 = i3·I3``
+(their norm ``c = sqrt(T23² + T33²)`` is then the cosine of the pitch of the element); in a
+wave the load model passes ``t'_j = T_j3 − ∇η·i_j``, which tilts the water line with the
+local surface (:mod:`floatline.loads.strip`). The water line in the section plane is
 
     T23·y + T33·z = −Z_rel,
 

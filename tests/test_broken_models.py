@@ -365,6 +365,8 @@ def _physics() -> list[Case]:
         _edited("tiny", sinks, "sinks", "error", ("lines[0].section", "sinks", "weight w",
                                                   "buoyancy rho g A")),
         _edited("tiny", no_hydro, "no buoyancy", "error", ("sinks", "buoyancy rho g A = 0")),
+        _edited("tiny", free, "free drift", "warning",
+                ("lines[0]", "held nowhere along X and Y")),
         _edited("tiny", clump, "clump weight", "error", ("attachments[0]", "sinks")),
         _edited("hose", massless, "massless", "error",
                 ("section_types.hose.structure.mass_per_length", "no mass")),
@@ -516,3 +518,5 @@ def test_a_static_failure_is_explained_in_the_model_s_words() -> None:
     text = explain_convergence(msg, model.spec)
     assert "n_steps" not in text and "analysis.static.load_steps, now 2" in text
     assert "no equilibrium near its initial shape" in text
+    singular = explain_convergence(msg.replace("|du| = 1.0e+03", "|du| = inf"), model.spec)
+    assert "mechanism" in singular

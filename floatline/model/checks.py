@@ -352,6 +352,7 @@ class _Group:
     up_force: float = 0.0      # upward point forces [N]
     down_force: float = 0.0    # downward point forces [N]
     held: bool = False         # a support, spring or forced motion in Z, or an anchor
+    held_xy: set[str] = field(default_factory=set)  # of ux, uy: held somewhere
 
 
 def _groups(model: ModelFile, mesh: Any) -> tuple[list[_Group], dict[int, int]]:
@@ -413,20 +414,39 @@ def _floating(model: ModelFile, mesh: Any, f: Findings) -> None:
         grp.up_force += max(fz, 0.0)
         grp.down_force += max(-fz, 0.0)
     for node, dofs in mesh.fixed:
-        if "uz" in _dof_list(dofs):
-            groups[node_group[node]].held = True
+        _hold(groups[node_group[node]], _dof_list(dofs))
     for node, k in mesh.springs:
-        if k[2] > 0.0:
-            groups[node_group[node]].held = True
+        _hold(groups[node_group[node]], [d for d, kd in zip(("ux", "uy", "uz"), k[:3],
+                                                             strict=True) if kd > 0.0])
     for node, _m, dofs, _r in mesh.motions:
-        if "uz" in dofs:
-            groups[node_group[node]].held = True
+        _hold(groups[node_group[node]], dofs)
     seabed = env.seabed is not None and math.isfinite(env.depth)
     for grp in groups:
         if not grp.lines:
             continue
         _sinks(model, mesh, f, grp, specs, per_length, seabed)
         _lifted(model, mesh, f, grp)
+        _drifts(mesh, f, grp, specs)
+
+
+def _hold(grp: _Group, dofs: Sequence[str]) -> None:
+    grp.held = grp.held or "uz" in dofs
+    grp.held_xy.update(d for d in dofs if d in ("ux", "uy"))
+
+
+def _drifts(mesh: Any, f: Findings, grp: _Group,
+            specs: list[tuple[list[str | int], str]]) -> None:
+    """A part held nowhere along X or Y has no static equilibrium (a free drift): a warning,
+    since a mesh may be checked before its supports are added."""
+    free = [d for d in ("ux", "uy") if d not in grp.held_xy]
+    if not free:
+        return
+    loc = specs[grp.lines[0]][0]
+    f.warn(loc, f"the structure of line(s) {_names(mesh, grp)} is held nowhere along "
+            f"{' and '.join('XY'[('ux', 'uy').index(d)] for d in free)}: expected a support, "
+            "spring, forced motion or mooring line that holds it horizontally (nothing but "
+           "its drag would stop it drifting, and the static equilibrium is undetermined)",
+           has_value=False)
 
 
 def _names(mesh: Any, grp: _Group) -> str:
@@ -584,6 +604,10 @@ def explain_convergence(message: str, model: ModelFile) -> str:
     out = message.replace("more load steps (n_steps)",
                           f"more load steps (analysis.static.load_steps, now {steps})")
     out = out.replace("(n_steps)", f"(analysis.static.load_steps, now {steps})")
+    if re.search(r"\|du\| = (inf|nan)", message):
+        out += (" The corrections are infinite: the stiffness is singular, some part of the "
+                "model can move without resistance (a mechanism). Hold every part along X, Y "
+                "and about Z (supports, springs, mooring lines), and give every line mass.")
     m = _RESIDUAL.search(message)
     if m is None:
         return out

@@ -1,8 +1,9 @@
 """floatline: hydrodynamic loads and time-domain analysis of long floating slender structures.
 
-The load model is the strip-theory model for partly submerged elements of
-``reference/seed.md``: loads on each sub-element at its instantaneous position relative to
-the wave surface, with immersion-dependent 2D added mass and damping from Frank close-fit.
+The load model is the strip-theory model for partly submerged, floating elements (Aarsnes et
+al. 1988; Ormberg 1991): loads on each sub-element at its instantaneous position relative to
+the local wave surface, with immersion-dependent 2D added mass and damping from Frank
+close-fit.
 
 Quick use::
 

@@ -676,7 +676,7 @@ class BuiltModel:
     #: ``start_scaled(s)``: the system with the start springs times ``s`` (0 < s <= 1), for
     #: removing them gradually (see :func:`floatline.model.run._static`)
     start_scaled: Any = None
-    #: validity warnings found while building (seed section 5 limits)
+    #: validity warnings found while building (the load model's validity limits)
     notes: list[str] = field(default_factory=list)
 
 
@@ -833,7 +833,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
             radiation = ConstantAddedMass(h.cm_y, h.cm_z, env.water_density)
         type_index[name] = len(props)
         props.append(HydroProperties(shape, radiation, h.cd_y, h.cd_z, h.cd_x,
-                                     env.water_density, env.gravity))
+                                     env.water_density, env.gravity, moments=h.moments))
         if sea.components is not None:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")

@@ -446,14 +446,15 @@ class FrankSettings(Strict):
 
 
 class Hydrodynamics(Strict):
-    """Hydrodynamic properties of a section type (seed sections 1-3)."""
+    """Hydrodynamic properties of a section type (floating-element strip theory: Aarsnes et al.
+    1988, Ormberg 1991)."""
 
     shape: ShapeSpec = Field(description="The cross section's shape.")
     approach: Literal["full", "simplified"] = Field(
         "full",
         description="`full`: immersion-dependent added mass and potential damping from a Frank "
-        "close-fit table (seed sections 1.3-1.4); `simplified`: constant Cm times the immersed "
-        "area, no potential damping (seed section 2).",
+        "close-fit table (Frank 1967); `simplified`: constant Cm times the immersed area, no "
+        "potential damping.",
     )
     cm_y: NonNegative = Field(
         1.0, description="Added-mass coefficient in local y, simplified approach [-]."
@@ -469,6 +470,14 @@ class Hydrodynamics(Strict):
     frank: FrankSettings = Field(
         default_factory=lambda: FrankSettings.model_validate({}),
         description="Frank table settings (full approach).",
+    )
+    moments: Literal["pressure", "buoyancy_centre"] = Field(
+        "pressure",
+        description="Moment about the member axis. `pressure`: each term's own moment about "
+        "the section centre (the incident pressure on the wetted outline, A42 u' + B42 u for "
+        "diffraction; none on a circle); `buoyancy_centre`: every transverse force through "
+        "the buoyancy centre, r_B x f, as in the RIFLEX theory manual's floating element "
+        "(docs/loads.md compares them).",
     )
 
 
@@ -811,8 +820,9 @@ class Analysis(Strict):
     )
     end_pressure: bool = Field(
         True,
-        description="Include the end-pressure forces of seed section 1.1 (the axial "
-        "force output is then the effective tension).",
+        description="Include the end-pressure forces on the element ends (the axial force "
+        "output is then the effective tension); without them the axial part of the "
+        "Froude-Krylov force is put on the sub-elements, so buoyancy stays vertical.",
     )
 
 

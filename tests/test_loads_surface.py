@@ -276,3 +276,25 @@ def test_the_cut_follows_the_surface_slope() -> None:
     pts = immersed_points(props, np.array([[0.0, 0.0, eta[0]]]), frame[None], sea, t)
     assert abs(pts.immersion.y_b[0]) < 1e-12
     assert pts.immersion.area[0] == pytest.approx(0.5 * section.area, rel=1e-12)
+
+
+def test_the_theory_document_moment_is_kept_as_an_option() -> None:
+    """``moments="buoyancy_centre"``: f_θx = r_B × (f^FK + f^S + f^D). With the tilted cut it
+    has the right sign on a fixed box in a 3 s wave, but misses the chord term: 41 % above
+    the exact linear pressure moment where the default is 19 % above it."""
+    section = Rectangle(2.0, 1.0)
+    kwargs = dict(cd_y=0.0, cd_z=0.0, rho=RHO, gravity=G)
+    seed = HydroProperties(section, ConstantAddedMass(0.0, 0.0, RHO), moments="buoyancy_centre",
+                           **kwargs)
+    omega = 2 * math.pi / 3.0
+    t = (math.pi / 2) / omega
+    sea = Sea.regular(0.02, 3.0, direction=math.pi / 2, gravity=G, water_density=RHO)
+    loads = sub_element_loads(seed, np.zeros((1, 3)), np.eye(3)[None], np.zeros((1, 3)), sea, t)
+    f = loads.excitation[0]
+    imm = loads.immersion
+    assert loads.moment[0] == pytest.approx(imm.y_b[0] * f[2] - imm.z_b[0] * f[1], rel=1e-12)
+    exact = _exact_linear(section, 0.01, omega, t)[2]
+    default = _model_linear(section, 0.01, omega, t)[2]
+    assert abs(loads.moment[0] - exact) > 1.5 * abs(default - exact)
+    with pytest.raises(ValueError, match="moments = 'centre'"):
+        HydroProperties(section, ConstantAddedMass(0.0, 0.0, RHO), moments="centre")

@@ -47,30 +47,70 @@ from floatline.fem.system import Evaluation, FESystem
 FloatArray = NDArray[np.float64]
 log = logging.getLogger(__name__)
 
+#: High-frequency spectral radius of the default scheme (generalized-alpha), see docs/fem.md.
+DEFAULT_RHO_INF = 0.3
+
 
 @dataclass(frozen=True)
 class TimeScheme:
-    """HHT-alpha parameters; ``alpha = 0`` is Newmark's average acceleration rule.
+    """Generalized-alpha parameters (Chung & Hulbert 1993); HHT-alpha and Newmark are cases.
+
+    The equilibrium of a step is taken at the intermediate points ``n+1-alpha_m`` (inertia)
+    and ``n+1-alpha_f`` (the rest) with ``alpha_f = -alpha``::
+
+        (1 - alpha_m) M a_{n+1} + alpha_m M a_n + (1 + alpha) g_{n+1} - alpha g_n = 0
+        gamma = 1/2 - alpha_m - alpha,   beta = (1 - alpha_m - alpha)^2 / 4
+
+    ``alpha_m = 0`` is HHT-alpha (``alpha`` in [-1/3, 0]); ``alpha = alpha_m = 0`` Newmark's
+    average-acceleration rule. :meth:`generalized_alpha` sets both from the spectral radius
+    at infinite frequency ``rho_inf``: ``alpha_m = (2 rho - 1)/(rho + 1)``,
+    ``alpha_f = rho/(rho + 1)``; second-order accurate, unconditionally stable, with the least
+    low-frequency dissipation for a given high-frequency one.
 
     Attributes
     ----------
     alpha : float
-        In [-1/3, 0]; more negative damps high frequencies more.
+        ``-alpha_f``; HHT's alpha when ``alpha_m = 0`` (more negative damps high
+        frequencies more).
+    alpha_m : float
+        The inertia weight; 0 for HHT and Newmark.
     """
 
     alpha: float = 0.0
+    alpha_m: float = 0.0
 
     def __post_init__(self) -> None:
-        if not -1.0 / 3.0 - 1e-12 <= self.alpha <= 0.0:
-            raise ValueError(f"alpha = {self.alpha!r}: expected in [-1/3, 0] (HHT)")
+        if self.alpha_m == 0.0:
+            if not -1.0 / 3.0 - 1e-12 <= self.alpha <= 0.0:
+                raise ValueError(f"alpha = {self.alpha!r}: expected in [-1/3, 0] (HHT)")
+        elif not (self.alpha_m <= -self.alpha + 1e-12 and -self.alpha <= 0.5 + 1e-12
+                  and self.alpha <= 0.0):
+            raise ValueError(
+                f"alpha_m = {self.alpha_m!r}, alpha_f = {-self.alpha!r}: expected "
+                "alpha_m <= alpha_f <= 1/2 (unconditionally stable generalized-alpha)"
+            )
 
     @property
     def beta(self) -> float:
-        return (1.0 - self.alpha) ** 2 / 4.0
+        return (1.0 - self.alpha_m - self.alpha) ** 2 / 4.0
 
     @property
     def gamma(self) -> float:
-        return 0.5 - self.alpha
+        return 0.5 - self.alpha_m - self.alpha
+
+    @property
+    def rho_inf(self) -> float:
+        """Spectral radius of the amplification matrix at ``omega dt -> inf`` [-]."""
+        if self.alpha_m == 0.0:
+            return (1.0 + self.alpha) / (1.0 - self.alpha)
+        return -self.alpha / (1.0 + self.alpha)
+
+    def describe(self) -> str:
+        if self.alpha_m != 0.0:
+            return f"generalized-alpha, rho_inf = {self.rho_inf:.3g}"
+        if self.alpha == 0.0:
+            return "Newmark (average acceleration)"
+        return f"HHT, alpha = {self.alpha:.3g}"
 
     @classmethod
     def newmark(cls) -> TimeScheme:
@@ -80,6 +120,13 @@ class TimeScheme:
     @classmethod
     def hht(cls, alpha: float = -0.05) -> TimeScheme:
         return cls(alpha)
+
+    @classmethod
+    def generalized_alpha(cls, rho_inf: float = DEFAULT_RHO_INF) -> TimeScheme:
+        """Chung & Hulbert's scheme with high-frequency spectral radius ``rho_inf`` in [0, 1]."""
+        if not 0.0 <= rho_inf <= 1.0:
+            raise ValueError(f"rho_inf = {rho_inf!r}: expected in [0, 1]")
+        return cls(-rho_inf / (rho_inf + 1.0), (2.0 * rho_inf - 1.0) / (rho_inf + 1.0))
 
 
 @dataclass(frozen=True)
@@ -151,6 +198,7 @@ class _Stepper:
         sysm = self.system
         free = sysm.free
         a_, b_, c_ = self.scheme.alpha, self.scheme.beta, self.scheme.gamma
+        a_m = self.scheme.alpha_m
         v_n = state_n.velocity.reshape(-1).copy()
         acc_n = state_n.acceleration.reshape(-1).copy()
         t1 = t_n + dt
@@ -165,6 +213,7 @@ class _Stepper:
         sysm.apply_prescribed(s, t1)
         norms = Norms(np.inf, 0.0, np.inf, np.inf)
         c_m = 1.0 / (b_ * dt * dt)
+        c_mi = (1.0 - a_m) * c_m  # the inertia's share of the effective tangent
         c_c = (1.0 + a_) * c_ / (b_ * dt)
         c_k = 1.0 + a_
         du_t, du_r = np.inf, np.inf
@@ -182,6 +231,8 @@ class _Stepper:
             except CollapsedElementError:
                 return False, s, g_n, it, norms
             inertia = sysm.matvec(ev.mass, sa)
+            if a_m != 0.0:  # M a at n + 1 - alpha_m (M of the current iterate)
+                inertia = (1.0 - a_m) * inertia + a_m * sysm.matvec(ev.mass, acc_n)
             g = ev.f_int - ev.f_ext + sysm.damping_force(ev, sv)
             r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
             ref = max(norm(ev.f_ext), norm(ev.f_int), norm(inertia), ev.load_norm)
@@ -198,7 +249,7 @@ class _Stepper:
                 or it > 1
             )
             if need:
-                parts, scales = sysm.effective_tangent(ev, c_m, c_c, c_k)
+                parts, scales = sysm.effective_tangent(ev, c_mi, c_c, c_k)
                 try:
                     self.factor = sysm.assembler.factorize(sysm.assembler.assemble(parts, scales))
                 except SingularMatrixError as exc:
@@ -258,6 +309,7 @@ def solve_dynamic(
     solve_initial_acceleration: bool = True,
     callback: Callable[[State], None] | None = None,
     predictor: str = "velocity",
+    events: list[StepEvent] | None = None,
 ) -> TimeHistory:
     """Integrate from ``t_start`` to ``t_end`` with steps ``dt`` [s].
 
@@ -283,6 +335,9 @@ def solve_dynamic(
         Called with the state after every stored step.
     predictor : str
         Start of each step's iterations, one of :data:`PREDICTORS`.
+    events : list or None
+        A list the step halvings are appended to as they happen (so that the caller has
+        them even when a step finally fails); default a new one, in the returned history.
     """
     if not (np.isfinite(dt) and dt > 0.0):
         raise ValueError(f"dt = {dt!r}: expected a positive time step [s]")
@@ -306,7 +361,8 @@ def solve_dynamic(
     vel = [st.velocity.copy()]
     acc = [st.acceleration.copy()]
     hist_its: list[int] = []
-    events: list[StepEvent] = []
+    if events is None:
+        events = []
 
     def advance(
         s: State, g_n: FloatArray, t: float, h: float, depth: int

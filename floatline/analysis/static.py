@@ -127,6 +127,58 @@ def newton_static(
     return False, options.max_iterations, norms
 
 
+DOF_NAMES = ("ux", "uy", "uz", "rx", "ry", "rz")
+
+
+def weakest_dofs(system: FESystem, state: State, t: float, load_factor: float,
+                 node_label: Callable[[int], str] | None = None, n: int = 3) -> str:
+    """The free DOF that dominate the softest mode of the static tangent, as text.
+
+    Two steps of inverse iteration on the tangent with a diagonal scaling
+    ``D = |diag K|``: ``(K + eps D) x = D b`` (``eps = 1e-10``, ``b`` uniform over the free
+    DOF) makes ``x`` the (near-)null vector of K when K is (nearly) singular; the DOF with
+    the largest ``|x_i| sqrt(D_i)`` are named, with the Rayleigh quotient
+    ``x^T K x / x^T D x`` (about 0 for a mechanism).
+    """
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as sla
+
+    label = node_label or (lambda k: f"node {k}")
+    try:
+        ev = system.evaluate(state, t, load_factor)
+        rows, cols, vals = [], [], []
+        for name, mats in ev.stiffness:
+            if mats is None:
+                continue
+            dofs = system.groups[name]
+            m = dofs.shape[1]
+            rows.append(np.repeat(dofs, m, axis=1).ravel())
+            cols.append(np.tile(dofs, (1, m)).ravel())
+            vals.append(np.asarray(mats).reshape(-1))
+        nd = system.n_dof
+        k = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                          shape=(nd, nd))
+    except Exception as exc:  # noqa: BLE001 - the probe must not hide the real error
+        return f"(not found: {exc})"
+    free = np.flatnonzero(system.free)
+    kf = k[free][:, free]
+    d = np.abs(kf.diagonal())
+    d = np.where(d > 0.0, d, max(float(np.max(d, initial=0.0)), 1.0) * 1e-12)
+    try:
+        lu = sla.splu((kf + 1e-10 * sp.diags(d)).tocsc())
+        x = np.ones(free.size)
+        for _ in range(2):
+            x = lu.solve(d * x)
+            x /= max(float(np.max(np.abs(x))), 1e-300)
+    except Exception as exc:  # noqa: BLE001
+        return f"(not found: {exc})"
+    amp = np.abs(x) * np.sqrt(d)
+    quotient = float(x @ (kf @ x)) / max(float(x @ (d * x)), 1e-300)
+    top = np.argsort(-amp)[:n]
+    parts = [f"{label(int(free[i]) // 6)} {DOF_NAMES[int(free[i]) % 6]}" for i in top]
+    return ", ".join(parts) + f" (stiffness ratio of that mode {quotient:.2g})"
+
+
 def _finite(state: State) -> bool:
     return bool(np.all(np.isfinite(state.position)) and np.all(np.isfinite(state.rotation)))
 
@@ -146,6 +198,7 @@ def solve_static(
     t: float = 0.0,
     options: NewtonOptions | None = None,
     min_step: float = 1e-4,
+    node_label: Callable[[int], str] | None = None,
 ) -> StaticResult:
     """Static equilibrium with the loads ramped from 0 to 1 in ``n_steps`` increments.
 
@@ -161,6 +214,8 @@ def solve_static(
     options : NewtonOptions
     min_step : float
         Smallest load-factor increment before giving up.
+    node_label : callable or None
+        ``node_label(node) -> str`` names nodes in the error message (default "node i").
     """
     if n_steps < 1:
         raise ValueError(f"n_steps = {n_steps!r}: expected at least 1")
@@ -197,11 +252,16 @@ def solve_static(
                 "static step to load factor %.4g failed (%s); halving", lam + step, norms.describe()
             )
             if dlam < min_step:
+                weak = weakest_dofs(system, trial, t, lam + step, node_label)
                 raise ConvergenceError(
                     f"static equilibrium did not converge: stuck at load factor {lam:.6g} "
                     f"(trying {lam + step:.6g}) after {its} iterations and {result.cuts} step "
-                    f"halvings; {norms.describe()}. Try more load steps (n_steps), a better start "
-                    "state, or check for a mechanism (unsupported DOF)."
+                    f"halvings; {norms.describe()}. The tangent is weakest at {weak}: if that "
+                    "is a mechanism (nothing holds those DOF), add a spring (`springs`) or a "
+                    "support (`supports`) there; a straight line of circular section needs "
+                    "its roll (rotation about its axis) held at one node. Otherwise try more "
+                    "load steps (analysis.static.load_steps in the model file, n_steps here) "
+                    "or more iterations (analysis.static.max_iterations)."
                 )
     system.evaluate(st, t, 1.0, matrices=False)
     return result

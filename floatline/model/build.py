@@ -310,6 +310,12 @@ def build_mesh(model: ModelFile, located: Located | None = None, source: str = "
             pr.add([*loc, "anchor"], f"anchor is below the seabed (Z = {seabed_z:g} m): expected "
                    f"Z >= {seabed_z:g}")
             continue
+        gap = float(np.linalg.norm(b - a))
+        if gap < CONNECT_TOLERANCE:
+            pr.add([*loc, "anchor"], f"mooring line {ml.name!r}: the anchor is on its fairlead "
+                   f"{ml.fairlead} (at {gap:.3g} m): expected an anchor away from the fairlead "
+                   "(a mooring line of zero span has no direction)")
+            continue
         try:
             pts = geometry.catenary(a, b, ml.length, ml.elements, seabed_z)
         except ValueError as exc:

@@ -17,6 +17,7 @@ import os
 import signal
 import threading
 import time as _time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -25,7 +26,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from floatline.analysis import ConvergenceError
 from floatline.model.build import BuiltModel
+from floatline.results.writer import update_attributes
 
 FloatArray = NDArray[np.float64]
 
@@ -84,6 +87,7 @@ class RunResult:
     static_iterations: list[int]
     extremes: Extremes
     dynamic_steps: int = 0
+    quality: Any = None
 
     def summary_rows(self) -> list[tuple[str, str, str, str]]:
         """(quantity, min (at t), max (at t), unit) rows."""
@@ -103,6 +107,11 @@ class RunResult:
                 continue
             rows.append((label, f"{v[0] * scale:.4g} (t = {v[1]:.4g} s)",
                          f"{v[2] * scale:.4g} (t = {v[3]:.4g} s)", unit))
+        q = self.quality
+        if q is not None:
+            rows.append(("time steps halved", "", f"{q.halved_steps} of {q.steps} "
+                         f"({q.halvings} halvings)", "steps"))
+            rows.append(("implausible jumps", "", f"{len(q.jumps)}", "output steps"))
         return rows
 
 
@@ -302,24 +311,75 @@ def _static(built: BuiltModel, n_steps: int, options: Any) -> Any:
     steps (1, 0.1, 0.01, ..., then 0; see :func:`floatline.analysis.static.solve_homotopy`),
     each solution the start of the next.
     """
-    from floatline.analysis import ConvergenceError, solve_static
+    from floatline.analysis import solve_static
     from floatline.analysis.static import solve_homotopy
 
+    mesh = built.mesh
+
+    def label(n: int) -> str:
+        return f"{mesh.node_line[n]}[{mesh.node_index[n]}]"
+
     if built.start_system is None:
-        return solve_static(built.system, n_steps=n_steps, t=0.0, options=options)
-    first = solve_static(built.start_system, n_steps=n_steps, t=0.0, options=options)
+        return solve_static(built.system, n_steps=n_steps, t=0.0, options=options,
+                            node_label=label)
+    first = solve_static(built.start_system, n_steps=n_steps, t=0.0, options=options,
+                         node_label=label)
     if built.start_scaled is None:
         try:
             final = solve_static(built.system, state=first.state, n_steps=1, t=0.0,
                                  options=options)
         except ConvergenceError:
             final = solve_static(built.system, state=first.state, n_steps=n_steps, t=0.0,
-                                 options=options)
+                                 options=options, node_label=label)
     else:
         final = solve_homotopy(lambda s: built.start_scaled(s) if s > 0.0 else built.system,
                                first.state, (0.0,), t=0.0, options=options, start_scale=1.0)
     final.iterations = first.iterations + final.iterations
     return final
+
+
+class AccuracyWarning(UserWarning):
+    """Some time steps of a run had to be halved: their accuracy is lower."""
+
+
+class AccuracyError(ConvergenceError):
+    """A run finished, but its answer is in doubt (see :mod:`floatline.model.quality`).
+
+    A :class:`~floatline.analysis.ConvergenceError`, so the command line ends with the
+    not-converged exit code. ``result`` is the :class:`RunResult` of the run.
+    """
+
+    def __init__(self, message: str, result: Any = None) -> None:
+        super().__init__(message)
+        self.result = result
+
+
+def _tension(vals: dict[str, FloatArray], state: Any) -> FloatArray | None:
+    if "effective_tension" in vals:
+        return vals["effective_tension"]
+    if state.bar is not None:
+        return np.asarray(state.bar.tension)
+    return None
+
+
+def time_scheme(dyn: Any) -> Any:
+    """The integrator of ``analysis.dynamic``.
+
+    ``integrator`` left out of the model file (or ``{type: hht}`` without ``alpha``): the
+    default, generalized-alpha with ``rho_inf`` =
+    :data:`floatline.analysis.dynamic.DEFAULT_RHO_INF` (see docs/fem.md, "Time
+    integration"); otherwise the scheme the file names.
+    """
+    from floatline.analysis import dynamic as _dyn
+
+    spec = dyn.integrator
+    explicit = "integrator" in dyn.model_fields_set and (
+        spec.type != "hht" or "alpha" in spec.model_fields_set)
+    if not explicit:
+        return _dyn.TimeScheme.generalized_alpha(_dyn.DEFAULT_RHO_INF)
+    if spec.type == "hht":
+        return _dyn.TimeScheme.hht(spec.alpha)
+    return _dyn.TimeScheme.newmark()
 
 
 def run_built(
@@ -347,7 +407,7 @@ def run_built(
     handle_sigint : bool
         Turn Ctrl-C into a clean stop at the end of the step in hand (main thread only).
     """
-    from floatline.analysis import NewtonOptions, TimeScheme, solve_dynamic
+    from floatline.analysis import NewtonOptions, solve_dynamic
     from floatline.results import ResultsWriter
 
     model = built.model
@@ -373,6 +433,11 @@ def run_built(
 
         old_handler = signal.signal(signal.SIGINT, on_sigint)
     ex = Extremes()
+    mesh = built.mesh
+
+    def label(n: int) -> str:
+        return f"{mesh.node_line[n]}[{mesh.node_index[n]}]"
+
     writer = ResultsWriter(
         path, coords=lay["coords"], variables=lay["variables"], static=lay["static"],
         aux_coords=lay["aux_coords"], model_name=model.name, model_text=model_text,
@@ -382,6 +447,7 @@ def run_built(
     stopped = False
     t_last = 0.0
     n_dyn = 0
+    quality: Any = None
     try:
         sopts = NewtonOptions(max_iterations=model.analysis.static.max_iterations,
                               force_tolerance=model.analysis.static.tolerance)
@@ -398,11 +464,14 @@ def run_built(
         dyn = model.analysis.dynamic
         if dyn is not None and not stop.is_set():
             dt = dyn.time_step
+            from floatline.model import quality as _quality
+
+            quality = _quality.for_run(built, dt, v.get("effective_tension"))
+            quality.check_output(0.0, state.position, v.get("effective_tension"))
             n_steps = int(round(dyn.duration / dt))
             n_steps = max(n_steps, 1)
             every = int(round((dyn.output_interval or dt) / dt))
-            scheme = (TimeScheme.hht(dyn.integrator.alpha) if dyn.integrator.type == "hht"
-                      else TimeScheme.newmark())
+            scheme = time_scheme(dyn)
             dopts = NewtonOptions(max_iterations=dyn.max_iterations,
                                   force_tolerance=dyn.tolerance, modified=dyn.modified_newton)
             per_step = built.structure.n_node * 8 * 24 + 64
@@ -423,6 +492,7 @@ def run_built(
                     vals = out.values(s, t)
                     writer.append(t, vals)
                     out.track(ex, vals, s, t)
+                    quality.check_output(t, s.position, _tension(vals, s), label)
                     t_last = t
                     if built.coupling is not None:
                         built.coupling.check_validity(s, t, monitor)
@@ -433,17 +503,32 @@ def run_built(
             k_done = 0
             while k_done < n_steps:
                 k1 = min(n_steps, k_done + chunk)
+                events: list[Any] = []
                 try:
                     hist = solve_dynamic(
                         built.system, k1 * dt, dt, state=state, t_start=k_done * dt,
                         scheme=scheme, options=dopts, output_every=1,
                         solve_initial_acceleration=(k_done == 0), callback=callback,
+                        events=events,
                     )
                 except StopRequested:
                     stopped = True
+                    quality.add_events(events)
+                    quality.steps = k
                     break
+                except ConvergenceError:
+                    quality.add_events(events)
+                    quality.steps = k + 1
+                    quality.not_converged = 1
+                    raise
                 assert hist.state is not None
                 state = hist.state
+                quality.add_events(events)
+                quality.steps = k1
+                if events:
+                    prog.message(f"t = {k_done * dt:.4g} ... {k1 * dt:.4g} s: "
+                                 f"{len(events)} step halvings (now "
+                                 f"{quality.halved_steps} of {k1} time steps halved)")
                 k_done = k1
             n_dyn = k
             prog.stop()
@@ -453,5 +538,24 @@ def run_built(
         writer.close()
         if old_handler is not None:
             signal.signal(signal.SIGINT, old_handler)
-    return RunResult(path, writer.n_written, t_last, stopped, _time.perf_counter() - wall0,
-                     static.iterations, ex, n_dyn)
+        if quality is not None:
+            update_attributes(path, quality.attributes())
+    result = RunResult(path, writer.n_written, t_last, stopped, _time.perf_counter() - wall0,
+                       static.iterations, ex, n_dyn, quality)
+    if quality is not None:
+        ok, why = quality.verdict()
+        if quality.halvings:
+            text = (f"{quality.halved_steps} of {quality.steps} time steps were halved "
+                    f"({quality.halvings} halvings): their accuracy is lower than the time "
+                    f"step's; see quality.* in {path}")
+            prog.message(f"warning: {text}")
+            warnings.warn(text, AccuracyWarning, stacklevel=2)
+        if not ok:
+            dyn = model.analysis.dynamic
+            assert dyn is not None
+            raise AccuracyError(
+                "the results are in doubt: " + "; ".join(why) + f". Try a smaller "
+                f"analysis.dynamic.time_step (now {dyn.time_step:g} s; about 1/50 of the "
+                "shortest wave or motion period resolves it); the counts are the quality.* "
+                f"attributes of {path}", result)
+    return result

@@ -587,3 +587,16 @@ class ResultsWriter:
         state = "closed" if self._closed else "open"
         return f"<ResultsWriter {self.path} {state}, {self.n_steps} steps>"
 
+
+
+def update_attributes(path: str | os.PathLike[str], attrs: Mapping[str, Any]) -> None:
+    """Set global attributes of a closed results file (e.g. the run's quality counts).
+
+    The writer keeps the file in SWMR mode, where no attribute can be added; this reopens
+    it for writing once the run is over.
+    """
+    import h5py
+
+    with h5py.File(path, "r+") as h5:
+        for key, val in attrs.items():
+            h5.attrs[_check_name("attribute", key)] = _attr_value(key, val)

@@ -8,10 +8,10 @@ section_types:
   chain:
     structure:
       type: given
-      mass_per_length: 15.6   # 28 mm studless chain
-      ea: 6.7e7               # 85.4 d^2 GN
+      mass_per_length: 8.0    # 20 mm studless chain
+      ea: 3.4e7               # 85.4 d^2 GN
     hydrodynamics:
-      shape: {type: circle, diameter: 0.05}   # 1.8 d
+      shape: {type: circle, diameter: 0.036}  # 1.8 d
       approach: simplified
       cd_y: 2.4
       cd_z: 2.4

@@ -32,6 +32,7 @@ from functools import cached_property
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from floatline.coupling.compiled import CircleLinePlan
 from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
 from floatline.fem.extra_terms import Contribution, ElementMatrices
@@ -215,6 +216,9 @@ class HydroCoupling:
         # so they take the frame of their axis with i3 as near vertical as it goes, whatever
         # the structure's twist (a rolled circle keeps its sway and heave axes).
         self._round = {es.kind: self._round_mask(es) for es in self.sets}
+        # the compiled evaluation where it applies (lines of one circular section type)
+        self._plans = {es.kind: CircleLinePlan.for_set(es, self.properties, water_plane)
+                       for es in self.sets}
         self.last: dict[str, HydroState] = {}
 
     # ------------------------------------------------------------------ geometry
@@ -338,6 +342,17 @@ class HydroCoupling:
         m_local, c_local = lay.integrate_matrix(mbd_el[:2])
         d_local = lay.integrate_matrix(mbd_el[2], rows=(0, 1, 2))
 
+        hydro_state = HydroState(z_rel=z_rel, area=area, compute=self._resultants(
+            es, state, frame, sub_frame, terms, end_force, m4, b4))
+        return s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame
+
+    def _resultants(
+        self, es: _ElementSet, state: State, frame: FloatArray, sub_frame: FloatArray,
+        terms: dict[str, FloatArray], end_force: FloatArray, m4: FloatArray, b4: FloatArray,
+    ) -> Callable[[], dict[str, FloatArray]]:
+        """The per-term global resultants per element, computed when asked for (output)."""
+        lay = es.layout
+
         def resultants() -> dict[str, FloatArray]:
             dx0 = lay.dx0[:, None]
             out: dict[str, FloatArray] = {}
@@ -349,8 +364,7 @@ class HydroCoupling:
             out["radiation"] = self._radiation_resultant(es, state, sub_frame, m4, b4)
             return out
 
-        hydro_state = HydroState(z_rel=z_rel, area=area, compute=resultants)
-        return s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame
+        return resultants
 
     def _radiation_resultant(
         self, es: _ElementSet, state: State, sub_frame: FloatArray, m4: FloatArray, b4: FloatArray
@@ -381,23 +395,34 @@ class HydroCoupling:
             "stiffness": {}, "mass": {}, "damping": {}, "damping_tangent": {},
         }
         for es, dofs in zip(self.sets, self._dofs, strict=True):
-            s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame = (
-                self._set_terms(es, state, t)
-            )
+            plan = self._plans.get(es.kind)
+            k_roll_local: FloatArray | None
+            if plan is not None:
+                s_local, m_local, c_local, d_local, k_z_global, k_roll_local, hydro_state, \
+                    frame, rot_t = self._set_terms_compiled(plan, es, state, t)
+            else:
+                s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame = (
+                    self._set_terms(es, state, t)
+                )
+                rot_t = _block_rotation(frame, s_local.shape[1] // 3).transpose(0, 2, 1)
+                k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
             self.last[es.kind] = hydro_state
-            rot = _block_rotation(frame, s_local.shape[1] // 3)
-            rot_t = rot.transpose(0, 2, 1)
             s_global = (rot_t @ s_local[:, :, None])[:, :, 0]
             force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
                                  minlength=force.size)
-            k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
-            local = np.stack([m_local, c_local, load_factor * d_local,
-                              load_factor * k_roll_local])
-            mass, damping, drag_tangent, k_roll_global = local_to_global(local, frame)
+            if k_roll_local is None:  # compiled path of circles: no torsional stiffness
+                local = np.stack([m_local, c_local, load_factor * d_local])
+                mass, damping, drag_tangent = local_to_global(local, frame)
+                k_global = load_factor * k_z_global
+            else:
+                local = np.stack([m_local, c_local, load_factor * d_local,
+                                  load_factor * k_roll_local])
+                mass, damping, drag_tangent, k_roll_global = local_to_global(local, frame)
+                k_global = load_factor * k_z_global + k_roll_global
             mats["mass"][es.kind] = mass
             mats["damping"][es.kind] = damping
             mats["damping_tangent"][es.kind] = drag_tangent
-            mats["stiffness"][es.kind] = load_factor * k_z_global + k_roll_global
+            mats["stiffness"][es.kind] = k_global
         return Contribution(
             force=force,
             stiffness=ElementMatrices(**mats["stiffness"]),
@@ -405,6 +430,30 @@ class HydroCoupling:
             damping=ElementMatrices(**mats["damping"]),
             damping_tangent=ElementMatrices(**mats["damping_tangent"]),
         )
+
+    def _set_terms_compiled(
+        self, plan: CircleLinePlan, es: _ElementSet, state: State, t: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, None,
+               HydroState, FloatArray, FloatArray]:
+        """:meth:`_set_terms` and :meth:`_water_plane` by the compiled stages
+        (:mod:`floatline.coupling.compiled`): the same quantities, to round-off."""
+        if es.kind == "beam":
+            kin = state.beam_kinematics
+            frame = kin.frame
+            twist: FloatArray | None = kin.local_rotation[:, :, 0]
+        else:
+            frame, _ = self._frames(es, state)
+            twist = None
+        s_local, m_local, c_local, d_local, kz_columns, out = plan.terms(
+            es, np.ascontiguousarray(frame), twist, state, self.sea, t, self.end_pressure)
+        d = s_local.shape[1]
+        rot_t = _block_rotation(frame, d // 3).transpose(0, 2, 1)
+        k_z_global = np.zeros((es.n_el, d, d))
+        k_z_global[:, :, [2, d // 2 + 2]] = rot_t @ kz_columns
+        terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
+        hydro_state = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
+            es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]))
+        return (s_local, m_local, c_local, d_local, k_z_global, None, hydro_state, frame, rot_t)
 
     def _water_plane(
         self, es: _ElementSet, k_roll: FloatArray, k_z: FloatArray, rot_t: FloatArray,

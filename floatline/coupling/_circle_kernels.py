@@ -1,0 +1,322 @@
+"""Compiled (numba) stages of the hydrodynamic hook for lines of circular section.
+
+The same arithmetic as the numpy reference path (:mod:`floatline.loads.strip`,
+:class:`floatline.sections.Circle`, :class:`floatline.hydro2d.ImmersionTable`,
+:class:`floatline.coupling.SubElementLayout`), written as loops over sub-elements so that
+one evaluation is a handful of calls instead of about a thousand numpy operations on short
+arrays. The results agree with the reference to round-off (tested in
+``tests/test_coupling_compiled.py``); the stages and their equations:
+
+1. :func:`poses` — sub-element centres and velocities on the secant of the deformed element
+   (linear in ξ), and their frames: the element frame turned about i1 so that i3 is as near
+   vertical as it goes (a circle's loads do not depend on its roll).
+2. :func:`circle_immersion` — the circular segment below the local wave surface's tangent
+   line t'_2 y + t'_3 z = −Z_rel, t'_j = T_j3 − ∇η·i_j: with s = clip(−Z_rel/(|t'| R), −1, 1),
+   α = arccos(−s): A_S = R² (α − sin α cos α), L_W = 2 R α, b_w = 2 R sin α,
+   r_B = −(2/3) R³ sin³α / A_S · t'/|t'|.
+3. :func:`loads_and_integrals` — the strip loads per unit length (Froude–Krylov
+   ρ A_S (g I3 + u̇), long-wave diffraction A u̇ + B u, Morison drag and its tangent, the
+   pressure moment, the water-plane stiffness ρ g b_w/|t'|, coefficients from the table's
+   cubic pieces) turned from the sub-element frame to the element frame, and the consistent
+   sums of the element's displacement functions over the sub-elements:
+   S = Σ ∫ N^T f dx, M = Σ ∫ N^T A N dx, C = Σ ∫ N^T B N dx, D = Σ ∫ N^T ∂f^D/∂u_r N dx, and
+   the buoyancy-spring columns Σ ∫ N^T (T23 e_v + T33 e_w) k_Z N_lin dx.
+
+The element matrices use that every local DOF is moved by one row of N only (u, v, w or θx),
+so ∫ N_r^T m_rq N_q dx is m_{r(a) r(b)} P_ab with P_ab = Σ_g N_g[r(a), a] N_g[r(b), b]
+precomputed per sub-element.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+_TINY = float(np.finfo(np.float64).tiny)
+_SERIES_ALPHA = 0.1
+
+
+@njit(cache=True, nogil=True)
+def poses(position: Any, velocity: Any, frame_el: Any, twist: Any, conn: Any, element: Any,
+          xi: Any, level: bool, centre: Any, sub_velocity: Any, sub_frame: Any,
+          angle: Any) -> None:
+    """Sub-element centres, velocities, frames and their turn about i1 from the element
+    frame (``level``: i3 nearest vertical; else the interpolated twist of ``twist``)."""
+    for s in range(element.size):
+        e = element[s]
+        n1 = conn[e, 0]
+        n2 = conn[e, 1]
+        x = xi[s]
+        for k in range(3):
+            centre[s, k] = (1.0 - x) * position[n1, k] + x * position[n2, k]
+            sub_velocity[s, k] = (1.0 - x) * velocity[n1, k] + x * velocity[n2, k]
+        a = (1.0 - x) * twist[e, 0] + x * twist[e, 1]
+        if level:
+            e2z = frame_el[e, 1, 2]
+            e3z = frame_el[e, 2, 2]
+            if math.hypot(e2z, e3z) > 1e-12:
+                a = math.atan2(-e2z, e3z)
+        angle[s] = a
+        c = math.cos(a)
+        sn = math.sin(a)
+        for k in range(3):
+            sub_frame[s, 0, k] = frame_el[e, 0, k]
+            sub_frame[s, 1, k] = c * frame_el[e, 1, k] + sn * frame_el[e, 2, k]
+            sub_frame[s, 2, k] = -sn * frame_el[e, 1, k] + c * frame_el[e, 2, k]
+
+
+@njit(cache=True, nogil=True)
+def circle_immersion(centre: Any, frame: Any, eta: Any, gx: Any, gy: Any, radius: float,
+                     z_rel: Any, up: Any, area: Any, wetted: Any, y_b: Any, z_b: Any,
+                     waterline: Any, darea: Any, buoyancy_centre: Any) -> None:
+    """The circular segment of every point below its local surface (stage 2)."""
+    r = radius
+    full = math.pi * r * r
+    u_scale = -2.0 / 3.0 * r**3
+    for i in range(centre.shape[0]):
+        z = centre[i, 2] - eta[i]
+        z_rel[i] = z
+        t23 = frame[i, 1, 2] - gx[i] * frame[i, 1, 0] - gy[i] * frame[i, 1, 1]
+        t33 = frame[i, 2, 2] - gx[i] * frame[i, 2, 0] - gy[i] * frame[i, 2, 1]
+        up[i, 0] = t23
+        up[i, 1] = t33
+        c2 = t23 * t23 + t33 * t33
+        if c2 == 0.0:  # a vertical member: wholly wet below the surface, dry above
+            s = 1.0 if z < 0.0 else -1.0
+            inv_c = 0.0
+        else:
+            inv_c = 1.0 / math.sqrt(c2)
+            s = z * inv_c
+            s /= -r
+            s = min(max(s, -1.0), 1.0)
+        sin_a = math.sqrt((1.0 - s) * (1.0 + s))
+        alpha = math.acos(-s)
+        if alpha < _SERIES_ALPHA:
+            x = 2.0 * alpha
+            x2 = x * x
+            factor = x2 * x * (1.0 / 12.0 - x2 * (1.0 / 240.0 - x2 * (
+                1.0 / 10080.0 - x2 * (1.0 / 725760.0 - x2 / 79833600.0))))
+        else:
+            factor = s * sin_a + alpha
+        a_s = min(factor * (r * r), full)
+        area[i] = a_s
+        u_b = sin_a * sin_a * sin_a * u_scale / max(a_s, _TINY) * inv_c
+        yb = u_b * t23
+        zb = u_b * t33
+        y_b[i] = yb
+        z_b[i] = zb
+        wetted[i] = 2.0 * r * alpha
+        bw = 2.0 * r * sin_a
+        waterline[i] = bw
+        darea[i] = -bw * inv_c
+        for k in range(3):
+            buoyancy_centre[i, k] = centre[i, k] + yb * frame[i, 1, k] + zb * frame[i, 2, k]
+
+
+@njit(cache=True, nogil=True)
+def _table_row(zt: float, knots: Any, cubics: Any, out: Any) -> None:
+    """The 8 coefficients at Z_rel = zt from the table's cubic pieces (dry row above)."""
+    n = knots.size
+    if zt >= knots[n - 1]:
+        for k in range(8):
+            out[k] = 0.0
+        return
+    flat = max(zt, knots[0])
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:  # knots[lo] <= flat < knots[hi]
+        mid = (lo + hi) // 2
+        if knots[mid] <= flat:
+            lo = mid
+        else:
+            hi = mid
+    i = min(lo, n - 2)
+    h = knots[i + 1] - knots[i]
+    t = (flat - knots[i]) / h
+    for k in range(8):
+        out[k] = cubics[i, 0, k] + t * (cubics[i, 1, k] + t * (cubics[i, 2, k]
+                                                                + t * cubics[i, 3, k]))
+
+
+@njit(cache=True, nogil=True)
+def loads_and_integrals(
+    # per sub-element
+    sub_frame: Any, angle: Any, element: Any, xi: Any, sub_velocity: Any, z_rel: Any, up: Any,
+    area: Any, wetted: Any, y_b: Any, z_b: Any, darea: Any, wave_velocity: Any,
+    wave_acceleration: Any, current: Any, vec_basis: Any, mat_basis: Any, dof_row: Any,
+    vw_pairs: Any, uvw_pairs: Any,
+    # per element (ends a then b for the end pressures)
+    frame_el: Any, end_area: Any, end_pressure: Any,
+    # section and model constants
+    rho: float, g: float, section_area: float, breadth: float, height: float, cd_x: float,
+    cd_y: float, cd_z: float, use_table: bool, knots: Any, cubics: Any, rho_cm_y: float,
+    rho_cm_z: float, axial_fk: bool, with_end_pressure: bool,
+    # outputs per element
+    s_local: Any, m_local: Any, c_local: Any, d_local: Any, kz_columns: Any, end_force: Any,
+    # outputs per sub-element (sub-element frame, for the results)
+    fk_out: Any, diff_out: Any, drag_out: Any, m4_out: Any, b4_out: Any,
+) -> None:
+    """Strip loads of every sub-element and their consistent integration (stage 3)."""
+    n_sub = element.size
+    n_el = s_local.shape[0]
+    d = s_local.shape[1]
+    half = d // 2
+    for e in range(n_el):
+        for a in range(d):
+            s_local[e, a] = 0.0
+            for b in range(d):
+                m_local[e, a, b] = 0.0
+                c_local[e, a, b] = 0.0
+                d_local[e, a, b] = 0.0
+            kz_columns[e, a, 0] = 0.0
+            kz_columns[e, a, 1] = 0.0
+    coef = np.zeros(8)
+    f4 = np.zeros(4)
+    m4 = np.zeros((4, 4))
+    b4 = np.zeros((4, 4))
+    t4 = np.zeros((4, 4))
+    uw = np.zeros(3)
+    duw = np.zeros(3)
+    uc = np.zeros(3)
+    vs = np.zeros(3)
+    for s in range(n_sub):
+        e = element[s]
+        for j in range(3):
+            acc_w = 0.0
+            acc_d = 0.0
+            acc_c = 0.0
+            acc_v = 0.0
+            for k in range(3):
+                acc_w += sub_frame[s, j, k] * wave_velocity[s, k]
+                acc_d += sub_frame[s, j, k] * wave_acceleration[s, k]
+                acc_c += sub_frame[s, j, k] * current[s, k]
+                acc_v += sub_frame[s, j, k] * sub_velocity[s, k]
+            uw[j] = acc_w
+            duw[j] = acc_d
+            uc[j] = acc_c
+            vs[j] = acc_v
+        a_s = area[s]
+        # Froude–Krylov with buoyancy: ρ A_S (g I3 + u̇)
+        gx_ = g * sub_frame[s, 0, 2] + duw[0]
+        gy_ = g * sub_frame[s, 1, 2] + duw[1]
+        gz_ = g * sub_frame[s, 2, 2] + duw[2]
+        fk_x = rho * a_s * gx_ if axial_fk else 0.0
+        fk_y = rho * a_s * gy_
+        fk_z = rho * a_s * gz_
+        # 2D coefficients (roll terms zero for a circle)
+        if use_table:
+            norm = math.hypot(up[s, 0], up[s, 1])
+            zt = z_rel[s] / norm if norm > 0.0 else z_rel[s]
+            _table_row(zt, knots, cubics, coef)
+            a22, a33, b22, b33 = coef[0], coef[1], coef[4], coef[5]
+        else:
+            a22, a33, b22, b33 = rho_cm_y * a_s, rho_cm_z * a_s, 0.0, 0.0
+        diff_y = a22 * duw[1] + b22 * uw[1]
+        diff_z = a33 * duw[2] + b33 * uw[2]
+        # Morison drag on u_r = u_c + u_w − v̇ and its tangent
+        fraction = a_s / section_area
+        c_x = 0.5 * rho * cd_x * wetted[s]
+        c_y = 0.5 * rho * cd_y * fraction * height
+        c_z = 0.5 * rho * cd_z * fraction * breadth
+        urx = uc[0] + uw[0] - vs[0]
+        ury = uc[1] + uw[1] - vs[1]
+        urz = uc[2] + uw[2] - vs[2]
+        speed = math.sqrt(ury * ury + urz * urz)
+        dr_x = c_x * abs(urx) * urx
+        dr_y = c_y * speed * ury
+        dr_z = c_z * speed * urz
+        inv = 1.0 / speed if speed > 0.0 else 0.0
+        # the pressure moment about the centre: ρ (A_S r_B × G − G_t I_w), I_w = −A_S u_B
+        norm = math.hypot(up[s, 0], up[s, 1])
+        inv_n = 1.0 / norm if norm > 0.0 else 0.0
+        n_y = up[s, 0] * inv_n
+        n_z = up[s, 1] * inv_n
+        g_t = gy_ * n_z - gz_ * n_y
+        u_b = n_y * y_b[s] + n_z * z_b[s]
+        i_w = -a_s * u_b if norm > 0.0 else 0.0
+        moment = rho * (a_s * (y_b[s] * gz_ - z_b[s] * gy_) - g_t * i_w)
+        f4[0] = fk_x + dr_x
+        f4[1] = fk_y + diff_y + dr_y
+        f4[2] = fk_z + diff_z + dr_z
+        f4[3] = moment
+        fk_out[s, 0] = fk_x
+        fk_out[s, 1] = fk_y
+        fk_out[s, 2] = fk_z
+        diff_out[s, 0] = 0.0
+        diff_out[s, 1] = diff_y
+        diff_out[s, 2] = diff_z
+        drag_out[s, 0] = dr_x
+        drag_out[s, 1] = dr_y
+        drag_out[s, 2] = dr_z
+        for i in range(4):
+            for j in range(4):
+                m4[i, j] = 0.0
+                b4[i, j] = 0.0
+                t4[i, j] = 0.0
+        m4[1, 1] = a22
+        m4[2, 2] = a33
+        b4[1, 1] = b22
+        b4[2, 2] = b33
+        t4[0, 0] = 2.0 * c_x * abs(urx)
+        t4[1, 1] = c_y * (speed + ury * ury * inv)
+        t4[1, 2] = c_y * ury * urz * inv
+        t4[2, 1] = c_z * ury * urz * inv
+        t4[2, 2] = c_z * (speed + urz * urz * inv)
+        for i in range(4):
+            for j in range(4):
+                m4_out[s, i, j] = m4[i, j]
+                b4_out[s, i, j] = b4[i, j]
+        # from the sub-element frame to the element frame: turn (v, w) by the angle
+        cs = math.cos(angle[s])
+        sn = math.sin(angle[s])
+        v = f4[1]
+        w = f4[2]
+        f4[1] = cs * v - sn * w
+        f4[2] = sn * v + cs * w
+        for mat in (m4, b4, t4):
+            for j in range(4):
+                v = mat[1, j]
+                w = mat[2, j]
+                mat[1, j] = cs * v - sn * w
+                mat[2, j] = sn * v + cs * w
+            for i in range(4):
+                v = mat[i, 1]
+                w = mat[i, 2]
+                mat[i, 1] = cs * v - sn * w
+                mat[i, 2] = sn * v + cs * w
+        # consistent integration with the element's displacement functions
+        k_z = -rho * g * darea[s]
+        t23 = frame_el[e, 1, 2]
+        t33 = frame_el[e, 2, 2]
+        lin0 = 1.0 - xi[s]
+        lin1 = xi[s]
+        for a in range(d):
+            ra = dof_row[a]
+            if ra < 0:
+                continue
+            s_local[e, a] += vec_basis[s, a] * f4[ra]
+            if ra == 1 or ra == 2:
+                gz = vec_basis[s, a] * (t23 if ra == 1 else t33) * k_z
+                kz_columns[e, a, 0] += gz * lin0
+                kz_columns[e, a, 1] += gz * lin1
+        # a circle has no roll terms: added mass and damping live on the (v, w) rows only
+        for k in range(vw_pairs.shape[0]):
+            a = vw_pairs[k, 0]
+            b = vw_pairs[k, 1]
+            p = mat_basis[s, a, b]
+            m_local[e, a, b] += m4[vw_pairs[k, 2], vw_pairs[k, 3]] * p
+            c_local[e, a, b] += b4[vw_pairs[k, 2], vw_pairs[k, 3]] * p
+        for k in range(uvw_pairs.shape[0]):
+            a = uvw_pairs[k, 0]
+            b = uvw_pairs[k, 1]
+            d_local[e, a, b] += t4[uvw_pairs[k, 2], uvw_pairs[k, 3]] * mat_basis[s, a, b]
+    for e in range(n_el):
+        fa = end_pressure[e] * end_area[e]
+        fb = end_pressure[n_el + e] * end_area[n_el + e]
+        force = fa - fb if with_end_pressure else 0.0
+        end_force[e] = force
+        s_local[e, 0] += 0.5 * force
+        s_local[e, half] += 0.5 * force

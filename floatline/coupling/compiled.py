@@ -1,0 +1,181 @@
+"""The compiled evaluation of the hook for lines of one circular section type.
+
+:class:`CircleLinePlan` runs the stages of :mod:`floatline.coupling._circle_kernels` with
+the sea's compiled wave sums between them: poses → surface η, ∇η → immersion → wave
+kinematics at the wet buoyancy centres → strip loads and their integration. It replaces
+the numpy path of :meth:`floatline.coupling.HydroCoupling._set_terms` (which stays the
+reference, and the path of every other case) for an element set whose elements all carry
+the same :class:`~floatline.sections.Circle`, with a single-frequency Frank table or the
+simplified model, the pressure moment and the consistent water-plane stiffness.
+``FLOATLINE_COMPILED_HOOK=0`` turns it off.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from floatline.fem.engine import NUMBA_AVAILABLE
+from floatline.loads import ConstantAddedMass, FrankRadiation, HydroProperties
+from floatline.loads.strip import _wetted_kinematics, surface_slope
+from floatline.sections import Circle
+
+FloatArray = NDArray[np.float64]
+IntArray = NDArray[np.int64]
+
+
+def compiled_hook_enabled() -> bool:
+    """numba is there and ``FLOATLINE_COMPILED_HOOK`` is not ``0``."""
+    return NUMBA_AVAILABLE and os.environ.get("FLOATLINE_COMPILED_HOOK", "1") != "0"
+
+
+@dataclass(frozen=True)
+class CircleLinePlan:
+    """Constants of one element set for the compiled stages.
+
+    Attributes
+    ----------
+    props : HydroProperties
+        The set's single section type (a circle).
+    dof_row : (d,) int
+        Row (u, v, w, θx = 0..3) of the displacement functions that moves each local DOF.
+    vec_basis : (n_sub, d)
+        ∫ N[r(a), a] dx over each sub-element (the vector rule of the layout).
+    mat_basis : (n_sub, d, d)
+        Σ_g N_g[r(a), a] N_g[r(b), b] (the matrix rule of the layout, weights included).
+    knots, cubics : the Frank table's Z_rel knots and cubic pieces (n_z − 1, 4, 8), or
+        empty arrays with the simplified model.
+    vw_pairs, uvw_pairs : (n, 4) int
+        (a, b, r(a), r(b)) of the DOF pairs on the (v, w) rows (added mass, damping) and on
+        the (u, v, w) rows (drag tangent).
+    """
+
+    props: HydroProperties
+    dof_row: IntArray
+    vec_basis: FloatArray
+    mat_basis: FloatArray
+    use_table: bool
+    knots: FloatArray
+    cubics: FloatArray
+    rho_cm: tuple[float, float]
+    vw_pairs: IntArray
+    uvw_pairs: IntArray
+
+    @classmethod
+    def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str
+                ) -> CircleLinePlan | None:
+        """A plan for element set ``es``, or None where the numpy path must run."""
+        if not compiled_hook_enabled() or water_plane != "consistent" or len(es.groups) != 1:
+            return None
+        type_index, sub_mask, _ = es.groups[0]
+        if not isinstance(sub_mask, slice):
+            return None
+        props = properties[type_index]
+        if not isinstance(props.section, Circle) or props.moments != "pressure":
+            return None
+        radiation = props.radiation
+        if isinstance(radiation, FrankRadiation):
+            table = radiation.table
+            omega = getattr(table, "omega", None)
+            if omega is None or np.size(omega) != 1 or not hasattr(table, "_cubics"):
+                return None
+            knots = np.ascontiguousarray(getattr(table, "z_rel"), dtype=np.float64)  # noqa: B009
+            cubics = np.ascontiguousarray(np.asarray(table._cubics)[:, :, 0, :])
+            use_table, rho_cm = True, (0.0, 0.0)
+        elif isinstance(radiation, ConstantAddedMass):
+            knots, cubics = np.zeros(2), np.zeros((1, 4, 8))
+            use_table = False
+            rho_cm = (radiation.rho * radiation.cm_y, radiation.rho * radiation.cm_z)
+        else:
+            return None
+        lay = es.layout
+        shape = lay.shape  # (n_sub, 4, d)
+        moving = (np.any(lay.vector_shape != 0.0, axis=0) | np.any(shape != 0.0, axis=0)
+                  | np.any(lay.matrix_shape != 0.0, axis=(0, 1)))
+        if np.any(moving.sum(axis=0) > 1):  # a DOF moved by two rows: not this layout
+            return None
+        dof_row = np.where(moving.any(axis=0), np.argmax(moving, axis=0), -1).astype(np.int64)
+        cols = np.arange(shape.shape[2])
+        rows = np.maximum(dof_row, 0)
+        vec_basis = np.where(dof_row >= 0, lay.vector_shape[:, rows, cols], 0.0)
+        ms = lay.matrix_shape[:, :, rows, cols]  # (n_sub, n_points, d)
+        ms = np.where(dof_row >= 0, ms, 0.0)
+        mat_basis = np.einsum("sga,sgb->sab", ms, ms)
+
+        def pairs(rows_in: tuple[int, ...]) -> IntArray:
+            dofs = [a for a in range(dof_row.size) if dof_row[a] in rows_in]
+            return np.array([(a, b, dof_row[a], dof_row[b]) for a in dofs for b in dofs],
+                            dtype=np.int64).reshape(-1, 4)
+
+        return cls(props, dof_row, np.ascontiguousarray(vec_basis),
+                   np.ascontiguousarray(mat_basis), use_table, knots, cubics, rho_cm,
+                   pairs((1, 2)), pairs((0, 1, 2)))
+
+    def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any, sea: Any,
+              t: float, end_pressure: bool
+              ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+                         dict[str, FloatArray]]:
+        """Local element vectors and matrices, the buoyancy-spring columns (n_el, d, 2), and
+        the per-sub-element arrays the results need."""
+        from floatline.coupling import _circle_kernels as kern
+
+        lay = es.layout
+        props = self.props
+        n_sub, n_el = lay.n_sub, es.n_el
+        d = self.dof_row.size
+        centre = np.empty((n_sub, 3))
+        velocity = np.empty((n_sub, 3))
+        sub_frame = np.empty((n_sub, 3, 3))
+        angle = np.empty(n_sub)
+        tw = twist if twist is not None else np.zeros((n_el, 2))
+        kern.poses(state.position, state.velocity, frame, np.ascontiguousarray(tw),
+                   es.connectivity, lay.element, lay.xi, twist is not None, centre, velocity,
+                   sub_frame, angle)
+        ends = state.position[es.connectivity]
+        points = np.concatenate([centre, ends[:, 0], ends[:, 1]])
+        frames = np.concatenate([sub_frame, frame, frame])
+        eta, gx, gy = surface_slope(sea, points[:, 0], points[:, 1], t)
+        n = points.shape[0]
+        z_rel, area, wetted, y_b, z_b, waterline, darea = (np.empty(n) for _ in range(7))
+        up = np.empty((n, 2))
+        bc = np.empty((n, 3))
+        radius = float(props.section.breadth) / 2.0  # a Circle: breadth is its diameter
+        kern.circle_immersion(points, frames, np.ascontiguousarray(eta, dtype=float),
+                              np.ascontiguousarray(gx, dtype=float),
+                              np.ascontiguousarray(gy, dtype=float), radius,
+                              z_rel, up, area, wetted, y_b, z_b, waterline, darea, bc)
+        kin = _wetted_kinematics(sea, bc, eta, area > 0.0, t)
+        current = np.asarray(sea.current_velocity(bc[:n_sub, 2]), dtype=float)
+        rho, g = props.rho, props.gravity
+        p_dyn = np.asarray(kin.dynamic_pressure, dtype=float)[n_sub:]
+        end_area = area[n_sub:]
+        pressure = np.where(end_area > 0.0, p_dyn - rho * g * bc[n_sub:, 2], 0.0)
+        s_local = np.empty((n_el, d))
+        m_local = np.empty((n_el, d, d))
+        c_local = np.empty((n_el, d, d))
+        d_local = np.empty((n_el, d, d))
+        kz_columns = np.empty((n_el, d, 2))
+        end_force = np.empty(n_el)
+        fk, diff, drag = (np.empty((n_sub, 3)) for _ in range(3))
+        m4, b4 = np.empty((n_sub, 4, 4)), np.empty((n_sub, 4, 4))
+        section = props.section
+        kern.loads_and_integrals(
+            sub_frame, angle, lay.element, lay.xi, velocity, z_rel[:n_sub], up[:n_sub],
+            area[:n_sub], wetted[:n_sub], y_b[:n_sub], z_b[:n_sub], darea[:n_sub],
+            np.ascontiguousarray(np.asarray(kin.velocity, dtype=float)[:n_sub]),
+            np.ascontiguousarray(np.asarray(kin.acceleration, dtype=float)[:n_sub]),
+            np.ascontiguousarray(current), self.vec_basis, self.mat_basis, self.dof_row,
+            self.vw_pairs, self.uvw_pairs, frame, end_area, pressure,
+            rho, g, section.area, section.breadth, section.height, props.cd_x, props.cd_y,
+            props.cd_z, self.use_table, self.knots, self.cubics, self.rho_cm[0],
+            self.rho_cm[1], not end_pressure, end_pressure,
+            s_local, m_local, c_local, d_local, kz_columns, end_force, fk, diff, drag, m4, b4,
+        )
+        out = {"z_rel": z_rel[:n_sub], "area": area[:n_sub], "sub_frame": sub_frame,
+               "froude_krylov": fk, "diffraction": diff, "drag": drag, "m4": m4, "b4": b4,
+               "end_force": end_force}
+        return s_local, m_local, c_local, d_local, kz_columns, out

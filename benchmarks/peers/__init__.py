@@ -1,0 +1,4 @@
+"""Peer codes that floatline's benchmarks compare against.
+
+Optional: ``pip install -e ".[peers]"``.
+"""

@@ -147,7 +147,6 @@ def loads_and_integrals(
     sub_frame: Any, angle: Any, element: Any, xi: Any, sub_velocity: Any, z_rel: Any, up: Any,
     area: Any, wetted: Any, y_b: Any, z_b: Any, darea: Any, wave_velocity: Any,
     wave_acceleration: Any, current: Any, vec_basis: Any, mat_basis: Any, dof_row: Any,
-    vw_pairs: Any, uvw_pairs: Any,
     # per element (ends a then b for the end pressures)
     frame_el: Any, end_area: Any, end_pressure: Any,
     # section and model constants
@@ -303,16 +302,20 @@ def loads_and_integrals(
                 kz_columns[e, a, 0] += gz * lin0
                 kz_columns[e, a, 1] += gz * lin1
         # a circle has no roll terms: added mass and damping live on the (v, w) rows only
-        for k in range(vw_pairs.shape[0]):
-            a = vw_pairs[k, 0]
-            b = vw_pairs[k, 1]
-            p = mat_basis[s, a, b]
-            m_local[e, a, b] += m4[vw_pairs[k, 2], vw_pairs[k, 3]] * p
-            c_local[e, a, b] += b4[vw_pairs[k, 2], vw_pairs[k, 3]] * p
-        for k in range(uvw_pairs.shape[0]):
-            a = uvw_pairs[k, 0]
-            b = uvw_pairs[k, 1]
-            d_local[e, a, b] += t4[uvw_pairs[k, 2], uvw_pairs[k, 3]] * mat_basis[s, a, b]
+        for a in range(d):
+            ra = dof_row[a]
+            if ra < 0 or ra > 2:
+                continue
+            vw_a = ra >= 1
+            for b in range(d):
+                rb = dof_row[b]
+                if rb < 0 or rb > 2:
+                    continue
+                p = mat_basis[s, a, b]
+                if vw_a and rb >= 1:
+                    m_local[e, a, b] += m4[ra, rb] * p
+                    c_local[e, a, b] += b4[ra, rb] * p
+                d_local[e, a, b] += t4[ra, rb] * p
     for e in range(n_el):
         fa = end_pressure[e] * end_area[e]
         fb = end_pressure[n_el + e] * end_area[n_el + e]

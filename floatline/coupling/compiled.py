@@ -49,9 +49,6 @@ class CircleLinePlan:
         Σ_g N_g[r(a), a] N_g[r(b), b] (the matrix rule of the layout, weights included).
     knots, cubics : the Frank table's Z_rel knots and cubic pieces (n_z − 1, 4, 8), or
         empty arrays with the simplified model.
-    vw_pairs, uvw_pairs : (n, 4) int
-        (a, b, r(a), r(b)) of the DOF pairs on the (v, w) rows (added mass, damping) and on
-        the (u, v, w) rows (drag tangent).
     """
 
     props: HydroProperties
@@ -62,8 +59,6 @@ class CircleLinePlan:
     knots: FloatArray
     cubics: FloatArray
     rho_cm: tuple[float, float]
-    vw_pairs: IntArray
-    uvw_pairs: IntArray
 
     @classmethod
     def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str
@@ -105,15 +100,8 @@ class CircleLinePlan:
         ms = lay.matrix_shape[:, :, rows, cols]  # (n_sub, n_points, d)
         ms = np.where(dof_row >= 0, ms, 0.0)
         mat_basis = np.einsum("sga,sgb->sab", ms, ms)
-
-        def pairs(rows_in: tuple[int, ...]) -> IntArray:
-            dofs = [a for a in range(dof_row.size) if dof_row[a] in rows_in]
-            return np.array([(a, b, dof_row[a], dof_row[b]) for a in dofs for b in dofs],
-                            dtype=np.int64).reshape(-1, 4)
-
         return cls(props, dof_row, np.ascontiguousarray(vec_basis),
-                   np.ascontiguousarray(mat_basis), use_table, knots, cubics, rho_cm,
-                   pairs((1, 2)), pairs((0, 1, 2)))
+                   np.ascontiguousarray(mat_basis), use_table, knots, cubics, rho_cm)
 
     def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any, sea: Any,
               t: float, end_pressure: bool
@@ -169,7 +157,7 @@ class CircleLinePlan:
             np.ascontiguousarray(np.asarray(kin.velocity, dtype=float)[:n_sub]),
             np.ascontiguousarray(np.asarray(kin.acceleration, dtype=float)[:n_sub]),
             np.ascontiguousarray(current), self.vec_basis, self.mat_basis, self.dof_row,
-            self.vw_pairs, self.uvw_pairs, frame, end_area, pressure,
+            frame, end_area, pressure,
             rho, g, section.area, section.breadth, section.height, props.cd_x, props.cd_y,
             props.cd_z, self.use_table, self.knots, self.cubics, self.rho_cm[0],
             self.rho_cm[1], not end_pressure, end_pressure,

@@ -16,8 +16,10 @@ imported; MoorDyn-C has no threads of its own):
 
 60 s simulated. floatline: its model-file layer (``loads_model(...).build()``, ``run_built``),
 Δt = 0.1 s, its default integrator, the simplified load model (Cm = 1, Cd = 1). MoorDyn:
-RK2 at dtM = 1 ms, its largest stable step for these models (2, 3 and 4 ms give NaN at the
-first step; 1 ms and 0.5 ms agree, see the docs), stepped in calls of 0.2 s. The real-time
+RK2 at dtM = 1.5 ms, its largest stable step for these models (2, 3 and 4 ms fail at the
+first step; at 1.5, 1 and 0.5 ms draft, heave and mean fairlead tension agree within 2 %; the
+sway amplitude scatters by ±25 % with dtM at every step tried: the on/off buoyancy below
+makes it erratic), stepped in calls of 0.2 s. The real-time
 factor is simulated time over the CPU time (``time.process_time``) of the time stepping only:
 floatline's static equilibrium and MoorDyn's initial-condition solve are reported apart.
 Medians of ``FLOATLINE_VS_MOORDYN_REPEAT`` (default 3) runs.
@@ -74,7 +76,7 @@ from benchmarks.registry import benchmark
 
 DURATION = 60.0
 FLOATLINE_DT = 0.1
-MOORDYN_DT = float(os.environ.get("FLOATLINE_VS_MOORDYN_DT", "1e-3"))
+MOORDYN_DT = float(os.environ.get("FLOATLINE_VS_MOORDYN_DT", "1.5e-3"))
 OUTPUT_INTERVAL = 0.2
 REPEAT = int(os.environ.get("FLOATLINE_VS_MOORDYN_REPEAT", "3"))
 WINDOW = (30.0, 60.0)

@@ -222,7 +222,11 @@ class _Stepper:
         vel0 = v_n + dt * (1.0 - c_) * acc_n  # vel1 = vel0 + dt c_ acc1
         sv = s.velocity.reshape(-1)
         sa = s.acceleration.reshape(-1)
-        for it in range(1, self.opts.max_iterations + 1):
+        history: list[float] = []
+        limit = self.opts.max_iterations
+        it = 0
+        while it < limit:
+            it += 1
             acc1 = acc0 + c_m * dd
             np.copyto(sa, acc1, where=free)
             np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
@@ -237,6 +241,11 @@ class _Stepper:
             r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
             ref = max(norm(ev.f_ext), norm(ev.f_int), norm(inertia), ev.load_norm)
             res = norm(r)
+            history.append(res)
+            if it == limit and limit == self.opts.max_iterations and _converging(history):
+                # converging steadily (linearly: an inexact tangent, e.g. the secant of
+                # seabed friction): more iterations rather than a halved step
+                limit += self.opts.max_iterations
             if not np.isfinite(res):
                 return False, s, g, it, Norms(res, ref, du_t, du_r)
             # Modified Newton reuses the last step's factorisation for the first iteration of
@@ -272,7 +281,17 @@ class _Stepper:
 
             sysm.apply_increment(s, delta)
 
-        return False, s, g, self.opts.max_iterations, norms
+        return False, s, g, it, norms
+
+
+def _converging(history: list[float], window: int = 5, rate: float = 0.8) -> bool:
+    """The residual fell at every one of the last ``window`` iterations, by at least the
+    factor ``rate`` on average."""
+    if len(history) <= window:
+        return False
+    last = history[-window - 1:]
+    steady = all(b < a for a, b in zip(last[:-1], last[1:], strict=True))
+    return steady and last[-1] <= rate**window * last[0]
 
 
 def initial_acceleration(system: FESystem, state: State, t: float) -> None:

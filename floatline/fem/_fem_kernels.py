@@ -63,6 +63,7 @@ def bar_kernel(
     l0: Any,
     no_comp: Any,
     slack_ratio: float,
+    band: float,
     tangent: bool,
     direction: Any,
     length: Any,
@@ -94,17 +95,26 @@ def bar_kernel(
         ev = (d0 / ln, d1 / ln, d2 / ln)
         for i in range(3):
             direction[e, i] = ev[i]
-        t = ea[e] * (ln / l0[e] - 1.0)
-        sl = no_comp[e] and t < 0.0
+        eps = ln / l0[e] - 1.0
+        t = ea[e] * eps
+        dn = ea[e]  # dN / d(strain)
+        sl = no_comp[e] and eps < 0.0
         slack[e] = sl
         if sl:
             t = 0.0
+            dn = slack_ratio * ea[e]
+        elif no_comp[e] and band > 0.0:
+            if eps < 2.0 * band:
+                t = ea[e] * eps * eps / (4.0 * band)
+                dn = max(ea[e] * eps / (2.0 * band), slack_ratio * ea[e])
+            else:
+                t = ea[e] * (eps - band)
         tension[e] = t
         for i in range(3):
             f[e, i] = -t * ev[i]
             f[e, 3 + i] = t * ev[i]
         if tangent:
-            km = ea[e] / l0[e] * (slack_ratio if sl else 1.0)
+            km = dn / l0[e]
             kg = t / ln
             for i in range(3):
                 for j in range(3):

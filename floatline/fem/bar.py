@@ -6,9 +6,23 @@ Axial force from the engineering strain relative to the *unstretched* length ``l
     N = EA (l / l0 - 1),   f = N e [-1, +1],   e = (x2 - x1) / l
 
 Tangent on the translational DOF of both ends, ``K = [[k, -k], [-k, k]]`` with
-``k = EA/l0 e e^T + N/l (I - e e^T)``. With ``no_compression`` a bar shorter than ``l0``
+``k = dN/dl e e^T + N/l (I - e e^T)``. With ``no_compression`` a bar shorter than ``l0``
 is slack: ``N = 0`` and the material term is replaced by ``slack_ratio * EA/l0``, a small
-stiffness that keeps a fully slack line solvable.
+stiffness that keeps a fully slack line solvable. Both terms are then >= 0: the tangent
+is positive semi-definite whatever the state.
+
+``slack_band`` (a strain ``delta``, default 0) rounds the corner of the no-compression law
+at ``l = l0`` so that the force is continuously differentiable (Newton's iterations then
+converge when a bar hovers at the slack limit, where a kinked law makes them cycle
+between slack and taut)::
+
+    eps = l / l0 - 1
+    N = 0                       eps <= 0          (slack)
+    N = EA eps^2 / (4 delta)    0 < eps < 2 delta
+    N = EA (eps - delta)        eps >= 2 delta
+
+i.e. beyond the band the bar behaves as one of unstretched length ``l0 (1 + delta)``; a
+bar shorter than ``l0`` still carries nothing.
 """
 
 from __future__ import annotations
@@ -69,6 +83,8 @@ class BarElements:
         Slack behaviour: no axial force when shorter than l0.
     slack_ratio : float
         Residual axial stiffness of a slack bar as a fraction of EA/l0 [-].
+    slack_band : float
+        Strain ``delta`` over which a no-compression bar's force law is rounded [-].
     """
 
     def __init__(
@@ -79,6 +95,7 @@ class BarElements:
         unstretched_length: ArrayLike,
         no_compression: ArrayLike = False,
         slack_ratio: float = 1e-6,
+        slack_band: float = 0.0,
     ) -> None:
         conn = np.asarray(connectivity, dtype=np.int64)
         if conn.ndim != 2 or conn.shape[1] != 2:
@@ -101,6 +118,9 @@ class BarElements:
         if not 0.0 <= slack_ratio < 1.0:
             raise ValueError(f"slack_ratio = {slack_ratio!r}: expected in [0, 1)")
         self.slack_ratio = slack_ratio
+        if not (np.isfinite(slack_band) and 0.0 <= slack_band < 0.01):
+            raise ValueError(f"slack_band = {slack_band!r}: expected a strain in [0, 0.01)")
+        self.slack_band = float(slack_band)
         self.dofs = np.concatenate(
             [6 * conn[:, :1] + np.arange(3), 6 * conn[:, 1:] + np.arange(3)], 1
         )
@@ -114,10 +134,26 @@ class BarElements:
         if np.any(l <= 0.0):
             raise CollapsedElementError("a bar element has collapsed to zero length")
         e = d / l[:, None]
-        tension = self.ea * (l / self.length0 - 1.0)
-        slack = self.no_compression & (tension < 0.0)
-        tension = np.where(slack, 0.0, tension)
+        tension, _ = self._law(l)
+        slack = self.no_compression & (l < self.length0)
         return BarKinematics(e, l, self.length0, tension, slack)
+
+    def _law(self, length: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Axial force N and dN/d(strain) of bars of current ``length`` (module docstring)."""
+        eps = length / self.length0 - 1.0
+        n = self.ea * eps
+        dn = self.ea.copy()
+        nc = self.no_compression
+        band = self.slack_band
+        if band > 0.0:
+            inner = nc & (eps > 0.0) & (eps < 2.0 * band)
+            outer = nc & (eps >= 2.0 * band)
+            n = np.where(inner, self.ea * eps**2 / (4.0 * band), n)
+            dn = np.where(inner, np.maximum(self.ea * eps / (2.0 * band),
+                                            self.slack_ratio * self.ea), dn)
+            n = np.where(outer, self.ea * (eps - band), n)
+        slack = nc & (eps < 0.0)
+        return np.where(slack, 0.0, n), np.where(slack, self.slack_ratio * self.ea, dn)
 
     def internal_force(
         self, position: FloatArray, tangent: bool = True, engine: str | None = None
@@ -144,6 +180,7 @@ class BarElements:
                 self.length0,
                 self.no_compression,
                 self.slack_ratio,
+                self.slack_band,
                 tangent,
                 direction,
                 length,
@@ -165,7 +202,7 @@ class BarElements:
             return kin, f, None
         e = kin.direction
         ee = np.einsum("ni,nj->nij", e, e)
-        kmat = np.where(kin.slack, self.slack_ratio, 1.0) * self.ea / self.length0
+        kmat = self._law(kin.length)[1] / self.length0
         k3 = kmat[:, None, None] * ee + (kin.tension / kin.length)[:, None, None] * (np.eye(3) - ee)
         k = np.zeros((self.n, 6, 6))
         k[:, :3, :3] = k3
@@ -187,6 +224,14 @@ class BarElements:
         return out
 
     def strain_energy(self, kin: BarKinematics) -> FloatArray:
-        """Elastic energy ``EA/(2 l0) (l - l0)^2`` per bar (zero when slack) [J]."""
-        ext = kin.length - self.length0
-        return np.where(kin.slack, 0.0, 0.5 * self.ea / self.length0 * ext**2)
+        """Elastic energy ``l0 int N d(eps)`` per bar (zero when slack) [J]:
+        ``EA/(2 l0) (l - l0)^2`` without a slack band."""
+        eps = kin.length / self.length0 - 1.0
+        band = self.slack_band
+        lin = 0.5 * self.ea * eps**2
+        if band > 0.0:
+            inner = self.ea * eps**3 / (12.0 * band)
+            outer = self.ea * (0.5 * (eps - band) ** 2 + band**2 / 6.0)
+            rounded = np.where(eps < 2.0 * band, inner, outer)
+            lin = np.where(self.no_compression, rounded, lin)
+        return np.where(kin.slack, 0.0, lin * self.length0)

@@ -71,6 +71,12 @@ class FlatSeabed:
         rests on the bottom of its section [m]; one value, or one per node.
     static_slip_distance : float
         Slip distance d_s of the static friction law [m] (0: no friction in statics).
+    secant_friction_tangent : bool
+        Dynamic friction enters the effective tangent as its secant ``mu F_n / s I``
+        instead of the exact ``mu F_n (I/s - v v^T/s^3)`` (the force is the same): Newton
+        then converges when a sliding node stops or turns, where the exact tangent,
+        near zero along a saturated slide, overshoots (measured: 22 % of the time steps of
+        a slack-chain model halved with the exact tangent, none with the secant).
     """
 
     depth: float
@@ -79,6 +85,7 @@ class FlatSeabed:
     slip_velocity: float = 0.01
     offset: float | FloatArray = 0.0
     static_slip_distance: float = 1.0
+    secant_friction_tangent: bool = True
 
     def __post_init__(self) -> None:
         off = np.array(self.offset, dtype=float)  # a copy, read-only below
@@ -144,6 +151,12 @@ class FlatSeabed:
                 eye - np.einsum("ni,nj->nij", vt, vt) / (s**2)[:, None, None]
             )
             if velocity is not None:
+                if self.secant_friction_tangent:
+                    # the secant mu F_n / s I: the friction as a viscous force -c(v) v with
+                    # c frozen. Along a fast slide the exact tangent is ~0 (saturated), and a
+                    # Newton step from there overshoots the steep S-curve through v = 0 (a
+                    # sliding node that stops or turns); the secant never does.
+                    dv = (mu * fn / s)[:, None, None] * eye
                 damp[:, :2, :2] = dv
             else:  # static: the same law in the displacement, so its derivative is a stiffness
                 stiff[:, :2, :2] = dv

@@ -123,6 +123,7 @@ class Structure:
         bar_unstretched_length: ArrayLike | None = None,
         bar_no_compression: ArrayLike = False,
         point_mass: ArrayLike | None = None,
+        bar_slack_band: float = 0.0,
     ) -> Structure:
         """Assemble a structure from plain arrays.
 
@@ -145,7 +146,8 @@ class Structure:
                 if bar_unstretched_length is None
                 else bar_unstretched_length
             )
-            bars = BarElements(rc, bar_ea, bar_mass_per_length, l0, bar_no_compression)
+            bars = BarElements(rc, bar_ea, bar_mass_per_length, l0, bar_no_compression,
+                               slack_band=bar_slack_band)
         pm = np.zeros((x.shape[0], 6)) if point_mass is None else np.asarray(point_mass, float)
         return cls(nodes=x, beams=beams, bars=bars, point_mass=pm)
 

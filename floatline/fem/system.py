@@ -459,3 +459,4 @@ class FESystem:
             d = state.displacement(st).reshape(-1)
             e += 0.5 * float(np.sum(self.supports.springs.reshape(-1) * d * d))
         return e
+

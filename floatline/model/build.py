@@ -55,6 +55,9 @@ log = logging.getLogger(__name__)
 CONNECT_TOLERANCE = 1e-3
 #: Elements of a line when neither `elements` nor `element_length` is given.
 DEFAULT_ELEMENTS = 20
+#: Strain over which the no-compression law of mooring bars is rounded at the slack limit
+#: (see floatline.fem.bar).
+BAR_SLACK_BAND = 1e-4
 
 
 @dataclass
@@ -774,7 +777,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
     assert mesh.masses is not None and mesh.forces is not None
     pm[:, :3] = mesh.masses[:, None]
     structure = Structure.build(x, beam_conn, beam_sec, beam_frames, bar_conn, point_mass=pm,
-                                **bar_kw)
+                                bar_slack_band=BAR_SLACK_BAND, **bar_kw)
 
     ramp = ramp_duration(model)
     supports = Supports(mesh.n_node)

@@ -48,7 +48,7 @@ FloatArray = NDArray[np.float64]
 log = logging.getLogger(__name__)
 
 #: High-frequency spectral radius of the default scheme (generalized-alpha), see docs/fem.md.
-DEFAULT_RHO_INF = 0.3
+DEFAULT_RHO_INF = 0.15
 
 
 @dataclass(frozen=True)

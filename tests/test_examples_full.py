@@ -7,8 +7,8 @@ its physics is checked against independent estimates:
 * the static fairlead tension of every mooring line against the closed-form elastic
   catenary with a frictionless touchdown (Irvine 1981) through the same fairlead and
   anchor, with the line's submerged weight per length ``(m - rho A) g``;
-* the mean fairlead tension over the run against that static tension (waves and current
-  move the floater, so a wider tolerance, stated per case);
+* the mean fairlead tension over the second half of the run against the closed-form
+  catenary to the fairlead's mean position (10 %);
 * the heave of every floating (beam) node from its static position against
   ``1.5 * crest + forced heave amplitude`` (a floating line in waves longer than its
   section heaves with the surface; 1.5 leaves room for dynamic amplification near the
@@ -101,10 +101,6 @@ CASES = {
     "pipe_straight_chains": MODELS / "pipe_straight_chains.yaml",
     "pipe_splayed_chains_rx_spring": MODELS / "pipe_splayed_chains_rx_spring.yaml",
 }
-#: tolerance of the mean dynamic fairlead tension against the static one [-]: the floater's
-#: mean offset under wave drift and current changes it (pipe models: slack, soft lines)
-MEAN_TENSION_TOL = {"fish_farm_ring": 0.15, "pipe_4_slack_chains": 0.35,
-                    "pipe_straight_chains": 0.25, "pipe_splayed_chains_rx_spring": 0.35}
 
 
 @pytest.fixture(scope="module", params=list(CASES))
@@ -161,22 +157,37 @@ def test_static_fairlead_tension_is_the_closed_form_catenary(
         span = float(np.hypot(*(x0[node, :2] - anchor[:2])))
         rise = float(x0[node, 2] - anchor[2])
         h, v = touchdown_catenary(span, rise, length, w, ea)
+        # a bar carries the tension of its middle: half an element below the fairlead,
+        # V = V_top - w l_el / 2
+        expected = math.hypot(h, v - 0.5 * w * length / ml.elements)
         # 10-20 bars per line and a seabed that gives way by w / k_n (~0.1 m) leave about
         # 2 %; the current's drag on the line is not in the closed form (a few %)
-        assert ten0[el] == pytest.approx(math.hypot(h, v), rel=0.05), (name, line)
+        assert ten0[el] == pytest.approx(expected, rel=0.05), (name, line)
 
 
-def test_mean_fairlead_tension_stays_near_static(case: tuple[str, Any, xr.Dataset, Any]
-                                                 ) -> None:
+def test_mean_fairlead_tension_is_the_catenary_at_the_mean_position(
+        case: tuple[str, Any, xr.Dataset, Any]) -> None:
+    """Over the second half of the run (after the ramp), the mean fairlead tension of each
+    line against the closed-form catenary to the fairlead's mean position: the floater's
+    mean offset (wave drift, current) is in it; the dynamics (tension is a convex function
+    of the offset) and the line's drag are not. Measured: within 7 % on the fish farm ring,
+    5 % on the pipes; tolerance 10 %."""
     name, model, ds, _ = case
     if not model.spec.mooring_lines:
         pytest.skip("no mooring lines")
     ten = ds["effective_tension"].values
+    x = ds["position"].values
     t = ds["time"].values
-    late = t >= 0.5 * t[-1]  # after the ramp (two periods) and its transient
-    for line, _node, el, _length in _fairleads(model, ds):
-        mean = float(np.mean(ten[late, el]))
-        assert mean == pytest.approx(ten[0, el], rel=MEAN_TENSION_TOL[name]), (name, line)
+    late = t >= 0.5 * t[-1]
+    for ml, (line, node, el, length) in zip(model.spec.mooring_lines, _fairleads(model, ds),
+                                            strict=True):
+        w, ea = _weight(model, ml.section)
+        anchor = np.asarray(ml.anchor, dtype=float)
+        xm = x[late, node].mean(axis=0)
+        h, v = touchdown_catenary(float(np.hypot(*(xm[:2] - anchor[:2]))),
+                                  float(xm[2] - anchor[2]), length, w, ea)
+        expected = math.hypot(h, v - 0.5 * w * length / ml.elements)
+        assert float(np.mean(ten[late, el])) == pytest.approx(expected, rel=0.10), (name, line)
         # a chain carries no compression
         assert float(np.min(ten[:, el])) >= 0.0
 

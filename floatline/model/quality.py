@@ -66,6 +66,7 @@ class RunQuality:
     halved_step_times: set[int] = field(default_factory=set, repr=False)
     jumps: list[tuple[float, str]] = field(default_factory=list)
     not_converged: int = 0
+    interrupted: bool = False
     _last: tuple[float, FloatArray, FloatArray | None] | None = field(default=None, repr=False)
 
     @property
@@ -138,9 +139,16 @@ class RunQuality:
             "quality.speed_bound": self.speed_bound,
             "quality.tension_bound": self.tension_bound,
             "quality.not_converged_steps": self.not_converged,
-            "quality.verdict": "ok" if ok and not self.not_converged else
-            ("not converged" if self.not_converged else "in doubt: " + "; ".join(why)),
+            "quality.verdict": self._verdict_text(ok, why),
         }
+
+
+    def _verdict_text(self, ok: bool, why: list[str]) -> str:
+        if self.not_converged:
+            return "not converged: a time step failed after all its halvings"
+        if self.interrupted:
+            return "interrupted: the run ended with an error"
+        return "ok" if ok else "in doubt: " + "; ".join(why)
 
 
 def speed_scale(built: Any) -> float:

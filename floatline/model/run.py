@@ -470,7 +470,7 @@ def run_built(
             quality.check_output(0.0, state.position, v.get("effective_tension"))
             n_steps = int(round(dyn.duration / dt))
             n_steps = max(n_steps, 1)
-            every = int(round((dyn.output_interval or dt) / dt))
+            every = max(1, int(round((dyn.output_interval or dt) / dt)))
             scheme = time_scheme(dyn)
             dopts = NewtonOptions(max_iterations=dyn.max_iterations,
                                   force_tolerance=dyn.tolerance, modified=dyn.modified_newton)
@@ -534,6 +534,10 @@ def run_built(
             prog.stop()
         elif stop.is_set():
             stopped = True
+    except BaseException:
+        if quality is not None and not quality.not_converged:
+            quality.interrupted = True
+        raise
     finally:
         writer.close()
         if old_handler is not None:

@@ -20,7 +20,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import minimize_scalar
 
 from floatline.hydro2d.contour import Wetting, wet_contour
 from floatline.hydro2d.influence import wave_influence
@@ -75,6 +74,8 @@ def irregular_frequencies(
     Returns them sorted by K; empty for a dry or submerged section (a closed contour has
     none).
     """
+    from scipy.optimize import minimize_scalar  # here: scipy.optimize costs 0.45 s to import
+
     outline = _outline_of(section_or_outline)
     contour = wet_contour(outline, float(z_rel))
     if contour.wetting is not Wetting.PIERCING:

@@ -323,6 +323,11 @@ def run(
                       f"(T = {2 * math.pi / w:.4g} s)", highlight=False)
     for note in built.notes:
         err.print(f"[yellow]warning:[/yellow] {note}", highlight=False)
+    from floatline.fem.engine import kernels_cached
+
+    if not kernels_cached():
+        console.print("compiling the numerical kernels (first run only, about 20 s; numba "
+                      "caches them for later runs) ...", highlight=False)
     bar, hooks = _progress(console, progress and sys.stdout.isatty())
     try:
         result = run_built(built, out, model_text=model.text, progress=hooks)

@@ -16,3 +16,36 @@ import os
 NUMBA_AVAILABLE: bool = (
     importlib.util.find_spec("numba") is not None and os.environ.get("FLOATLINE_NUMBA", "1") != "0"
 )
+
+
+#: Modules whose compiled kernels numba caches on disk (``cache=True``).
+CACHED_KERNEL_MODULES = (
+    "floatline.waves._wave_numba",
+    "floatline.fem._beam_kernel",
+    "floatline.fem._fem_kernels",
+    "floatline.coupling._circle_kernels",
+)
+
+
+def kernels_cached() -> bool:
+    """True when numba's on-disk cache holds every module of :data:`CACHED_KERNEL_MODULES`
+    (an index file ``<module>.<function>-<line>.pyXY.nbi`` next to the module, or anywhere
+    under ``NUMBA_CACHE_DIR``); False means the first run compiles them (about 20 s)."""
+    if not NUMBA_AVAILABLE:
+        return True
+    from pathlib import Path
+
+    root = os.environ.get("NUMBA_CACHE_DIR")
+    for name in CACHED_KERNEL_MODULES:
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.origin is None:
+            continue
+        origin = Path(spec.origin)
+        pattern = f"{origin.stem}.*.nbi"
+        here = origin.parent / "__pycache__"
+        if here.is_dir() and any(here.glob(pattern)):
+            continue
+        if root and any(Path(root).rglob(pattern)):
+            continue
+        return False
+    return True

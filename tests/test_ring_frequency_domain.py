@@ -1,8 +1,9 @@
 """The fish-farm floater ring in small regular waves against its rigid-body heave and pitch.
 
 The ring of ``examples/fish_farm_ring.yaml`` (R = 25 m, D = 0.707 m, 225 kg/m, Frank
-coefficients) is made stiff (EI, GJ 10^12: its lowest out-of-plane ring mode, n = 2, is then 2600 times stiffer than the buoyancy springs) so that it moves as a rigid body, held in the
-plane by soft springs instead of its moorings, in deep water, without drag. The reference is
+coefficients) is made stiff (EI, GJ 10^12: its lowest out-of-plane ring mode, n = 2, is
+then 2600 times stiffer than the buoyancy springs) so that it moves as a rigid body, held
+in the plane by soft springs instead of its moorings, in deep water, without drag. The reference is
 the linear frequency-domain model of the same strip theory for a rigid ring, written here:
 with w(x) = ζ + x ψ the heave of the section at x = R cos φ,
 

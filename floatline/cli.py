@@ -26,6 +26,9 @@ from rich.text import Text
 
 from floatline import __version__
 from floatline.constants import DEFAULTS
+from floatline.model.notices import quiet_library_logger
+
+quiet_library_logger()
 
 app = typer.Typer(
     name="floatline",
@@ -52,7 +55,13 @@ _MAIN_DEPENDENCIES = (
 EXIT_INVALID_MODEL = 2
 EXIT_NOT_CONVERGED = 3
 EXIT_INTERNAL_ERROR = 70
+#: The results file cannot be created: a folder, no write permission, another run writes it.
+EXIT_CANNOT_CREATE = 73
+#: Writing the results failed during the run (disk full, file-size limit).
+EXIT_IO_ERROR = 74
 EXIT_STOPPED = 130
+#: Stopped cleanly by SIGTERM (what batch schedulers send), 128 + 15 as the shell reports it.
+EXIT_TERMINATED = 143
 #: Set to 1 (or use ``floatline --debug``) for the full traceback of an internal error.
 DEBUG_ENV = "FLOATLINE_DEBUG"
 _debug = {"on": False}
@@ -188,14 +197,48 @@ def info() -> None:
     console.print(compute)
 
 
-def _progress(console: Console, enabled: bool) -> tuple[Any, Any]:
-    """A rich progress bar (simulated time, real-time factor, time left) and its hooks."""
+def _progress(console: Console, enabled: bool, log: bool = False,
+              verbose: bool = False) -> tuple[Any, Any]:
+    """Progress hooks: a rich bar on a terminal, else (``log``) a line-oriented log.
+
+    The log prints a line at every tenth of the simulated time, and at least every 30 s of
+    wall time: what a batch job's output file can hold.
+    """
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from floatline.model.run import Progress as Hooks
 
+    def say(text: str) -> None:
+        console.print(text, highlight=False, markup=False)
+
+    def warn(text: str) -> None:
+        Console(stderr=True).print(Text("warning: ", style="yellow") + Text(text),
+                                   highlight=False)
+
+    info = say if verbose or enabled or log else (lambda text: None)
     if not enabled:
-        return None, Hooks(message=lambda text: console.print(text, highlight=False))
+        if not log:
+            return None, Hooks(message=info, warning=warn)
+        state_log: dict[str, float] = {"t0": 0.0, "total": 1.0, "next": 0.0, "wall": 0.0}
+
+        def start_log(total: float) -> None:
+            state_log.update(t0=time.perf_counter(), total=max(total, 1e-12), next=0.0,
+                             wall=time.perf_counter())
+            say(f"dynamic: 0 / {total:.4g} s")
+
+        def update_log(t: float) -> None:
+            now = time.perf_counter()
+            total = state_log["total"]
+            if t < state_log["next"] and now - state_log["wall"] < 30.0 and t < total:
+                return
+            state_log["next"] = (math.floor(10.0 * t / total + 1e-9) + 1) * total / 10.0
+            state_log["wall"] = now
+            wall = max(now - state_log["t0"], 1e-9)
+            left = wall * (total - t) / t if t > 0 else math.nan
+            say(f"dynamic: t = {t:.4g} / {total:.4g} s ({100 * t / total:.0f} %), "
+                f"{t / wall:.3g}x real time, {left:.0f} s left")
+
+        return None, Hooks(start=start_log, update=update_log, message=info, warning=warn)
     bar = Progress(
         TextColumn("[bold]dynamic"),
         BarColumn(),
@@ -224,12 +267,39 @@ def _progress(console: Console, enabled: bool) -> tuple[Any, Any]:
     def stop() -> None:
         bar.stop()
 
-    hooks = Hooks(start=start, update=update, stop=stop,
-                  message=lambda text: console.print(text, highlight=False))
+    hooks = Hooks(start=start, update=update, stop=stop, message=say, warning=warn)
     return bar, hooks
 
 
-def _load(model_file: Path, err: Console) -> Any:
+def _check_output(out: Path, err: Console) -> None:
+    """Refuse, before anything is computed, a results path that cannot be written."""
+    from floatline.results.lock import is_being_written
+
+    problem = None
+    if out.is_dir():
+        problem = (f"-o {out} is a folder: expected the path of a results file, e.g. "
+                   f"{out / 'run.nc'}")
+    else:
+        parent = out.parent if str(out.parent) else Path(".")
+        existing = parent
+        while not existing.exists() and existing != existing.parent:
+            existing = existing.parent
+        if existing.exists() and not existing.is_dir():
+            problem = f"-o {out}: {existing} is a file, not a folder"
+        elif not os.access(existing, os.W_OK | os.X_OK):
+            problem = (f"-o {out}: the folder {existing} is not writable: expected a folder "
+                       "you may write in")
+        else:
+            writer = is_being_written(out)
+            if writer is not None:
+                problem = (f"-o {out} is being written by {writer}: expected one run per "
+                           "results file; choose another -o, or wait for that run to end")
+    if problem is not None:
+        err.print(Text("error: ", style="red") + Text(problem), highlight=False)
+        raise typer.Exit(EXIT_CANNOT_CREATE)
+
+
+def _load(model_file: Path, err: Console, quiet: bool = False) -> Any:
     """The checked model, its warnings printed; exit 2 with the problems if it is invalid."""
     from floatline.model import ModelFileError, load_model
 
@@ -247,8 +317,9 @@ def _load(model_file: Path, err: Console) -> Any:
                   + Text(f"cannot read the model file {model_file}: {exc.strerror or exc}"),
                   highlight=False)
         raise typer.Exit(EXIT_INVALID_MODEL) from None
-    for w in model.warnings:
-        err.print(Text("warning: ", style="yellow") + Text(str(w)), highlight=False)
+    if not quiet:
+        for w in model.warnings:
+            err.print(Text("warning: ", style="yellow") + Text(str(w)), highlight=False)
     return model
 
 
@@ -284,6 +355,27 @@ def check(
                     highlight=False)
 
 
+QuietOption = Annotated[bool, typer.Option(
+    "--quiet", "-q", help="Only errors and the closing line (warnings are counted).")]
+VerboseOption = Annotated[bool, typer.Option(
+    "--verbose", "-v", help="Every step of the run: static iterations, eigen periods, notes.")]
+
+
+def summary_table(title: str, rows: list[tuple[str, ...]]) -> Table:
+    """The summary of a run: one row per quantity and line (or support point)."""
+    table = Table(title=title)
+    for name in ("quantity", "line / point", "min", "max", "unit"):
+        table.add_column(name)
+    last = None
+    for row in rows:
+        quantity, where, *rest = row
+        if last is not None and where != last:
+            table.add_section()
+        last = where
+        table.add_row(Text(quantity), Text(where), *(Text(c) for c in rest))
+    return table
+
+
 @app.command()
 @_reported
 def run(
@@ -296,16 +388,25 @@ def run(
         "--cache-dir",
         help="Frank table cache (default $FLOATLINE_CACHE or ~/.cache/floatline).")] = None,
     progress: Annotated[bool, typer.Option(
-        "--progress/--no-progress", help="Progress bar.")] = True,
+        "--progress/--no-progress",
+        help="Progress bar on a terminal, a progress log line by line otherwise.")] = True,
+    quiet: QuietOption = False,
+    verbose: VerboseOption = False,
 ) -> None:
-    """Check the model, static equilibrium, then the dynamic run; results written as they come."""
+    """Check the model, static equilibrium, then the dynamic run; results written as they come.
+
+    Exit codes: 0 done, 2 invalid model file, 3 not converged or in doubt, 73 the results
+    file cannot be created, 74 writing it failed (disk full), 130 stopped by Ctrl-C,
+    143 stopped by SIGTERM; the file keeps every step written before.
+    """
     from floatline.analysis import ConvergenceError
     from floatline.model.checks import explain_convergence
     from floatline.model.run import run_built
+    from floatline.results import ResultsFileBusy, ResultsWriteError
 
-    console = Console(stderr=False)
+    console = Console(stderr=False, width=None if sys.stdout.isatty() else 120)
     err = Console(stderr=True)
-    model = _load(model_file, err)
+    model = _load(model_file, err, quiet=quiet)
     if duration is not None:
         dyn = model.spec.analysis.dynamic
         if dyn is None or not (math.isfinite(duration) and duration >= dyn.time_step):
@@ -314,46 +415,72 @@ def run(
             raise typer.Exit(EXIT_INVALID_MODEL)
         dyn.duration = duration
     out = output if output is not None else Path(f"{model_file.stem}.nc")
+    _check_output(out, err)
+
+    def say(text: str) -> None:
+        if not quiet:
+            console.print(text, highlight=False, markup=False)
+
     m = model.mesh
-    console.print(f"[bold]{model.name}[/bold]: {len(m.lines)} lines, {m.n_node} nodes "
-                  f"-> {out}", highlight=False)
-    built = model.build(cache_dir)
-    for name, w in built.frank_omega.items():
-        console.print(f"Frank table of {name!r} at omega = {w:.4g} rad/s "
-                      f"(T = {2 * math.pi / w:.4g} s)", highlight=False)
-    for note in built.notes:
-        err.print(f"[yellow]warning:[/yellow] {note}", highlight=False)
+    say(f"{model.name}: {len(m.lines)} lines, {m.n_node} nodes -> {out}")
     from floatline.fem.engine import kernels_cached
 
     if not kernels_cached():
-        console.print("compiling the numerical kernels (first run only, about 20 s; numba "
-                      "caches them for later runs) ...", highlight=False)
-    bar, hooks = _progress(console, progress and sys.stdout.isatty())
+        say("compiling the numerical kernels (first run only, about 20 s; numba caches them "
+            "for later runs) ...")
+    built = model.build(cache_dir)
+    if verbose:
+        for name, w in built.frank_omega.items():
+            say(f"Frank table of {name!r} at omega = {w:.4g} rad/s (T = {2 * math.pi / w:.4g} s)")
+    if not quiet:
+        for note in built.notes:
+            err.print(Text("warning: ", style="yellow") + Text(str(note)), highlight=False)
+    on_terminal = sys.stdout.isatty()
+    bar, hooks = _progress(console, progress and on_terminal and not quiet,
+                           log=progress and not on_terminal and not quiet, verbose=verbose)
+    if quiet:
+        hooks.warning = lambda text: None
     try:
-        result = run_built(built, out, model_text=model.text, progress=hooks)
+        result = run_built(built, out, model_text=model.text, progress=hooks,
+                           model_warnings=[str(w) for w in model.warnings])
     except ConvergenceError as exc:
         if bar is not None:
             bar.stop()
         err.print(Text("the analysis did not converge: ", style="red")
                   + Text(explain_convergence(str(exc), model.spec)), highlight=False)
-        err.print(f"the results up to that point are in {out}", highlight=False)
+        err.print(f"the results up to that point are in {out}", highlight=False, markup=False)
         raise typer.Exit(EXIT_NOT_CONVERGED) from None
-    table = Table(title=f"{model.name}: extremes over t = 0 ... {result.t_end:.4g} s")
-    table.add_column("quantity")
-    table.add_column("min")
-    table.add_column("max")
-    table.add_column("unit")
-    for row in result.summary_rows():
-        table.add_row(*row)
-    console.print(table)
+    except ResultsFileBusy as exc:
+        err.print(Text("error: ", style="red") + Text(str(exc)), highlight=False)
+        raise typer.Exit(EXIT_CANNOT_CREATE) from None
+    except ResultsWriteError as exc:
+        if bar is not None:
+            bar.stop()
+        err.print(Text("error: ", style="red") + Text(str(exc)), highlight=False)
+        raise typer.Exit(EXIT_IO_ERROR) from None
+    except (PermissionError, IsADirectoryError) as exc:
+        err.print(Text("error: ", style="red")
+                  + Text(f"cannot write the results file {out}: {exc}"), highlight=False)
+        raise typer.Exit(EXIT_CANNOT_CREATE) from None
+    if not quiet:
+        console.print(summary_table(
+            f"{model.name}: extremes over t = 0 ... {result.t_end:.4g} s, each as value @ "
+            "time, arc length along its line; motions and rotations from the static "
+            "equilibrium",
+            result.summary_rows()))
     speed = ""
     if result.dynamic_steps and result.wall_time > 0:
         speed = f", {result.t_end / result.wall_time:.3g}x real time"
+    n_warn = len(result.warnings)
+    warned = f", {n_warn} warning{'s' if n_warn != 1 else ''}" if n_warn else ""
     console.print(f"{result.steps_written} output steps in {out} "
-                  f"({result.wall_time:.1f} s wall in all{speed})", highlight=False)
+                  f"({result.wall_time:.1f} s wall in all{speed}{warned})", highlight=False,
+                  markup=False)
     if result.stopped:
-        console.print(f"stopped on request at t = {result.t_end:.4g} s", highlight=False)
-        raise typer.Exit(EXIT_STOPPED)
+        by = "SIGTERM" if result.stop_signal == "SIGTERM" else "request"
+        console.print(f"stopped on {by} at t = {result.t_end:.4g} s; the file is closed and "
+                      f"keeps all {result.steps_written} output steps", highlight=False)
+        raise typer.Exit(EXIT_TERMINATED if result.stop_signal == "SIGTERM" else EXIT_STOPPED)
 
 
 @app.command()

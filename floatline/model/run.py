@@ -2,8 +2,9 @@
 
 Every output step goes through :class:`floatline.results.ResultsWriter` (crash-safe netCDF4):
 a SIGKILL at any moment leaves a file that :func:`floatline.results.open_results` reads with
-every step flushed before it. Ctrl-C (SIGINT) asks the run to stop; it stops at the end of
-the time step in hand, writes it and closes the file normally. The time stepping is done in
+every step flushed before it. Ctrl-C (SIGINT) and SIGTERM (what batch schedulers send) ask the
+run to stop; it stops at the end of the time step in hand, writes it and closes the file
+normally. The time stepping is done in
 chunks of a bounded number of steps, so memory does not grow with the duration.
 
 Output variables: :data:`VARIABLE_INFO` (dimensions after ``time``, units, meaning); the
@@ -28,7 +29,8 @@ from numpy.typing import NDArray
 
 from floatline.analysis import ConvergenceError
 from floatline.model.build import BuiltModel
-from floatline.results.writer import update_attributes
+from floatline.model.notices import WarningLog
+from floatline.results.writer import update_attributes, write_modes
 
 FloatArray = NDArray[np.float64]
 
@@ -48,6 +50,14 @@ VARIABLE_INFO: dict[str, tuple[tuple[str, ...], str, str]] = {
     "hydro_force": (("element", "term", "component"), "N",
                     "hydrodynamic force on the element per load term (global axes)"),
     "wave_elevation": (("node",), "m", "wave elevation at the nodes' (X, Y)"),
+    "rotation": (("node", "angle"), "deg",
+                 "node rotation from static equilibrium: roll, pitch and yaw about the line's "
+                 "static axes (tangent, across, vertical)"),
+    "shear_force": (("element",), "N", "largest shear force of the element (beams)"),
+    "reaction": (("support", "force_component"), "N",
+                 "force (fx, fy, fz [N]) and moment (mx, my, mz [N m]) applied to the "
+                 "structure at supports, anchors, springs, forced-motion nodes and fairleads"),
+    "seabed_contact": (("node", "component"), "N", "force of the seabed on the node"),
 }
 HYDRO_VARIABLES = ("z_rel", "immersed_area", "hydro_force")
 
@@ -58,21 +68,60 @@ class StopRequested(Exception):
 
 @dataclass
 class Extremes:
-    """Running extremes of the quantities of the summary table."""
+    """Running extremes of the quantities of the summary table, per line or support point.
 
-    values: dict[str, list[float]] = field(default_factory=dict)
+    ``values[(quantity, where)]`` is ``[min, t_min, max, t_max, at_min, at_max]`` with
+    ``at_*`` the arc length [m] along the line where the extreme occurred (NaN for a
+    support point).
+    """
 
-    def update(self, name: str, lo: float, hi: float, t: float) -> None:
-        if not (math.isfinite(lo) or math.isfinite(hi)):
+    values: dict[tuple[str, str], list[float]] = field(default_factory=dict)
+
+    def update(self, name: str, where: str, a: FloatArray, t: float,
+               s: FloatArray | None = None) -> None:
+        """Fold the values ``a`` (at arc lengths ``s``) of one step into the extremes."""
+        a = np.asarray(a, dtype=float).reshape(-1)
+        ok = np.isfinite(a)
+        if not ok.any():
             return
-        cur = self.values.get(name)
+        idx = np.flatnonzero(ok)
+        i_lo = int(idx[np.argmin(a[idx])])
+        i_hi = int(idx[np.argmax(a[idx])])
+        at = (lambda i: float(s[i])) if s is not None else (lambda i: math.nan)
+        lo, hi = float(a[i_lo]), float(a[i_hi])
+        cur = self.values.get((name, where))
         if cur is None:
-            self.values[name] = [lo, t, hi, t]
+            self.values[(name, where)] = [lo, t, hi, t, at(i_lo), at(i_hi)]
             return
         if lo < cur[0]:
-            cur[0], cur[1] = lo, t
+            cur[0], cur[1], cur[4] = lo, t, at(i_lo)
         if hi > cur[2]:
-            cur[2], cur[3] = hi, t
+            cur[2], cur[3], cur[5] = hi, t, at(i_hi)
+
+
+#: Summary quantities: key -> (label, unit, scale from the file's units).
+SUMMARY_QUANTITIES: dict[str, tuple[str, str, float]] = {
+    "effective_tension": ("effective tension", "kN", 1e-3),
+    "bending_moment": ("bending moment", "kN m", 1e-3),
+    "curvature": ("curvature", "1/m", 1.0),
+    "shear_force": ("shear force", "kN", 1e-3),
+    "displacement_x": ("motion x (from static)", "m", 1.0),
+    "displacement_y": ("motion y (from static)", "m", 1.0),
+    "displacement_z": ("motion z (from static)", "m", 1.0),
+    "roll": ("roll (from static)", "deg", 1.0),
+    "pitch": ("pitch (from static)", "deg", 1.0),
+    "yaw": ("yaw (from static)", "deg", 1.0),
+    "z_rel": ("Z_rel", "m", 1.0),
+    "seabed_contact": ("seabed contact force", "kN", 1e-3),
+    "reaction_h": ("reaction, horizontal", "kN", 1e-3),
+    "reaction_v": ("reaction, vertical", "kN", 1e-3),
+}
+
+
+def _cell(x: float, t: float, at: float) -> str:
+    """A summary cell: the value, its time and (for a line) its arc length."""
+    where = f", {at:.4g} m" if math.isfinite(at) else ""
+    return f"{x:.4g} @ {t:.4g} s{where}"
 
 
 @dataclass
@@ -88,37 +137,81 @@ class RunResult:
     extremes: Extremes
     dynamic_steps: int = 0
     quality: Any = None
+    #: The signal that stopped the run ("SIGINT", "SIGTERM"), None if it ran to its end.
+    stop_signal: str | None = None
+    #: Every warning of the model and the run, once each, in the order they came.
+    warnings: list[str] = field(default_factory=list)
+    #: Natural modes about the static equilibrium (analysis.eigen), or None.
+    modes: Any = None
 
-    def summary_rows(self) -> list[tuple[str, str, str, str]]:
-        """(quantity, min (at t), max (at t), unit) rows."""
-        labels = {
-            "effective_tension": ("effective tension", "kN", 1e-3),
-            "curvature": ("curvature", "1/m", 1.0),
-            "bending_moment": ("bending moment", "kN m", 1e-3),
-            "displacement_x": ("motion x (from static)", "m", 1.0),
-            "displacement_y": ("motion y (from static)", "m", 1.0),
-            "displacement_z": ("motion z (from static)", "m", 1.0),
-            "z_rel": ("Z_rel, floating lines", "m", 1.0),
-        }
+    def summary_rows(self) -> list[tuple[str, str, str, str, str]]:
+        """(quantity, line or support point, min, max, unit) rows.
+
+        Each extreme is written ``value @ t s, s m``: the time and (on a line) the arc
+        length along that line where it occurred.
+        """
         rows = []
-        for key, (label, unit, scale) in labels.items():
-            v = self.extremes.values.get(key)
-            if v is None:
-                continue
-            rows.append((label, f"{v[0] * scale:.4g} (t = {v[1]:.4g} s)",
-                         f"{v[2] * scale:.4g} (t = {v[3]:.4g} s)", unit))
+        order = list(SUMMARY_QUANTITIES)
+        keys = sorted(self.extremes.values, key=lambda k: (order.index(k[0]), ))
+        by_where: dict[str, list[tuple[str, str]]] = {}
+        for key in keys:
+            by_where.setdefault(key[1], []).append(key)
+        for where, group in by_where.items():
+            for key in group:
+                label, unit, scale = SUMMARY_QUANTITIES[key[0]]
+                v = self.extremes.values[key]
+                if key[0] == "seabed_contact" and v[0] == 0.0 and v[2] == 0.0:
+                    continue  # the line never touches the seabed
+
+                rows.append((label, where, _cell(v[0] * scale, v[1], v[4]),
+                             _cell(v[2] * scale, v[3], v[5]), unit))
         q = self.quality
         if q is not None:
-            rows.append(("time steps halved", "", f"{q.halved_steps} of {q.steps} "
+            rows.append(("time steps halved", "", "", f"{q.halved_steps} of {q.steps} "
                          f"({q.halvings} halvings)", "steps"))
-            rows.append(("implausible jumps", "", f"{len(q.jumps)}", "output steps"))
+            rows.append(("implausible jumps", "", "", f"{len(q.jumps)}", "output steps"))
+        rows.append(("warnings", "", "", f"{len(self.warnings)}", ""))
+        if self.modes is not None:
+            shown = ", ".join(f"{p:.4g}" for p in self.modes.period[:5])
+            rows.append(("natural periods (lowest)", "", "", shown, "s"))
         return rows
+
+
+@dataclass(frozen=True)
+class LineIndex:
+    """Where a line's nodes and elements are in the results file, and their arc lengths."""
+
+    name: str
+    kind: str
+    nodes: NDArray[np.int64]
+    node_arc: FloatArray
+    elements: slice
+    element_arc: FloatArray
+
+
+def line_indices(built: BuiltModel) -> list[LineIndex]:
+    """Every line's nodes, elements (in the file's order: beam lines, then bar lines) and arc
+    lengths along the line itself, from 0 at its first node (model-file geometry)."""
+    x0 = built.mesh.positions
+    out = []
+    k = 0
+    for ln in built.beam_lines + built.bar_lines:
+        seg = np.linalg.norm(x0[ln.elements[:, 1]] - x0[ln.elements[:, 0]], axis=1)
+        s = np.concatenate([[0.0], np.cumsum(seg)])
+        n_el = len(ln.elements)
+        nodes = np.asarray(ln.nodes, dtype=np.int64)
+        out.append(LineIndex(ln.name, ln.kind, nodes, s[: len(nodes)],
+                             slice(k, k + n_el), 0.5 * (s[:-1] + s[1:])))
+        k += n_el
+    return out
 
 
 class Output:
     """The layout of the results file and the per-step values of a built model."""
 
     def __init__(self, built: BuiltModel, variables: list[str], precision: str) -> None:
+        from floatline.model.response import SupportPoints
+
         self.built = built
         st = built.structure
         self.n_beam = st.beams.n if st.beams is not None else 0
@@ -130,18 +223,38 @@ class Output:
         self.beam_subs = np.concatenate(
             [np.full(s.layout.n_sub, s.kind == "beam") for s in self.sets]
         ) if self.sets else np.zeros(0, dtype=bool)
+        self.lines = line_indices(built)
+        self.supports = SupportPoints(built)
         names = list(dict.fromkeys(variables))
         if self.n_sub == 0:
             names = [v for v in names if v not in ("z_rel", "immersed_area")]
         if cp is None:
             names = [v for v in names if v != "hydro_force"]
+        if built.system.seabed is None:
+            names = [v for v in names if v != "seabed_contact"]
+        if not len(self.supports):
+            names = [v for v in names if v != "reaction"]
+        if self.n_beam == 0:
+            names = [v for v in names if v not in ("rotation", "shear_force")]
         self.names = names
         self.precision = precision
         self.static_position: FloatArray | None = None
+        self.static_rotation: FloatArray | None = None
+        self.frames: FloatArray | None = None
+        self.sub_arc = np.zeros(0)
+
+    def set_static(self, state: Any) -> None:
+        """Take ``state`` as the static equilibrium: the reference of motions and rotations."""
+        from floatline.model.response import line_frames
+
+        self.static_position = state.position.copy()
+        self.static_rotation = state.rotation.copy()
+        self.frames = line_frames(self.built, self.static_position)
 
     # ------------------------------------------------------------------ file layout
     def layout(self) -> dict[str, Any]:
         from floatline.coupling import TERMS
+        from floatline.model.response import ANGLES, FORCE_COMPONENTS
 
         b = self.built
         mesh = b.mesh
@@ -152,27 +265,25 @@ class Output:
             "component": np.array(["x", "y", "z"]),
             "term": np.array(list(TERMS)),
             "end": 2,
+            "angle": np.array(list(ANGLES)),
+            "force_component": np.array(list(FORCE_COMPONENTS)),
         }
+        if len(self.supports):
+            coords["support"] = np.arange(len(self.supports))
         if self.n_sub:
             coords["sub_element"] = np.arange(self.n_sub)
         lines = b.beam_lines + b.bar_lines
         el_line = np.concatenate([[ln.name] * len(ln.elements) for ln in lines])
         el_kind = np.concatenate([[ln.kind] * len(ln.elements) for ln in lines])
         conn = np.vstack([ln.elements for ln in lines])
-        # arc length along the structure, line after line (in the order of the file)
+        # arc length along each line, from 0 at its first node; a node shared by two lines
+        # (a fairlead) has the arc length of the line it belongs to (node_line)
         node_arc = np.full(mesh.n_node, np.nan)
         el_arc = np.zeros(self.n_el)
-        offset = 0.0
-        order = {id(ln): k for k, ln in enumerate(lines)}
-        starts = np.cumsum([0] + [len(ln.elements) for ln in lines])
-        for ln in mesh.lines:
-            seg = np.linalg.norm(x0[ln.elements[:, 1]] - x0[ln.elements[:, 0]], axis=1)
-            s = offset + np.concatenate([[0.0], np.cumsum(seg)])
-            fresh = np.isnan(node_arc[ln.nodes])
-            node_arc[ln.nodes[fresh]] = s[: len(ln.nodes)][fresh]
-            k = order[id(ln)]
-            el_arc[starts[k]:starts[k + 1]] = 0.5 * (s[:-1] + s[1:])
-            offset = float(s[-1])
+        for li in self.lines:
+            own = np.array([mesh.node_line[n] == li.name for n in li.nodes])
+            node_arc[li.nodes[own]] = li.node_arc[own]
+            el_arc[li.elements] = li.element_arc
         static: dict[str, Any] = {
             "initial_position": (("node", "component"), x0, {"units": "m",
                                  "long_name": "node position of the model file"}),
@@ -184,32 +295,49 @@ class Output:
             "node_index": (("node",), np.array(mesh.node_index, dtype=np.int64),
                            {"long_name": "node index along its line"}),
             "node_arc_length": (("node",), node_arc, {"units": "m",
-                                "long_name": "arc length along the structure"}),
+                                "long_name": "arc length along the node's line"}),
             "element_line": (("element",), el_line.astype(str)),
             "element_kind": (("element",), el_kind.astype(str)),
             "element_arc_length": (("element",), el_arc, {"units": "m",
-                                   "long_name": "arc length of the element mid-point"}),
+                                   "long_name": "arc length of the element mid-point "
+                                   "along its line"}),
         }
+        if len(self.supports):
+            pts = self.supports.points
+            aux["support_label"] = (("support",), np.array([p.label for p in pts]))
+            aux["support_kind"] = (("support",), np.array([p.kind for p in pts]))
+            aux["support_node"] = (("support",), np.array([p.node for p in pts], np.int64),
+                                   {"long_name": "node of the support point"})
+            aux["support_line"] = (("support",), np.array([p.line for p in pts]))
         if self.n_sub:
             sub_el = np.concatenate([s.layout.element + (0 if s.kind == "beam" else self.n_beam)
                                      for s in self.sets])
             xi = np.concatenate([s.layout.xi for s in self.sets])
             l0 = np.linalg.norm(x0[conn[sub_el, 1]] - x0[conn[sub_el, 0]], axis=1)
+            self.sub_arc = el_arc[sub_el] + (xi - 0.5) * l0
+            self.sub_line = el_line[sub_el]
             aux["sub_element_element"] = (("sub_element",), sub_el.astype(np.int64),
                                           {"long_name": "element of the sub-element"})
+            aux["sub_element_line"] = (("sub_element",), self.sub_line.astype(str))
             aux["sub_element_arc_length"] = (
-                ("sub_element",), el_arc[sub_el] + (xi - 0.5) * l0,
-                {"units": "m", "long_name": "arc length of the sub-element mid-point"})
+                ("sub_element",), self.sub_arc,
+                {"units": "m", "long_name": "arc length of the sub-element mid-point along "
+                 "its line"})
         from floatline.results import VariableSpec
 
         specs = []
         for name in self.names:
             dims, units, long_name = VARIABLE_INFO[name]
-            specs.append(VariableSpec(name, dims, units, long_name, self.precision))
+            attrs: dict[str, Any] = {}
+            if name == "reaction":
+                attrs["units_of_moments"] = "N m"
+            if name == "displacement":
+                attrs["reference"] = "static equilibrium (the output step at t = 0)"
+            specs.append(VariableSpec(name, dims, units, long_name, self.precision, attrs))
         return {"coords": coords, "variables": specs, "static": static, "aux_coords": aux}
 
     # ------------------------------------------------------------------ values
-    def values(self, state: Any, t: float) -> dict[str, FloatArray]:
+    def values(self, state: Any, t: float, static: bool = False) -> dict[str, FloatArray]:
         from floatline.fem import section_forces
 
         b = self.built
@@ -223,11 +351,13 @@ class Output:
             out["displacement"] = state.position - ref
         if "velocity" in need:
             out["velocity"] = state.velocity[:, :3]
-        if need & {"effective_tension", "curvature", "bending_moment", "torsion"}:
+        if need & {"effective_tension", "curvature", "bending_moment", "torsion",
+                   "shear_force"}:
             ten = np.full(self.n_el, np.nan)
             curv = np.full(self.n_el, np.nan)
             mom = np.full(self.n_el, np.nan)
             tor = np.full(self.n_el, np.nan)
+            shear = np.full(self.n_el, np.nan)
             if self.n_beam:
                 kin = state.beam if state.beam is not None else st.beams.kinematics(
                     state.position, state.rotation)
@@ -236,11 +366,13 @@ class Output:
                 curv[: self.n_beam] = np.max(np.hypot(f.curvature_y, f.curvature_z), axis=1)
                 mom[: self.n_beam] = np.max(np.hypot(f.moment_y, f.moment_z), axis=1)
                 tor[: self.n_beam] = f.torsion
+                shear[: self.n_beam] = np.hypot(f.shear_y, f.shear_z)
             if self.n_bar:
                 kb = state.bar if state.bar is not None else st.bars.kinematics(state.position)
                 ten[self.n_beam:] = kb.tension
             for name, arr in (("effective_tension", ten), ("curvature", curv),
-                              ("bending_moment", mom), ("torsion", tor)):
+                              ("bending_moment", mom), ("torsion", tor),
+                              ("shear_force", shear)):
                 if name in need:
                     out[name] = arr
         cp = b.coupling
@@ -268,29 +400,48 @@ class Output:
         if "wave_elevation" in need:
             out["wave_elevation"] = b.sea.elevation(state.position[:, 0], state.position[:, 1],
                                                     t)
+        if "rotation" in need:
+            from floatline.model.response import rotation_angles
+
+            ref_r = self.static_rotation if self.static_rotation is not None else \
+                state.rotation
+            frames = self.frames if self.frames is not None else np.broadcast_to(
+                np.eye(3), (st.n_node, 3, 3))
+            out["rotation"] = rotation_angles(state.rotation, ref_r, frames,
+                                              st.rotation_free)
+        if "seabed_contact" in need:
+            from floatline.model.response import seabed_contact
+
+            out["seabed_contact"] = seabed_contact(b.system, state, static)
+        if "reaction" in need:
+            out["reaction"] = self.supports.reactions(b.system, state, t, static)
         return out
 
     def track(self, ex: Extremes, v: dict[str, FloatArray], state: Any, t: float) -> None:
         """Update the running extremes of the summary with one step (NaN ignored)."""
-
-        def rng(a: FloatArray) -> tuple[float, float]:
-            if a.size == 0:
-                return math.nan, math.nan
-            return float(np.fmin.reduce(a, axis=None)), float(np.fmax.reduce(a, axis=None))
-
-        for name in ("effective_tension", "curvature", "bending_moment"):
-            if name in v:
-                ex.update(name, *rng(v[name]), t)
-        if "z_rel" in v:
-            # the immersion range of the floating (beam) lines; cables hang deep
-            ex.update("z_rel", *rng(v["z_rel"][self.beam_subs]), t)
-        ref = self.static_position
-        if ref is not None:
-            d = state.position - ref
-            lo = np.fmin.reduce(d, axis=0)
-            hi = np.fmax.reduce(d, axis=0)
-            for k, c in enumerate("xyz"):
-                ex.update(f"displacement_{c}", float(lo[k]), float(hi[k]), t)
+        for li in self.lines:
+            el = li.elements
+            for name in ("effective_tension", "curvature", "bending_moment", "shear_force"):
+                if name in v:
+                    ex.update(name, li.name, v[name][el], t, li.element_arc)
+            if self.static_position is not None:
+                d = state.position[li.nodes] - self.static_position[li.nodes]
+                for k, c in enumerate("xyz"):
+                    ex.update(f"displacement_{c}", li.name, d[:, k], t, li.node_arc)
+            if "rotation" in v and li.kind == "beam":
+                for k, angle in enumerate(("roll", "pitch", "yaw")):
+                    ex.update(angle, li.name, v["rotation"][li.nodes, k], t, li.node_arc)
+            if "seabed_contact" in v:
+                ex.update("seabed_contact", li.name,
+                          np.linalg.norm(v["seabed_contact"][li.nodes], axis=1), t, li.node_arc)
+            if "z_rel" in v and li.kind == "beam" and self.sub_arc.size:
+                mine = self.sub_line == li.name
+                ex.update("z_rel", li.name, v["z_rel"][mine], t, self.sub_arc[mine])
+        if "reaction" in v:
+            r = v["reaction"]
+            for i, p in enumerate(self.supports.points):
+                ex.update("reaction_h", p.label, np.hypot(r[i, 0:1], r[i, 1:2]), t)
+                ex.update("reaction_v", p.label, r[i, 2:3], t)
 
 
 @dataclass
@@ -301,6 +452,13 @@ class Progress:
     update: Callable[[float], None] = lambda t: None
     stop: Callable[[], None] = lambda: None
     message: Callable[[str], None] = lambda text: None
+    #: Called once for each warning of the run, as it comes; None: each is re-issued as a
+    #: Python warning (:class:`RunWarning`) when the run ends.
+    warning: Callable[[str], None] | None = None
+
+
+class RunWarning(UserWarning):
+    """A warning of a run (validity limits, halved steps), issued once each."""
 
 
 def _static(built: BuiltModel, n_steps: int, options: Any) -> Any:
@@ -336,6 +494,14 @@ def _static(built: BuiltModel, n_steps: int, options: Any) -> Any:
                                first.state, (0.0,), t=0.0, options=options, start_scale=1.0)
     final.iterations = first.iterations + final.iterations
     return final
+
+
+def natural_modes_of(built: BuiltModel, state: Any, n_modes: int) -> Any:
+    """The ``n_modes`` lowest natural modes about ``state`` (at most the free DOF less one)."""
+    from floatline.analysis.eigen import natural_modes
+
+    n_free = int(np.count_nonzero(built.system.free))
+    return natural_modes(built.system, state, max(1, min(n_modes, n_free - 1)))
 
 
 class AccuracyWarning(UserWarning):
@@ -379,7 +545,14 @@ def time_scheme(dyn: Any) -> Any:
         return _dyn.TimeScheme.generalized_alpha(_dyn.DEFAULT_RHO_INF)
     if spec.type == "hht":
         return _dyn.TimeScheme.hht(spec.alpha)
+    if spec.type == "generalized_alpha":
+        return _dyn.TimeScheme.generalized_alpha(spec.rho_inf)
     return _dyn.TimeScheme.newmark()
+
+
+def stop_signal_name(names: list[str]) -> str | None:
+    """The first stop signal received, or None."""
+    return names[0] if names else None
 
 
 def run_built(
@@ -390,6 +563,7 @@ def run_built(
     progress: Progress | None = None,
     overwrite: bool = True,
     handle_sigint: bool = True,
+    model_warnings: list[str] | None = None,
 ) -> RunResult:
     """Static equilibrium then (if the model asks for it) the dynamic run, written to ``path``.
 
@@ -405,7 +579,14 @@ def run_built(
     overwrite : bool
         Replace an existing results file.
     handle_sigint : bool
-        Turn Ctrl-C into a clean stop at the end of the step in hand (main thread only).
+        Turn Ctrl-C (SIGINT) and SIGTERM into a clean stop at the end of the step in hand
+        (main thread only); a second one aborts.
+    model_warnings : list of str, optional
+        Warnings of the model file (already shown to the user): counted with the run's and
+        stored in the results (``warnings``, ``warning_messages`` attributes).
+
+    Every warning of the run (Python warnings raised while it computes, and the build notes
+    of ``built``) is collected, reported once through ``progress.warning`` and stored.
     """
     from floatline.analysis import NewtonOptions, solve_dynamic
     from floatline.results import ResultsWriter
@@ -422,16 +603,6 @@ def run_built(
         "frank_omega": built.frank_omega,
     }
     wall0 = _time.perf_counter()
-    stop = threading.Event()
-    old_handler: Any = None
-    if handle_sigint and threading.current_thread() is threading.main_thread():
-        def on_sigint(signum: int, frame: Any) -> None:
-            if stop.is_set():
-                raise KeyboardInterrupt
-            stop.set()
-            prog.message("Ctrl-C: stopping at the end of the step in hand (again to abort)")
-
-        old_handler = signal.signal(signal.SIGINT, on_sigint)
     ex = Extremes()
     mesh = built.mesh
 
@@ -444,6 +615,30 @@ def run_built(
         settings=settings, overwrite=overwrite, flush_interval=model.output.flush_interval,
         attrs={"description": model.description} if model.description else None,
     )
+    stop = threading.Event()
+    stop_signal: list[str] = []
+    old_handlers: dict[int, Any] = {}
+    if handle_sigint and threading.current_thread() is threading.main_thread():
+        def on_signal(signum: int, frame: Any) -> None:
+            if stop.is_set():
+                raise KeyboardInterrupt
+            stop.set()
+            name = signal.Signals(signum).name
+            stop_signal.append(name)
+            what = "Ctrl-C" if signum == signal.SIGINT else name
+            prog.message(f"{what}: stopping at the end of the step in hand (again to abort)")
+
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            old_handlers[sig] = signal.signal(sig, on_signal)
+    notes = WarningLog(prog.warning)
+    for text in (model_warnings or []):
+        notes.known(str(text))
+    for text in getattr(built, "notes", []):
+        notes.known(str(text))
+    catcher = warnings.catch_warnings(record=True)
+    caught = catcher.__enter__()
+    warnings.simplefilter("always")
+    modes: Any = None
     stopped = False
     t_last = 0.0
     n_dyn = 0
@@ -454,13 +649,18 @@ def run_built(
         prog.message("static equilibrium ...")
         static = _static(built, model.analysis.static.load_steps, sopts)
         state = static.state
-        out.static_position = state.position.copy()
-        v = out.values(state, 0.0)
+        out.set_static(state)
+        v = out.values(state, 0.0, static=True)
         writer.append(0.0, v)
         writer.flush()
         out.track(ex, v, state, 0.0)
         prog.message(f"static equilibrium: {len(static.iterations)} load steps, "
                      f"{sum(static.iterations)} iterations")
+        if model.analysis.eigen is not None:
+            modes = natural_modes_of(built, state, model.analysis.eigen.modes)
+            prog.message("natural periods: " + ", ".join(f"{p:.4g}" for p in
+                                                           modes.period[:6]) + " s")
+        notes.take(caught)
         dyn = model.analysis.dynamic
         if dyn is not None and not stop.is_set():
             dt = dyn.time_step
@@ -496,6 +696,7 @@ def run_built(
                     t_last = t
                     if built.coupling is not None:
                         built.coupling.check_validity(s, t, monitor)
+                    notes.take(caught)
                 prog.update(t)
                 if stop.is_set():
                     raise StopRequested
@@ -540,20 +741,26 @@ def run_built(
         raise
     finally:
         writer.close()
-        if old_handler is not None:
-            signal.signal(signal.SIGINT, old_handler)
-        if quality is not None:
-            update_attributes(path, quality.attributes())
+        for sig, handler in old_handlers.items():
+            signal.signal(sig, handler)
+        notes.take(caught)
+        catcher.__exit__(None, None, None)
+        if quality is not None and quality.halvings:
+            notes.add(f"{quality.halved_steps} of {quality.steps} time steps were halved "
+                      f"({quality.halvings} halvings): their accuracy is lower than the "
+                      f"time step's; see quality.* in {path}")
+        if not writer.failed:
+            attrs = dict(quality.attributes()) if quality is not None else {}
+            attrs.update(notes.attributes())
+            update_attributes(path, attrs)
+            if modes is not None:
+                write_modes(path, modes)
+        notes.flush_deferred()
     result = RunResult(path, writer.n_written, t_last, stopped, _time.perf_counter() - wall0,
-                       static.iterations, ex, n_dyn, quality)
+                       static.iterations, ex, n_dyn, quality,
+                       stop_signal_name(stop_signal), notes.messages, modes)
     if quality is not None:
         ok, why = quality.verdict()
-        if quality.halvings:
-            text = (f"{quality.halved_steps} of {quality.steps} time steps were halved "
-                    f"({quality.halvings} halvings): their accuracy is lower than the time "
-                    f"step's; see quality.* in {path}")
-            prog.message(f"warning: {text}")
-            warnings.warn(text, AccuracyWarning, stacklevel=2)
         if not ok:
             dyn = model.analysis.dynamic
             assert dyn is not None

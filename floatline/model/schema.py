@@ -727,7 +727,20 @@ class Hht(Strict):
 
     type: Literal["hht"]
     alpha: Annotated[Number, Field(ge=-1.0 / 3.0, le=0.0)] = Field(
-        -0.05, description="alpha in [-1/3, 0]; 0 is Newmark's average acceleration."
+        -0.05, description="alpha in [-1/3, 0]; 0 is Newmark's average acceleration. "
+        "`{type: hht}` without `alpha` gives the default integrator (generalized-alpha, "
+        "rho_inf = 0.15)."
+    )
+
+
+class GeneralizedAlpha(Strict):
+    """Generalized-alpha integrator (Chung and Hulbert 1993): second-order accurate, with
+    numerical damping of high frequencies set by the spectral radius rho_inf."""
+
+    type: Literal["generalized_alpha"]
+    rho_inf: Annotated[Number, Field(ge=0.0, le=1.0)] = Field(
+        0.15, description="Spectral radius at infinite frequency in [0, 1]: 1 is no "
+        "numerical damping, 0 the most [-]."
     )
 
 
@@ -737,7 +750,7 @@ class Newmark(Strict):
     type: Literal["newmark"]
 
 
-IntegratorSpec = Annotated[Hht | Newmark, Field(discriminator="type")]
+IntegratorSpec = Annotated[Hht | GeneralizedAlpha | Newmark, Field(discriminator="type")]
 
 
 class StaticSettings(Strict):
@@ -758,7 +771,9 @@ class DynamicSettings(Strict):
     duration: Positive = Field(description="Simulated time [s].")
     time_step: Positive = Field(description="Time step dt [s].")
     integrator: IntegratorSpec = Field(
-        default_factory=lambda: Hht.model_validate({"type": "hht"}), description="Time integrator."
+        default_factory=lambda: Hht.model_validate({"type": "hht"}),
+        description="Time integrator; left out, generalized-alpha with rho_inf = 0.15 "
+        "(docs/fem.md, 'Time integration').",
     )
     ramp_duration: NonNegative | None = Field(
         None,
@@ -795,6 +810,14 @@ class DynamicSettings(Strict):
         return self
 
 
+class EigenSettings(Strict):
+    """Natural periods and mode shapes about the static equilibrium."""
+
+    modes: Annotated[Integer, Field(ge=1, le=200)] = Field(
+        10, description="Number of lowest natural modes computed [-]."
+    )
+
+
 class Damping(Strict):
     """Rayleigh damping of the structure C = a0 M + a1 K."""
 
@@ -810,6 +833,10 @@ class Analysis(Strict):
     )
     dynamic: DynamicSettings | None = Field(
         None, description="Dynamic settings; omit for a static analysis only."
+    )
+    eigen: EigenSettings | None = Field(
+        None, description="Eigen analysis about the static equilibrium (natural periods and "
+        "mode shapes in the results, `mode_*` variables); omit for none."
     )
     structural_damping: Damping = Field(
         default_factory=lambda: Damping.model_validate({}),
@@ -838,6 +865,10 @@ OUTPUT_VARIABLES = (
     "immersed_area",
     "hydro_force",
     "wave_elevation",
+    "rotation",
+    "shear_force",
+    "reaction",
+    "seabed_contact",
 )
 OutputVariable = Literal[
     "position",
@@ -851,6 +882,10 @@ OutputVariable = Literal[
     "immersed_area",
     "hydro_force",
     "wave_elevation",
+    "rotation",
+    "shear_force",
+    "reaction",
+    "seabed_contact",
 ]
 
 
@@ -866,6 +901,9 @@ class Output(Strict):
             "z_rel",
             "hydro_force",
             "wave_elevation",
+            "rotation",
+            "reaction",
+            "seabed_contact",
         ],
         description="Time-dependent variables: "
         + ", ".join(f"`{v}`" for v in OUTPUT_VARIABLES)

@@ -3,6 +3,8 @@
 Public API
 ----------
 - :class:`ResultsWriter`, :class:`VariableSpec` -- write a run step by step (``writer``).
+- :class:`ResultsFileBusy`, :class:`ResultsWriteError` -- a second writer of a file, a
+  failed write (disk full); both say what the file keeps.
 - :func:`open_results`, :func:`recover` -- read finished, running or interrupted runs
   (``reader``).
 - :func:`statistics` -- min / max / mean / std over time and the times of the extremes;
@@ -17,13 +19,16 @@ from __future__ import annotations
 
 from typing import Any
 
+from floatline.results.lock import ResultsFileBusy
 from floatline.results.reader import open_results, recover
 from floatline.results.statistics import statistics, summary_rows
-from floatline.results.writer import ResultsWriter, VariableSpec
+from floatline.results.writer import ResultsWriteError, ResultsWriter, VariableSpec
 
 _PLOTS = ("plot_time_series", "plot_envelopes", "plot_snapshot", "plot_command")
 
 __all__ = [
+    "ResultsFileBusy",
+    "ResultsWriteError",
     "ResultsWriter",
     "VariableSpec",
     "open_results",

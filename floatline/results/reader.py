@@ -7,6 +7,7 @@ from pathlib import Path
 
 import xarray as xr
 
+from floatline.results.lock import ResultsFileBusy, WriterLock, is_being_written
 from floatline.results.writer import OPEN_PATHS, STEPS_WRITTEN, TIME
 
 #: Values of the ``file_state`` attribute that :func:`open_results` sets.
@@ -67,7 +68,8 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
         Every variable trimmed along ``time`` to the ``steps_written`` count of the file. The
         count moves to the attribute ``steps_written``; the attribute ``file_state`` is
         ``"complete"`` for a normally closed file and ``"open_or_interrupted"`` for a file whose
-        writer is still running or was killed.
+        writer is still running or was killed; the attribute ``being_written`` is 1 while a
+        live process writes it (its lock is held), 0 otherwise.
     """
     path = Path(path)
     if not path.is_file():
@@ -94,6 +96,8 @@ def open_results(path: str | os.PathLike[str]) -> xr.Dataset:
             ds = ds.isel({TIME: slice(0, n)})
         ds.attrs[STEPS_WRITTEN] = n
     ds.attrs["file_state"] = state
+    live = str(path.resolve()) in OPEN_PATHS or is_being_written(path) is not None
+    ds.attrs["being_written"] = int(live)
     # Derived datasets do not always inherit the closer; closing ``ds`` must close the file.
     # (Not on ``raw`` itself, a recovered file say: its closer would then call itself.)
     if ds is not raw:
@@ -123,10 +127,25 @@ def recover(
     """
     src = Path(path)
     dst = Path(out) if out is not None else src
+    writer = is_being_written(src)
+    if writer is not None or str(src.resolve()) in OPEN_PATHS:
+        raise ResultsFileBusy(
+            f"results file {src} is being written by {writer or 'this process'}: recover "
+            "works on the file of a run that has ended (killed or crashed); wait for the run "
+            "to end, or stop it (Ctrl-C, or kill -TERM) and it closes the file itself")
+    lock = WriterLock(dst) if dst.resolve() != src.resolve() else WriterLock(src)
+    try:
+        return _recover(src, dst)
+    finally:
+        lock.release()
+
+
+def _recover(src: Path, dst: Path) -> Path:
     tmp = dst.with_name(f".{dst.name}.recover-{os.getpid()}")
     with open_results(src) as ds:
         ds = ds.copy()
         ds.attrs.pop("file_state", None)
+        ds.attrs.pop("being_written", None)
         n = int(ds.attrs.pop(STEPS_WRITTEN, ds.sizes.get(TIME, 0)))
         ds.attrs["recovered_steps"] = n
         for var in ds.variables.values():

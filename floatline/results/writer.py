@@ -30,6 +30,13 @@ works while a run is still writing (live monitoring).
 
 Steps between two flushes are kept in a fixed-size buffer (bounded memory, independent of the
 run's duration) and are lost if the process is killed before the next flush.
+
+One writer per file: a writer holds the lock of :mod:`floatline.results.lock` from before it
+builds the file until it is closed, so a second writer of the same path is refused
+(:class:`~floatline.results.lock.ResultsFileBusy`) instead of replacing the file under the
+first. A write that fails (disk full, a file-size limit, a file system gone read-only) raises
+:class:`ResultsWriteError`, which says how many steps the file keeps; the writer then stops
+writing and releases the file without touching its HDF5 metadata again.
 """
 
 from __future__ import annotations
@@ -48,6 +55,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from floatline.results.lock import WriterLock
+
 TIME = "time"
 STEPS_WRITTEN = "steps_written"
 
@@ -64,6 +73,45 @@ DEFAULT_FLUSH_INTERVAL = 1.0
 DEFAULT_BUFFER_BYTES = 16 * 2**20
 #: Default target size of one HDF5 chunk [bytes].
 DEFAULT_CHUNK_BYTES = 2**16
+
+
+def _reason(cause: BaseException) -> str:
+    """A short cause of a failed write: the system's words for HDF5's ``errno = N``."""
+    import re
+
+    code = getattr(cause, "errno", None)
+    found = re.search(r"errno = (\d+)", str(cause))
+    if found:
+        code = int(found.group(1))
+    if isinstance(code, int) and code > 0:
+        return os.strerror(code)
+    text = str(cause).strip().splitlines()
+    return text[0] if text else type(cause).__name__
+
+
+class ResultsWriteError(OSError):
+    """Writing the results file failed (disk full, file-size limit, permissions).
+
+    Attributes
+    ----------
+    path : Path
+        The results file.
+    steps_kept : int
+        Output steps that the file holds completely (readable with ``open_results``).
+    t_kept : float
+        Time of the last of them [s] (NaN if none).
+    """
+
+    def __init__(self, path: Path, steps_kept: int, t_kept: float, cause: BaseException) -> None:
+        reason = _reason(cause)
+        self.path = path
+        self.steps_kept = steps_kept
+        self.t_kept = t_kept
+        kept = (f"it keeps {steps_kept} complete output steps, up to t = {t_kept:.6g} s"
+                if steps_kept else "it keeps no output step")
+        super().__init__(f"writing the results file {path} failed ({reason}; is the disk "
+                         f"full or a file-size limit reached?): {kept}; `floatline recover "
+                         f"{path}` makes it a plain netCDF file")
 
 
 @dataclass(frozen=True)
@@ -251,10 +299,16 @@ class ResultsWriter:
             raise ValueError(f"buffer_bytes={buffer_bytes!r}: expected a positive int")
         if not isinstance(chunk_bytes, int) or chunk_bytes < 1:
             raise ValueError(f"chunk_bytes={chunk_bytes!r}: expected a positive int")
+        if self.path.is_dir():
+            raise IsADirectoryError(f"results file {self.path} is a folder: expected the path "
+                                    "of a file (e.g. out/run.nc)")
         if self.path.exists() and not overwrite:
             raise FileExistsError(f"results file {self.path} exists; pass overwrite=True")
         if not self.path.parent.is_dir():
             raise ValueError(f"path={str(path)!r}: directory {self.path.parent} does not exist")
+        if not os.access(self.path.parent, os.W_OK | os.X_OK):
+            raise PermissionError(f"results file {self.path}: the folder {self.path.parent} "
+                                  "is not writable: expected a folder you may write in")
 
         # ---- validate the layout before touching the disk --------------------------------
         sizes: dict[str, int] = {}
@@ -350,18 +404,25 @@ class ResultsWriter:
         self._n_written = 0
         self._last_t = -math.inf
         self._closed = True  # until the file is fully set up
+        self._failed = False
+        self._t_written = math.nan
 
-        # ---- build the file in a hidden temporary next to the target ----------------------
+        # ---- one writer per file, then build it in a hidden temporary next to the target --
+        self._lock = WriterLock(self.path)
         _remove_stale_partials(self.path)
         tmp = self.path.with_name(f".{self.path.name}.partial-{os.getpid()}")
-        # Chunk cache per dataset: room for a few chunks, bounded [bytes].
-        h5 = h5py.File(
-            tmp,
-            "w",
-            libver=("v110", "v110"),
-            track_order=True,
-            rdcc_nbytes=max(4 * chunk_bytes, 2**20),
-        )
+        try:
+            # Chunk cache per dataset: room for a few chunks, bounded [bytes].
+            h5 = h5py.File(
+                tmp,
+                "w",
+                libver=("v110", "v110"),
+                track_order=True,
+                rdcc_nbytes=max(4 * chunk_bytes, 2**20),
+            )
+        except BaseException:
+            self._lock.release()
+            raise
         try:
             nc = h5netcdf.File(h5, "w")
             dims: dict[str, int | None] = {TIME: None}
@@ -437,8 +498,11 @@ class ResultsWriter:
                 finally:
                     os.close(dir_fd)
         except BaseException:
-            h5.close()
-            tmp.unlink(missing_ok=True)
+            try:
+                h5.close()
+            finally:
+                tmp.unlink(missing_ok=True)
+                self._lock.release()
             raise
         self._closed = False
         self._last_flush = _time.monotonic()
@@ -499,6 +563,11 @@ class ResultsWriter:
     def closed(self) -> bool:
         return self._closed
 
+    @property
+    def failed(self) -> bool:
+        """Whether a write failed (the file keeps the steps flushed before it)."""
+        return self._failed
+
     def append(self, t: float, values: Mapping[str, ArrayLike]) -> None:
         """Add one output step.
 
@@ -549,20 +618,29 @@ class ResultsWriter:
         """Write the buffered steps and make them durable (readable after a kill)."""
         if self._closed:
             raise ValueError(f"ResultsWriter for {self.path} is closed")
+        if self._failed:
+            raise ResultsWriteError(self.path, self._n_written, self._t_written,
+                                    OSError("an earlier write failed"))
         k = self._n_buffered
         if k:
             n0 = self._n_written
             n1 = n0 + k
-            for name, ds in self._dsets.items():
-                self._write_rows(ds, n0, self._buffer[name][:k])
-            self._write_rows(self._tds, n0, self._tbuf[:k])
-            # Data and metadata first, then the count that declares them complete.
-            self._h5.flush()
-            self._marker[()] = n1
-            self._h5.flush()
-            if self._fsync:
-                os.fsync(self._h5.id.get_vfd_handle())
+            try:
+                for name, ds in self._dsets.items():
+                    self._write_rows(ds, n0, self._buffer[name][:k])
+                self._write_rows(self._tds, n0, self._tbuf[:k])
+                # Data and metadata first, then the count that declares them complete.
+                self._h5.flush()
+                self._marker[()] = n1
+                self._h5.flush()
+                if self._fsync:
+                    os.fsync(self._h5.id.get_vfd_handle())
+            except (OSError, RuntimeError) as exc:
+                self._failed = True
+                raise ResultsWriteError(self.path, self._n_written, self._t_written,
+                                        exc) from exc
             self._n_written = n1
+            self._t_written = float(self._tbuf[k - 1])
             self._n_buffered = 0
         self._last_flush = _time.monotonic()
 
@@ -571,11 +649,44 @@ class ResultsWriter:
         if self._closed:
             return
         try:
-            self.flush()
+            if not self._failed:
+                self.flush()
         finally:
             self._closed = True
             OPEN_PATHS.discard(self._key)
+            try:
+                if self._failed:
+                    self._abandon()
+                else:
+                    self._h5.close()
+            finally:
+                self._lock.release()
+
+    def _abandon(self) -> None:
+        """Let go of a file whose last write failed, without writing to it again.
+
+        Closing it normally would make HDF5 flush its metadata once more, onto the same full
+        disk: that fails again, and HDF5 then crashes the process when it ends. So the file's
+        descriptor is first pointed at ``/dev/null`` (``dup2``): HDF5's last writes go
+        nowhere and it closes cleanly, and the file on disk stays as the last successful
+        flush left it, ``steps_written`` counting its complete steps.
+        """
+        import contextlib
+
+        with contextlib.suppress(Exception):
+            fd = int(self._h5.id.get_vfd_handle())
+            null = os.open(os.devnull, os.O_WRONLY)
+            try:
+                os.dup2(null, fd)
+            finally:
+                os.close(null)
+        with contextlib.suppress(Exception):
             self._h5.close()
+
+    @property
+    def t_written(self) -> float:
+        """Time of the last flushed step [s] (NaN before the first)."""
+        return self._t_written
 
     def __enter__(self) -> ResultsWriter:
         return self
@@ -600,3 +711,38 @@ def update_attributes(path: str | os.PathLike[str], attrs: Mapping[str, Any]) ->
     with h5py.File(path, "r+") as h5:
         for key, val in attrs.items():
             h5.attrs[_check_name("attribute", key)] = _attr_value(key, val)
+
+
+def write_modes(path: str | os.PathLike[str], modes: Any) -> None:
+    """Add natural modes to a closed results file: dimension ``mode``, variables
+    ``mode_period`` [s], ``mode_frequency`` [Hz] and ``mode_shape`` (mode, node, dof),
+    mass-normalised (translations [m], rotations [rad] per unit modal mass)."""
+    import h5netcdf
+
+    period = np.asarray(modes.period, dtype=float)
+    shapes = np.asarray(modes.shapes, dtype=float)
+    with h5netcdf.File(path, "a") as nc:
+        nc.dimensions["mode"] = period.size
+        if "dof" not in nc.dimensions:
+            nc.dimensions["dof"] = shapes.shape[2]
+        mode = nc.create_variable("mode", ("mode",), "i8", data=np.arange(period.size))
+        mode.attrs["long_name"] = "natural mode number, lowest frequency first"
+        dof = nc.create_variable("dof", ("dof",), h5py_str(), data=np.array(
+            ["ux", "uy", "uz", "rx", "ry", "rz"][: shapes.shape[2]], dtype=object))
+        dof.attrs["long_name"] = "degree of freedom"
+        var = nc.create_variable("mode_period", ("mode",), "f8", data=period)
+        var.attrs.update({"units": "s", "long_name": "natural period about the static "
+                          "equilibrium"})
+        var = nc.create_variable("mode_frequency", ("mode",), "f8",
+                                 data=np.asarray(modes.frequency, dtype=float))
+        var.attrs.update({"units": "Hz", "long_name": "natural frequency"})
+        var = nc.create_variable("mode_shape", ("mode", "node", "dof"), "f8", data=shapes)
+        var.attrs.update({"units": "1", "long_name": "mass-normalised mode shape "
+                          "(translations in m, rotations in rad, per unit modal mass)"})
+
+
+def h5py_str() -> Any:
+    """The variable-length string type of h5py."""
+    import h5py
+
+    return h5py.string_dtype()

@@ -108,7 +108,8 @@ class CircleLinePlan:
               ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
                          dict[str, FloatArray]]:
         """Local element vectors and matrices, the buoyancy-spring columns (n_el, d, 2), and
-        the per-sub-element arrays the results need."""
+        the per-sub-element arrays the results need (``stacked``: the three matrices as one
+        (3, n_el, d, d) array, for one rotation to global axes)."""
         from floatline.coupling import _circle_kernels as kern
 
         lay = es.layout
@@ -143,9 +144,8 @@ class CircleLinePlan:
         end_area = area[n_sub:]
         pressure = np.where(end_area > 0.0, p_dyn - rho * g * bc[n_sub:, 2], 0.0)
         s_local = np.empty((n_el, d))
-        m_local = np.empty((n_el, d, d))
-        c_local = np.empty((n_el, d, d))
-        d_local = np.empty((n_el, d, d))
+        stacked = np.empty((3, n_el, d, d))  # mass, damping, drag tangent: rotated together
+        m_local, c_local, d_local = stacked[0], stacked[1], stacked[2]
         kz_columns = np.empty((n_el, d, 2))
         end_force = np.empty(n_el)
         fk, diff, drag = (np.empty((n_sub, 3)) for _ in range(3))
@@ -164,6 +164,7 @@ class CircleLinePlan:
             s_local, m_local, c_local, d_local, kz_columns, end_force, fk, diff, drag, m4, b4,
         )
         out = {"z_rel": z_rel[:n_sub], "area": area[:n_sub], "sub_frame": sub_frame,
+               "stacked": stacked,
                "froude_krylov": fk, "diffraction": diff, "drag": drag, "m4": m4, "b4": b4,
                "end_force": end_force}
         return s_local, m_local, c_local, d_local, kz_columns, out

@@ -141,10 +141,13 @@ class HydroState:
     """
 
     def __init__(self, z_rel: FloatArray, area: FloatArray,
-                 compute: Callable[[], dict[str, FloatArray]]) -> None:
+                 compute: Callable[[], dict[str, FloatArray]],
+                 stacked: FloatArray | None = None) -> None:
         self.z_rel = z_rel
         self.area = area
         self._compute = compute
+        #: the compiled path's local (mass, damping, drag tangent) matrices, for the hook
+        self.stacked = stacked
 
     @cached_property
     def term_forces(self) -> dict[str, FloatArray]:
@@ -411,8 +414,11 @@ class HydroCoupling:
             force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
                                  minlength=force.size)
             if k_roll_local is None:  # compiled path of circles: no torsional stiffness
-                local = np.stack([m_local, c_local, load_factor * d_local])
-                mass, damping, drag_tangent = local_to_global(local, frame)
+                stacked = hydro_state.stacked
+                assert stacked is not None
+                if load_factor != 1.0:
+                    stacked[2] *= load_factor
+                mass, damping, drag_tangent = local_to_global(stacked, frame)
                 k_global = load_factor * k_z_global
             else:
                 local = np.stack([m_local, c_local, load_factor * d_local,
@@ -449,10 +455,14 @@ class HydroCoupling:
         d = s_local.shape[1]
         rot_t = _block_rotation(frame, d // 3).transpose(0, 2, 1)
         k_z_global = np.zeros((es.n_el, d, d))
-        k_z_global[:, :, [2, d // 2 + 2]] = rot_t @ kz_columns
+        # T^T per 3-block of rows: the columns of the nodal Z go to global axes
+        k_z_global[:, :, [2, d // 2 + 2]] = np.einsum(
+            "eji,ebjc->ebic", frame, kz_columns.reshape(es.n_el, d // 3, 3, 2)
+        ).reshape(es.n_el, d, 2)
         terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
         hydro_state = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
-            es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]))
+            es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]),
+            stacked=out["stacked"])
         return (s_local, m_local, c_local, d_local, k_z_global, None, hydro_state, frame, rot_t)
 
     def _water_plane(

@@ -262,14 +262,19 @@ class FESystem:
         # springs to ground
         if self.has_springs:
             sn = self.spring_nodes
-            disp = np.concatenate([state.position[sn] - st.nodes[sn],
-                                   log_so3(state.rotation[sn])], axis=1)
             k_sn = self.supports.springs[sn]
+            rotational = bool(np.any(k_sn[:, 3:] != 0.0))
+            disp = np.zeros((sn.size, 6))
+            disp[:, :3] = state.position[sn] - st.nodes[sn]
+            if rotational:  # translational springs only: no rotation logarithm needed
+                disp[:, 3:] = log_so3(state.rotation[sn])
             f_int.reshape(-1, 6)[sn] += k_sn * disp
             if matrices:
-                # the moment k theta with theta = log(R): d theta / d(spin) = T_s^{-1}(theta)
-                ks = self.spring_matrix.copy()
-                ks[sn, 3:, 3:] = k_sn[:, 3:, None] * inverse_tangent_operator(disp[:, 3:])
+                ks = self.spring_matrix
+                if rotational:
+                    # the moment k theta with theta = log(R): d theta/d(spin) = T_s^{-1}(theta)
+                    ks = ks.copy()
+                    ks[sn, 3:, 3:] = k_sn[:, 3:, None] * inverse_tangent_operator(disp[:, 3:])
                 ev.stiffness.append(("node", ks))
 
         # gravity and point loads

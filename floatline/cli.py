@@ -551,8 +551,13 @@ def recover(
     if not results.is_file():
         err.print(f"[red]error:[/red] results file {results} does not exist")
         raise typer.Exit(EXIT_INVALID_MODEL)
+    from floatline.results import ResultsFileBusy
+
     try:
         written = recover_file(results, output)
+    except ResultsFileBusy as exc:
+        err.print(Text("error: ", style="red") + Text(str(exc)), highlight=False)
+        raise typer.Exit(EXIT_CANNOT_CREATE) from None
     except (OSError, ValueError) as exc:
         err.print(f"[red]error:[/red] {results} is not a readable results file: {exc}",
                   highlight=False)

@@ -752,6 +752,7 @@ def run_built(
         if not writer.failed:
             attrs = dict(quality.attributes()) if quality is not None else {}
             attrs.update(notes.attributes())
+            attrs["stopped_by"] = stop_signal_name(stop_signal) or "None"
             update_attributes(path, attrs)
             if modes is not None:
                 write_modes(path, modes)

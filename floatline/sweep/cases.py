@@ -468,7 +468,10 @@ def loads_sweep(text: str, source: str = "<sweep>",
         if "name" not in all_values:
             data["name"] = f"{base_name}-{name}"
         given = "; ".join(f"{k} = {v!r}" for k, v in all_values.items())
-        text_case = (f"# case {name!r} of sweep {spec.name!r} ({source}): {model_path.name}"
+        # The header names files, not the paths as typed: the case's identity (the SHA-256
+        # of its text) must not depend on how the sweep file's path was spelt.
+        text_case = (f"# case {name!r} of sweep {spec.name!r} ({Path(source).name}): "
+                     f"{model_path.name}"
                      f" with {given or 'no overrides'}\n"
                      + yaml.dump(data, Dumper=_DUMPER, sort_keys=False, allow_unicode=True,
                                  width=100))

@@ -41,5 +41,5 @@ analysis:
     time_step: 0.05
     output_interval: 0.25
 output:
-  variables: [position, displacement, effective_tension, bending_moment, torsion, z_rel,
-              immersed_area, hydro_force, wave_elevation]
+  variables: [position, displacement, rotation, reaction, effective_tension, bending_moment,
+              torsion, z_rel, immersed_area, hydro_force, wave_elevation]

@@ -69,7 +69,11 @@ def _draw(ax: Any, ds: xr.Dataset, i_time: int, surface: Surface | None, grid: i
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_zlabel("z [m]")
-    ax.set_title(f"t = {t:.4g} s (vertical scale exaggerated)", fontsize=9)
+    # drawn height per metre over drawn length per metre (box 1 long, 0.4 high)
+    factor = 0.4 * max(dx, 1e-9) / max(float(hi[2] - lo[2]), 1e-9)
+    scale = ("vertical and horizontal to the same scale" if factor <= 1.05 else
+             f"vertical scale exaggerated {factor:.3g} times")
+    ax.set_title(f"t = {t:.4g} s ({scale})", fontsize=9)
 
 
 def _limits(ds: xr.Dataset) -> tuple[FloatArray, FloatArray]:

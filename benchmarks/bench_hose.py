@@ -47,6 +47,7 @@ def _hose() -> object:
     _timed(case.coupling, "evaluate", bucket)
     _timed(case.coupling.sea.sea, "kinematics", bucket)
     _timed(case.coupling.sea.sea, "elevation", bucket)
+    _timed(case.coupling.sea.sea, "elevation_slope", bucket)
 
     def run() -> dict[str, float]:
         bucket.clear()
@@ -56,7 +57,7 @@ def _hose() -> object:
         history = solve_dynamic(case.system, DURATION, DT, state=start, output_every=50,
                                 scheme=TimeScheme.hht(-0.05))
         wall = time.perf_counter() - t0
-        waves = bucket.get("kinematics", 0.0) + bucket.get("elevation", 0.0)
+        waves = sum(bucket.get(k, 0.0) for k in ("kinematics", "elevation", "elevation_slope"))
         hook = bucket.get("evaluate", 0.0)
         return {
             "real_time_factor": DURATION / wall,

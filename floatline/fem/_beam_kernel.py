@@ -470,3 +470,13 @@ def beam_kernel(
                     for a in range(3):
                         s += rr[i, a] * kloc[3 * k + a, c]
                     kout[e, 3 * k + i, c] += s
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def spring_rotations(rot: Any, nodes: Any, theta: Any, t_inv: Any) -> None:  # pragma: no cover
+    """Rotation vectors θ = log(R) of the nodes ``nodes`` and T_s^{-1}(θ), for springs to
+    ground (the numpy reference: :func:`floatline.fem.rotations.log_so3` and
+    :func:`~floatline.fem.rotations.inverse_tangent_operator`)."""
+    for k in range(nodes.size):
+        _log3(rot[nodes[k]], theta[k])
+        _tinv(theta[k], t_inv[k])

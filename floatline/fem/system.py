@@ -266,15 +266,25 @@ class FESystem:
             rotational = bool(np.any(k_sn[:, 3:] != 0.0))
             disp = np.zeros((sn.size, 6))
             disp[:, :3] = state.position[sn] - st.nodes[sn]
-            if rotational:  # translational springs only: no rotation logarithm needed
+            t_inv = None
+            if rotational and NUMBA_AVAILABLE:  # compiled: a few nodes cost no numpy calls
+                from floatline.fem._beam_kernel import spring_rotations
+
+                theta = np.empty((sn.size, 3))
+                t_inv = np.empty((sn.size, 3, 3))
+                spring_rotations(state.rotation, sn, theta, t_inv)
+                disp[:, 3:] = theta
+            elif rotational:  # translational springs only: no rotation logarithm needed
                 disp[:, 3:] = log_so3(state.rotation[sn])
             f_int.reshape(-1, 6)[sn] += k_sn * disp
             if matrices:
                 ks = self.spring_matrix
                 if rotational:
                     # the moment k theta with theta = log(R): d theta/d(spin) = T_s^{-1}(theta)
+                    if t_inv is None:
+                        t_inv = inverse_tangent_operator(disp[:, 3:])
                     ks = ks.copy()
-                    ks[sn, 3:, 3:] = k_sn[:, 3:, None] * inverse_tangent_operator(disp[:, 3:])
+                    ks[sn, 3:, 3:] = k_sn[:, 3:, None] * t_inv
                 ev.stiffness.append(("node", ks))
 
         # gravity and point loads

@@ -380,7 +380,12 @@ class FESystem:
                 if state.beam is not None
                 else b.kinematics(state.position, state.rotation)
             )
-            mom = np.cross(kin.frame[:, 0], q) * (b.length0**2 / 12.0)[:, None]
+            i1 = kin.frame[:, 0]
+            mom = np.empty_like(q)  # i1 × q, written out (np.cross costs 60 µs here)
+            mom[:, 0] = i1[:, 1] * q[:, 2] - i1[:, 2] * q[:, 1]
+            mom[:, 1] = i1[:, 2] * q[:, 0] - i1[:, 0] * q[:, 2]
+            mom[:, 2] = i1[:, 0] * q[:, 1] - i1[:, 1] * q[:, 0]
+            mom *= (b.length0**2 / 12.0)[:, None]
             out += scatter_vector(
                 self.n_dof, b.dofs[:, [3, 4, 5, 9, 10, 11]], np.concatenate([mom, -mom], axis=1)
             )

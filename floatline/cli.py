@@ -327,15 +327,24 @@ def _load(model_file: Path, err: Console, quiet: bool = False) -> Any:
 @_reported
 def check(
     model_file: Annotated[Path, typer.Argument(help="The model file (YAML).")],
+    validate_only: Annotated[bool, typer.Option(
+        "--validate-only", help="Only check the file: build nothing, solve nothing.")] = False,
+    cache_dir: Annotated[Path | None, typer.Option(
+        "--cache-dir",
+        help="Frank table cache (default $FLOATLINE_CACHE or ~/.cache/floatline).")] = None,
 ) -> None:
-    """Check a model file: every problem and warning, the size and memory of its run.
+    """Check a model file, then summarise it at its static equilibrium, without a dynamic run.
 
-    The same checks as `floatline run` makes before it computes anything; nothing is built
-    or solved. Exit code 0 for a valid file (warnings included), 2 for an invalid one.
+    Every problem and warning of the file, the size and memory of its run; then (unless
+    --validate-only) the model is built, its static equilibrium found and its natural modes
+    computed: per line the length, mass, buoyancy and pretension; the forces at the
+    supports; the lowest natural periods. Exit code 0 for a valid file (warnings included),
+    2 for an invalid one, 3 if the static equilibrium is not found.
     """
     from floatline.model.checks import estimate_memory, memory_limit
 
     err = Console(stderr=True)
+    out = Console(width=None if sys.stdout.isatty() else 120)
     model = _load(model_file, err)
     m = model.mesh
     n_el = sum(len(ln.elements) for ln in m.lines)
@@ -349,10 +358,68 @@ def check(
         what = f"static and {dyn.duration:g} s dynamic in {steps} steps"
     warned = f", {len(model.warnings)} warning{'s' if len(model.warnings) != 1 else ''}" \
         if model.warnings else ""
-    Console().print(f"{model_file}: valid{warned}. {model.name!r}: {len(m.lines)} lines, "
-                    f"{m.n_node} nodes, {n_el} elements, {n_sub} sub-elements; {what}; "
-                    f"estimated memory {need / 1e9:.2g} GB (limit {limit / 1e9:.3g} GB)",
-                    highlight=False)
+    out.print(f"{model_file}: valid{warned}. {model.name!r}: {len(m.lines)} lines, "
+              f"{m.n_node} nodes, {n_el} elements, {n_sub} sub-elements; {what}; "
+              f"estimated memory {need / 1e9:.2g} GB (limit {limit / 1e9:.3g} GB)",
+              highlight=False, markup=False)
+    if validate_only:
+        return
+    _overview(model, out, err, cache_dir)
+
+
+def _overview(model: Any, out: Console, err: Console, cache_dir: Path | None) -> None:
+    """Build, static equilibrium and natural periods, printed as tables."""
+    from floatline.analysis import ConvergenceError
+    from floatline.fem.engine import kernels_cached
+    from floatline.model.checks import explain_convergence
+    from floatline.model.overview import overview
+
+    t0 = time.perf_counter()
+    if not kernels_cached():
+        out.print("compiling the numerical kernels (first run only, about 20 s; numba caches "
+                  "them for later runs) ...", highlight=False)
+    built = model.build(cache_dir)
+    for note in built.notes:
+        err.print(Text("warning: ", style="yellow") + Text(str(note)), highlight=False)
+    t_build = time.perf_counter() - t0
+    try:
+        ov = overview(built)
+    except ConvergenceError as exc:
+        err.print(Text("no static equilibrium: ", style="red")
+                  + Text(explain_convergence(str(exc), model.spec)), highlight=False)
+        raise typer.Exit(EXIT_NOT_CONVERGED) from None
+    table = Table(title=f"{model.name} at its static equilibrium "
+                  f"({ov.static_iterations} Newton iterations)")
+    for col in ("line", "kind", "section", "elements", "length [m]", "mass [t]",
+                "weight [kN]", "buoyancy [kN]", "tension start / end / max [kN]"):
+        table.add_column(Text(col),
+                         justify="left" if col in ("line", "kind", "section") else "right")
+    g = model.spec.environment.gravity
+    for ln in ov.lines:
+        table.add_row(Text(ln.name), ln.kind, Text(ln.section), str(ln.elements),
+                      f"{ln.length:.4g}", f"{ln.mass / 1e3:.4g}", f"{ln.mass * g / 1e3:.4g}",
+                      f"{ln.buoyancy / 1e3:.4g}",
+                      f"{ln.tension_start / 1e3:.4g} / {ln.tension_end / 1e3:.4g} / "
+                      f"{ln.tension_max / 1e3:.4g}")
+    out.print(table)
+    if ov.supports:
+        sup = Table(title="forces on the structure at its supports (static)")
+        for col in ("point", "horizontal [kN]", "vertical [kN]"):
+            sup.add_column(Text(col), justify="left" if col == "point" else "right")
+        for label, h, v in ov.supports:
+            sup.add_row(Text(label), f"{h / 1e3:.4g}", f"{v / 1e3:.4g}")
+        out.print(sup)
+    finite = [p for p in ov.periods if math.isfinite(p)]
+    zero = len(ov.periods) - len(finite)
+    shown = ", ".join(f"{p:.4g}" for p in finite[:8]) or "none found"
+    rigid = (f"; {zero} mode{'s' if zero != 1 else ''} of zero (or negative) stiffness: "
+             "motions that nothing holds (rigid-body drift, slack lines)" if zero else "")
+    out.print(f"lowest natural periods about the static equilibrium [s]: {shown}{rigid}",
+              highlight=False, markup=False)
+    total = time.perf_counter() - t0
+    out.print(f"checked in {total:.1f} s (build {t_build:.1f} s, static "
+              f"{ov.timings['static']:.1f} s, eigen {ov.timings['eigen']:.1f} s)",
+              highlight=False, markup=False)
 
 
 QuietOption = Annotated[bool, typer.Option(

@@ -442,7 +442,10 @@ def test_a_broken_model_gives_a_clear_message_and_no_traceback(case: Case,
     path = tmp_path / "model.yaml"
     path.write_bytes(case.content)
     t0 = time.perf_counter()
-    result = runner.invoke(app, ["check", str(path)], env={"COLUMNS": "200", **dict(case.env)})
+    # the file's checks only: the overview after them (build, static, eigen) is tested in
+    # tests/test_cli_check.py
+    result = runner.invoke(app, ["check", "--validate-only", str(path)],
+                           env={"COLUMNS": "200", **dict(case.env)})
     elapsed = time.perf_counter() - t0
     out = _flat(result.output)
     assert "Traceback" not in result.output and "internal error" not in out, result.output
@@ -463,7 +466,9 @@ def test_a_broken_model_gives_a_clear_message_and_no_traceback(case: Case,
 def test_the_unbroken_models_pass_without_warnings(name: str, tmp_path: Path) -> None:
     path = tmp_path / f"{name}.yaml"
     path.write_text(BASES[name], encoding="utf-8")
-    result = runner.invoke(app, ["check", str(path)], env={"COLUMNS": "200"})
+    # the file's checks (the build notes of the overview, on the sea state, are not its)
+    result = runner.invoke(app, ["check", "--validate-only", str(path)],
+                           env={"COLUMNS": "200"})
     assert result.exit_code == 0, result.output
     assert "warning" not in result.output and "valid" in result.output
     assert "estimated memory" in _flat(result.output)

@@ -72,3 +72,26 @@ def test_check_without_a_static_equilibrium_exits_3(tmp_path: Path) -> None:
     assert result.exit_code == EXIT_NOT_CONVERGED, result.output
     assert "no static equilibrium" in _flat(result.output)
     assert "Traceback" not in result.output
+
+
+def test_eigen_analysis_selected_in_the_model_file(tmp_path: Path) -> None:
+    import numpy as np
+
+    from floatline.results import open_results, plot_command
+
+    text = (ROOT / "tests" / "models" / "tiny_pipe.yaml").read_text().replace(
+        "  static: {load_steps: 2}\n", "  static: {load_steps: 2}\n  eigen: {modes: 4}\n")
+    path = tmp_path / "eigen.yaml"
+    path.write_text(text)
+    out = tmp_path / "eigen.nc"
+    result = runner.invoke(app, ["run", str(path), "-o", str(out), "--no-progress"])
+    assert result.exit_code == 0, result.output
+    assert "natural periods (lowest)" in _flat(result.output)
+    with open_results(out) as ds:
+        period = ds["mode_period"].values
+        shape = ds["mode_shape"].values
+        assert period.shape == (4,) and shape.shape == (4, ds.sizes["node"], 6)
+        assert np.all(np.diff(period[np.isfinite(period)]) <= 0.0)
+        assert ds["mode_period"].attrs["units"] == "s"
+    names = [p.name for p in plot_command(out, tmp_path, kinds=["envelopes"])]
+    assert "eigen_modes.png" in names

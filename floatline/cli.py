@@ -35,6 +35,8 @@ app = typer.Typer(
     help="Hydrodynamic loads and time-domain analysis of long floating slender structures.",
     no_args_is_help=True,
     add_completion=False,
+    # Help texts hold units in brackets ("[m]"), which rich markup would swallow.
+    rich_markup_mode=None,
 )
 
 _MAIN_DEPENDENCIES = (

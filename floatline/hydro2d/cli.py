@@ -79,7 +79,8 @@ def coefficients_command(
     ] = Path("coefficients"),
     cache_dir: Annotated[Path | None, typer.Option(help="Reuse / store tables here.")] = None,
     no_lid: Annotated[
-        bool, typer.Option(help="Keep irregular frequencies (for comparison).")
+        bool, typer.Option("--no-lid", help="Keep the irregular frequencies (no lid on the "
+                           "free surface inside the section; for comparison).")
     ] = False,
 ) -> None:
     """2D added mass and damping over immersion (Frank close-fit) for a section."""

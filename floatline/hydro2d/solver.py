@@ -34,7 +34,7 @@ contours.
 Pressure ``p = −ρ ∂Φ/∂t = Re[iωρ φ e^{−iωt}]``; the force on the structure in direction i
 from mode j is ``F_ij = −∫ p n_i dl = −iωρ ∫ φ_j n_i dl`` (integral over the whole wetted
 contour, twice the half contour, one-point rule per segment). With the radiation force
-``−(A v̈ + B v̇)`` (seed §1.4) this gives
+``−(A v̈ + B v̇)`` (Ormberg 1991) this gives
 
     A_ij = −ρ Re ∫ φ_j n_i dl,        B_ij = −ωρ Im ∫ φ_j n_i dl.
 """
@@ -81,7 +81,7 @@ LID_RATIO = 0.5
 
 @dataclass(frozen=True, eq=False)
 class Coefficients:
-    """2D added mass and potential damping per unit length (seed §1.3, §1.4).
+    """2D added mass and potential damping per unit length (Ormberg 1991).
 
     Radiation force and moment on the structure: ``−(A v̈ + B v̇)`` in local sway (y, i2),
     heave (z, i3) and roll (about local x through the section centre, right-handed y→z).

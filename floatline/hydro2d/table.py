@@ -1,4 +1,4 @@
-"""Added mass and damping tabulated over the relative immersion Z_rel (seed §1.3, §1.4, §6.1).
+"""Added mass and damping tabulated over the relative immersion Z_rel (Ormberg 1991).
 
 The load model needs A_ij(Z_rel) and B_ij(Z_rel) at the wave frequency for every
 sub-element at every Newton iteration, so they are precomputed once per section and

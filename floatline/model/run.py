@@ -679,7 +679,8 @@ def run_built(
             t_end = n_steps * dt
             prog.start(t_end)
             k = 0
-            # Seed §5: warn once per element beyond ±30° to the wave surface (output steps).
+            # Warn once per element beyond ±30° to the wave surface (the limit of the
+            # upright-section Frank coefficients), at output steps.
             from floatline.loads import ValidityMonitor
 
             monitor = ValidityMonitor()

@@ -1,6 +1,6 @@
 """Geometry of cross sections cut by the water line (layer 1; imports only numpy).
 
-For every sub-element and Newton iteration the load terms of the seed need the part of
+For every sub-element and Newton iteration the strip-theory load terms need the part of
 the cross section below the local wave surface: its area A_S and wetted perimeter L_W
 (§1.2, §3), its centroid r_B (§4), and the water-plane terms dA_S/dZ_rel and the torsional
 hydrostatic stiffness (§6.3). Each shape here returns all of them, vectorised over poses,

@@ -1,6 +1,6 @@
 """What every cross section provides, and the preparation of poses shared by all shapes.
 
-Conventions (seed §1.2, §3, §4, §6.3; ``docs/sections.md``)
+Conventions (Ormberg (1991); ``docs/sections.md``)
 ----------------------------------------------------------
 Section coordinates ``(y, z)`` run along the local axes i2 and i3 from the section centre.
 A pose is given by ``Z_rel`` (height of the section centre above the local wave surface,
@@ -50,12 +50,12 @@ class Immersion:
     Attributes
     ----------
     area : ndarray
-        Immersed area A_S [m^2] (seed §1.2, §3.2).
+        Immersed area A_S [m^2] (Ormberg 1991).
     wetted_perimeter : ndarray
-        Wetted part of the outline L_W [m] (seed §3.1): the part of the outline strictly
+        Wetted part of the outline L_W [m] (Ormberg 1991): the part of the outline strictly
         below the water line.
     y_b, z_b : ndarray
-        Centroid of the immersed part (the buoyancy centre r_B of seed §4) from the section
+        Centroid of the immersed part (the buoyancy centre r_B of the load model) from the section
         centre, in section coordinates [m]; 0 when the section is dry.
     waterline : ndarray
         b_w, total length of the water line inside the section [m]. Where A_S(d) has a kink
@@ -64,9 +64,9 @@ class Immersion:
         closure of the immersed part: 0 when just dry, the face length when just submerged.
     darea_dzrel : ndarray
         dA_S/dZ_rel = −b_w / sqrt(T23² + T33²) [m] (<= 0), the buoyancy-spring term of
-        seed §6.3 per unit rho·g.
+        Ormberg (1991) per unit rho·g.
     roll_stiffness : ndarray
-        K = −dM_x/dθ_x / (rho·g) [m^3], the torsional hydrostatic stiffness of seed §6.3
+        K = −dM_x/dθ_x / (rho·g) [m^3], the torsional hydrostatic stiffness of Ormberg (1991)
         (M_x per unit length of member is in N·m/m, so rho·g·K is in N·m/m per rad).
         M_x = rho·g·(T33·∫y dA − T23·∫z dA) is the moment about the local x-axis (through
         the section centre) of the buoyancy rho·g·A_S acting vertically through r_B, and
@@ -99,9 +99,9 @@ class Section(Protocol):
     area : float
         Full cross-section area A [m^2].
     breadth : float
-        Characteristic breadth b along local y [m] (seed §3.2).
+        Characteristic breadth b along local y [m] (Ormberg 1991).
     height : float
-        Characteristic height h along local z [m] (seed §3.2).
+        Characteristic height h along local z [m] (Ormberg 1991).
     perimeter : float
         Length of the whole outline [m].
     """
@@ -297,7 +297,8 @@ def buoyancy_moment(immersion: Immersion, t23: ArrayLike = 0.0, t33: ArrayLike =
     """Moment about the local x-axis of the buoyancy, per unit rho·g [m^3].
 
     M_x / (rho g) = A_S·(y_B·T33 − z_B·T23): the local-x component of r_B × (A_S·I3)
-    restricted to the section plane, as in seed §4 with f_n^Buoy = rho g A_S (T23 i2 + T33 i3).
+    restricted to the section plane, as in the strip-theory buoyancy (Ormberg 1991),
+    f_n^Buoy = rho g A_S (T23 i2 + T33 i3).
 
     Parameters
     ----------

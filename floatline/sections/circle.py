@@ -69,7 +69,7 @@ class Circle:
     area : float
         π D²/4 [m^2].
     breadth, height : float
-        Both D [m] (seed §3.2).
+        Both D [m] (Ormberg 1991).
     perimeter : float
         π D [m].
     radius : float

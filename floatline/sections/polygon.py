@@ -153,7 +153,7 @@ class SymmetricPolygon:
     area : float
         Full area A [m^2].
     breadth : float
-        Largest breadth b = 2 max y [m] (seed §3.2).
+        Largest breadth b = 2 max y [m] (Ormberg 1991).
     height : float
         h = max z − min z [m].
     perimeter : float

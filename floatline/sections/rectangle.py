@@ -59,7 +59,7 @@ class Rectangle:
     area : float
         b·h [m^2].
     breadth, height : float
-        b and h [m] (seed §3.2).
+        b and h [m] (Ormberg 1991).
     perimeter : float
         2 (b + h) [m].
     centroid : tuple of float

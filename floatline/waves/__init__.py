@@ -1,6 +1,6 @@
 """Regular and irregular linear seas, current and wave-zone kinematics at moving points.
 
-The kinematics the seed's load model needs ("an adequate description of the wave kinematics
+The kinematics the strip-theory load model needs ("an adequate description of the wave kinematics
 in the wave zone"): elevation, velocity, local acceleration and dynamic pressure at the
 buoyancy centre of each sub-element, wherever it is, including above Z = 0. See docs/waves.md.
 """

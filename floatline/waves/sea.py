@@ -14,8 +14,8 @@ so that η = −(1/g) ∂Φ/∂t at Z = 0 gives η_j = a_j cos θ_j, and
 
 The depth ratios are evaluated as exponentials, cosh(k(Z+h))/sinh(kh) =
 e^{kZ} (1 + e^{−2k(Z+h)}) / (1 − e^{−2kh}), which cannot overflow for any kh; deep water
-(h = ∞) uses e^{kZ}. Seed: "an adequate description of the wave kinematics in the wave zone"
-(kinematics at the buoyancy centre of each sub-element, introduction and §1.3).
+(h = ∞) uses e^{kZ}. The load model needs "an adequate description of the wave kinematics
+in the wave zone": the kinematics at the buoyancy centre of each sub-element.
 """
 
 from __future__ import annotations

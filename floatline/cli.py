@@ -13,7 +13,7 @@ import os
 import platform
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
@@ -430,7 +430,7 @@ VerboseOption = Annotated[bool, typer.Option(
     "--verbose", "-v", help="Every step of the run: static iterations, eigen periods, notes.")]
 
 
-def summary_table(title: str, rows: list[tuple[str, ...]]) -> Table:
+def summary_table(title: str, rows: Sequence[tuple[str, ...]]) -> Table:
     """The summary of a run: one row per quantity and line (or support point)."""
     table = Table(title=title)
     for name in ("quantity", "line / point", "min", "max", "unit"):

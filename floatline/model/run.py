@@ -742,8 +742,8 @@ def run_built(
         raise
     finally:
         writer.close()
-        for sig, handler in old_handlers.items():
-            signal.signal(sig, handler)
+        for signum, handler in old_handlers.items():
+            signal.signal(signum, handler)
         notes.take(caught)
         catcher.__exit__(None, None, None)
         if quality is not None and quality.halvings:

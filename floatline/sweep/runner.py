@@ -182,8 +182,14 @@ def run_case(task: CaseTask) -> dict[str, Any]:
         model = loads_model(task.text, f"{task.name}.yaml", task.model_dir)
         built = model.build(task.cache_dir)
         record["notes"] = [str(n) for n in getattr(built, "notes", [])]
+        from floatline.model.run import Progress
+
+        # the run's warnings (once each) join the build's in the record: the sweep prints
+        # each once, with the cases it came from
         result = run_built(built, task.results_path, model_text=task.text, overwrite=True,
-                           handle_sigint=False)
+                           handle_sigint=False, progress=Progress(warning=lambda text: None),
+                           model_warnings=[str(w) for w in model.warnings])
+        record["notes"] = list(result.warnings)
         _write_statistics(task)
         record.update(status=COMPLETE, steps_written=result.steps_written,
                       t_end=result.t_end, dynamic_steps=result.dynamic_steps)

@@ -83,7 +83,8 @@ def build_summary(sweep: Sweep, tasks: list[Any], records: dict[str, dict[str, A
     summary["error"] = xr.Variable(CASE, np.array([r.get("error", "") for r in recs], dtype=str))
     summary["notes"] = xr.Variable(
         CASE, np.array(["\n".join(r.get("notes") or []) for r in recs], dtype=str),
-        {"long_name": "warnings of the model build (e.g. long-wave validity), one per line"})
+        {"long_name": "warnings of the case's model and run (e.g. long-wave validity), "
+                    "one per line"})
     summary["wall_time"] = xr.Variable(
         CASE, np.array([float(r.get("wall_time", np.nan)) for r in recs]),
         {"units": "s", "long_name": "wall-clock time of the case's run"})

@@ -300,8 +300,12 @@ def _loader_limits() -> list[Case]:
         Case("alias bomb", (bomb + TINY).encode(), "error", ("aliases", "expand")),
         Case("many aliases", (many + TINY).encode(), "error", ("uses of YAML aliases",)),
         Case("recursive alias", ("loop: &loop [*loop]\n" + TINY).encode(), "error", ("loop",)),
-        Case("deep nesting", ("x: " + "[" * 2000 + "]" * 2000 + "\n" + TINY).encode(), "error",
+        # 200 levels: past the limit of 50, short of the parser's own depth limit in newer PyYAML
+        Case("deep nesting", ("x: " + "[" * 200 + "]" * 200 + "\n" + TINY).encode(), "error",
              ("nested more than",)),
+        # 2000 levels: refused by our limit or by the parser's (PyYAML 6.0.5), named either way
+        Case("very deep nesting", ("x: " + "[" * 2000 + "]" * 2000 + "\n" + TINY).encode(),
+             "error", ("nest",)),
         Case("huge file", (TINY + ("# " + "x" * 98 + "\n") * 25_000).encode(), "error",
              ("MB", "at most 2 MB")),
     ]

@@ -112,7 +112,11 @@ def coefficients_command(
     csv, nc, png = (output.with_suffix(ext) for ext in (".csv", ".nc", ".png"))
     table.to_csv(csv)
     table.to_netcdf(nc)
-    plot_table(table, png, title=f"{label}: 2D added mass and damping (Frank close-fit)")
+    from floatline.sections import Circle
+
+    # a circle's roll terms are zero by symmetry (its close-fit values are numerical noise)
+    plot_table(table, png, title=f"{label}: 2D added mass and damping (Frank close-fit)",
+               roll=not isinstance(section, Circle))
     typer.echo(
         f"{label}: {len(table.omega)} frequencies x {len(table.z_rel)} immersions "
         f"(Z_rel {table.z_rel[0]:.4g} .. {table.z_rel[-1]:.4g} m)"

@@ -3,7 +3,7 @@
 :class:`CircleLinePlan` runs the stages of :mod:`floatline.coupling._circle_kernels` with
 the sea's compiled wave sums between them: poses → surface η, ∇η → immersion → wave
 kinematics at the wet buoyancy centres → strip loads and their integration. It replaces
-the numpy path of :meth:`floatline.coupling.HydroCoupling._set_terms` (which stays the
+the numpy path of :meth:`floatline.coupling.HydroCoupling._numpy_terms` (which stays the
 reference, and the path of every other case) for an element set whose elements all carry
 the same :class:`~floatline.sections.Circle`, with a single-frequency Frank table or the
 simplified model, the pressure moment and the consistent water-plane stiffness.

@@ -141,17 +141,42 @@ class HydroState:
     """
 
     def __init__(self, z_rel: FloatArray, area: FloatArray,
-                 compute: Callable[[], dict[str, FloatArray]],
-                 stacked: FloatArray | None = None) -> None:
+                 compute: Callable[[], dict[str, FloatArray]]) -> None:
         self.z_rel = z_rel
         self.area = area
         self._compute = compute
-        #: the compiled path's local (mass, damping, drag tangent) matrices, for the hook
-        self.stacked = stacked
 
     @cached_property
     def term_forces(self) -> dict[str, FloatArray]:
         return self._compute()
+
+
+@dataclass(frozen=True)
+class ElementTerms:
+    """The hydrodynamic terms of one element set, per element, before the global sum.
+
+    Attributes
+    ----------
+    load : (n_el, d)
+        S = Σ_i ∫ N^T f^h dx over the sub-elements, plus the end-pressure force on the axial
+        DOF, in the element frames [N, N m].
+    local_matrices : (k, n_el, d, d)
+        In the element frames: added mass Σ ∫ N^T A N dx, potential damping Σ ∫ N^T B N dx,
+        drag tangent Σ ∫ N^T ∂f^D/∂u_r N dx and, when present (k = 4), the torsional
+        water-plane stiffness.
+    buoyancy_spring : (n_el, d, d)
+        The water-plane (buoyancy-spring) load-correction stiffness, global axes.
+    frame : (n_el, 3, 3)
+        Element frames T (rows i1, i2, i3).
+    hydro : HydroState
+        The state for output.
+    """
+
+    load: FloatArray
+    local_matrices: FloatArray
+    buoyancy_spring: FloatArray
+    frame: FloatArray
+    hydro: HydroState
 
 
 class HydroCoupling:
@@ -273,21 +298,22 @@ class HydroCoupling:
         return centre, velocity
 
     # ------------------------------------------------------------------ evaluation
-    def _set_terms(
-        self, es: _ElementSet, state: State, t: float
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
-               HydroState, FloatArray]:
-        """Local element load vectors; local mass, damping and drag tangent; the torsion and
-        Z water-plane stiffness terms per sub-element; the state for output; the element
-        frames (so that the caller does not compute them again)."""
+    def _numpy_terms(self, es: _ElementSet, state: State, t: float) -> ElementTerms:
+        """The reference path, stage by stage: poses of the sub-elements on the deformed
+        secants; their immersion below the local surface and the strip loads per unit length
+        (:mod:`floatline.loads`), in each sub-element's frame; the turn of those to the
+        element frame; their consistent integration with the displacement functions
+        (:class:`SubElementLayout`); the water-plane stiffness (:meth:`_water_plane`)."""
         lay = es.layout
         frame, sub_frame, twist = self._frames_and_twist(es, state)
         centre, velocity = self._sub_points(es, state)
         n_sub = lay.n_sub
-        f4 = np.zeros((n_sub, 4))  # (f_x^D, f_y^h, f_z^h, f_θx^h) in the sub-element frame
-        m4 = np.zeros((n_sub, 4, 4))
-        b4 = np.zeros((n_sub, 4, 4))
-        d4 = np.zeros((n_sub, 4, 4))  # drag tangent on (u, v, w)
+        # per sub-element, in its own frame: (f_x, f_y, f_z, f_θx) per unit length and the
+        # 4×4 coefficient matrices over (u, v, w, θx)
+        strip_load = np.zeros((n_sub, 4))
+        added_mass = np.zeros((n_sub, 4, 4))
+        potential_damping = np.zeros((n_sub, 4, 4))
+        drag_tangent = np.zeros((n_sub, 4, 4))  # on (u, v, w)
         k_z = np.zeros(n_sub)
         k_roll = np.zeros(n_sub)
         z_rel = np.full(n_sub, np.nan)
@@ -312,12 +338,11 @@ class HydroCoupling:
                 points[:n_group], axial_froude_krylov=not self.end_pressure,
             )
             excitation = loads.excitation
-            f4[sub_mask, 0] = excitation[:, 0]
-            f4[sub_mask, 1:3] = excitation[:, 1:3]
-            f4[sub_mask, 3] = loads.moment
-            m4[sub_mask, 1:, 1:] = loads.radiation.mass_matrix()
-            b4[sub_mask, 1:, 1:] = loads.radiation.damping_matrix()
-            d4[sub_mask, :3, :3] = loads.drag_damping
+            strip_load[sub_mask, :3] = excitation
+            strip_load[sub_mask, 3] = loads.moment
+            added_mass[sub_mask, 1:, 1:] = loads.radiation.mass_matrix()
+            potential_damping[sub_mask, 1:, 1:] = loads.radiation.damping_matrix()
+            drag_tangent[sub_mask, :3, :3] = loads.drag_damping
             k_z[sub_mask] = loads.water_plane_stiffness
             k_roll[sub_mask] = loads.roll_stiffness
             z_rel[sub_mask] = loads.z_rel
@@ -333,25 +358,28 @@ class HydroCoupling:
 
         # From the twisted sub-element frame to the element frame: Q = T_el T_sub^T turns
         # (v, w) by the twist about i1 and leaves u and θx alone.
-        mbd_el = np.stack([m4, b4, d4])  # mass, damping, drag tangent
-        f4_el = f4
+        coefficients = np.stack([added_mass, potential_damping, drag_tangent])
+        load_el = strip_load
         if twist is not None:
-            f4_el = _turn_vw_vector(f4, twist)
-            mbd_el = _turn_vw_matrix(mbd_el, twist)
+            load_el = _turn_vw_vector(strip_load, twist)
+            coefficients = _turn_vw_matrix(coefficients, twist)
 
-        s_local = lay.integrate_vector(f4_el)
-        s_local[:, 0] += 0.5 * end_force
-        s_local[:, s_local.shape[1] // 2] += 0.5 * end_force
-        m_local, c_local = lay.integrate_matrix(mbd_el[:2])
-        d_local = lay.integrate_matrix(mbd_el[2], rows=(0, 1, 2))
-
-        hydro_state = HydroState(z_rel=z_rel, area=area, compute=self._resultants(
-            es, state, frame, sub_frame, terms, end_force, m4, b4))
-        return s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame
+        load = lay.integrate_vector(load_el)
+        load[:, 0] += 0.5 * end_force
+        load[:, load.shape[1] // 2] += 0.5 * end_force
+        m_local, c_local = lay.integrate_matrix(coefficients[:2])
+        d_local = lay.integrate_matrix(coefficients[2], rows=(0, 1, 2))
+        rot_t = _block_rotation(frame, load.shape[1] // 3).transpose(0, 2, 1)
+        k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
+        hydro = HydroState(z_rel=z_rel, area=area, compute=self._resultants(
+            es, state, frame, sub_frame, terms, end_force, added_mass, potential_damping))
+        return ElementTerms(load, np.stack([m_local, c_local, d_local, k_roll_local]),
+                            k_z_global, frame, hydro)
 
     def _resultants(
         self, es: _ElementSet, state: State, frame: FloatArray, sub_frame: FloatArray,
-        terms: dict[str, FloatArray], end_force: FloatArray, m4: FloatArray, b4: FloatArray,
+        terms: dict[str, FloatArray], end_force: FloatArray, added_mass: FloatArray,
+        potential_damping: FloatArray,
     ) -> Callable[[], dict[str, FloatArray]]:
         """The per-term global resultants per element, computed when asked for (output)."""
         lay = es.layout
@@ -364,13 +392,15 @@ class HydroCoupling:
                 f_global = (sub_frame_t @ f[:, :, None])[:, :, 0] * dx0
                 out[name] = np.asarray(lay.summation @ f_global)
             out["end_pressure"] = end_force[:, None] * frame[:, 0]
-            out["radiation"] = self._radiation_resultant(es, state, sub_frame, m4, b4)
+            out["radiation"] = self._radiation_resultant(es, state, sub_frame, added_mass,
+                                                         potential_damping)
             return out
 
         return resultants
 
     def _radiation_resultant(
-        self, es: _ElementSet, state: State, sub_frame: FloatArray, m4: FloatArray, b4: FloatArray
+        self, es: _ElementSet, state: State, sub_frame: FloatArray, added_mass: FloatArray,
+        potential_damping: FloatArray,
     ) -> FloatArray:
         """−Σ (A v̈ + B v̇) Δx0 per element (global translational resultant) for output."""
         lay = es.layout
@@ -387,7 +417,8 @@ class HydroCoupling:
 
         acc = local4(state.acceleration)
         vel = local4(state.velocity)
-        f = -(np.einsum("sij,sj->si", m4, acc) + np.einsum("sij,sj->si", b4, vel))
+        f = -(np.einsum("sij,sj->si", added_mass, acc)
+              + np.einsum("sij,sj->si", potential_damping, vel))
         f_global = np.einsum("sji,sj->si", sub_frame, f[:, :3]) * lay.dx0[:, None]
         return np.asarray(lay.summation @ f_global)
 
@@ -399,35 +430,26 @@ class HydroCoupling:
         }
         for es, dofs in zip(self.sets, self._dofs, strict=True):
             plan = self._plans.get(es.kind)
-            k_roll_local: FloatArray | None
-            if plan is not None:
-                s_local, m_local, c_local, d_local, k_z_global, k_roll_local, hydro_state, \
-                    frame, rot_t = self._set_terms_compiled(plan, es, state, t)
-            else:
-                s_local, m_local, c_local, d_local, k_roll, k_z, hydro_state, frame = (
-                    self._set_terms(es, state, t)
-                )
-                rot_t = _block_rotation(frame, s_local.shape[1] // 3).transpose(0, 2, 1)
-                k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
-            self.last[es.kind] = hydro_state
-            s_global = (rot_t @ s_local[:, :, None])[:, :, 0]
+            terms = (self._compiled_terms(plan, es, state, t) if plan is not None
+                     else self._numpy_terms(es, state, t))
+            self.last[es.kind] = terms.hydro
+            frame, n_el = terms.frame, es.n_el
+            d = terms.load.shape[1]
+            # S in global axes: T^T on every 3-block of the element vector
+            s_global = np.einsum("eji,ebj->ebi", frame,
+                                 terms.load.reshape(n_el, d // 3, 3)).reshape(n_el, d)
             force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
                                  minlength=force.size)
-            if k_roll_local is None:  # compiled path of circles: no torsional stiffness
-                stacked = hydro_state.stacked
-                assert stacked is not None
-                if load_factor != 1.0:
-                    stacked[2] *= load_factor
-                mass, damping, drag_tangent = local_to_global(stacked, frame)
-                k_global = load_factor * k_z_global
-            else:
-                local = np.stack([m_local, c_local, load_factor * d_local,
-                                  load_factor * k_roll_local])
-                mass, damping, drag_tangent, k_roll_global = local_to_global(local, frame)
-                k_global = load_factor * k_z_global + k_roll_global
-            mats["mass"][es.kind] = mass
-            mats["damping"][es.kind] = damping
-            mats["damping_tangent"][es.kind] = drag_tangent
+            local = terms.local_matrices
+            if load_factor != 1.0:  # the load-dependent terms scale with the load factor
+                local[2:] *= load_factor
+            rotated = local_to_global(local, frame)
+            k_global = load_factor * terms.buoyancy_spring
+            if rotated.shape[0] > 3:
+                k_global = k_global + rotated[3]
+            mats["mass"][es.kind] = rotated[0]
+            mats["damping"][es.kind] = rotated[1]
+            mats["damping_tangent"][es.kind] = rotated[2]
             mats["stiffness"][es.kind] = k_global
         return Contribution(
             force=force,
@@ -437,12 +459,11 @@ class HydroCoupling:
             damping_tangent=ElementMatrices(**mats["damping_tangent"]),
         )
 
-    def _set_terms_compiled(
+    def _compiled_terms(
         self, plan: CircleLinePlan, es: _ElementSet, state: State, t: float
-    ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, None,
-               HydroState, FloatArray, FloatArray]:
-        """:meth:`_set_terms` and :meth:`_water_plane` by the compiled stages
-        (:mod:`floatline.coupling.compiled`): the same quantities, to round-off."""
+    ) -> ElementTerms:
+        """:meth:`_numpy_terms` by the compiled stages (:mod:`floatline.coupling.compiled`):
+        the same quantities, to round-off; a circle has no torsional water-plane stiffness."""
         if es.kind == "beam":
             kin = state.beam_kinematics
             frame = kin.frame
@@ -450,20 +471,18 @@ class HydroCoupling:
         else:
             frame, _ = self._frames(es, state)
             twist = None
-        s_local, m_local, c_local, d_local, kz_columns, out = plan.terms(
+        load, _, _, _, kz_columns, out = plan.terms(
             es, np.ascontiguousarray(frame), twist, state, self.sea, t, self.end_pressure)
-        d = s_local.shape[1]
-        rot_t = _block_rotation(frame, d // 3).transpose(0, 2, 1)
+        d = load.shape[1]
         k_z_global = np.zeros((es.n_el, d, d))
         # T^T per 3-block of rows: the columns of the nodal Z go to global axes
         k_z_global[:, :, [2, d // 2 + 2]] = np.einsum(
             "eji,ebjc->ebic", frame, kz_columns.reshape(es.n_el, d // 3, 3, 2)
         ).reshape(es.n_el, d, 2)
         terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
-        hydro_state = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
-            es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]),
-            stacked=out["stacked"])
-        return (s_local, m_local, c_local, d_local, k_z_global, None, hydro_state, frame, rot_t)
+        hydro = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
+            es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]))
+        return ElementTerms(load, out["stacked"], k_z_global, frame, hydro)
 
     def _water_plane(
         self, es: _ElementSet, k_roll: FloatArray, k_z: FloatArray, rot_t: FloatArray,

@@ -45,7 +45,7 @@ class WarningLog:
         self.messages: list[str] = []
         self._seen: set[str] = set()
         self._taken = 0
-        self._deferred: list[str] = []
+        self._deferred: list[tuple[str, type[Warning] | None]] = []
 
     def known(self, text: str) -> None:
         """Count a warning that the user has already been shown (model-file warnings)."""
@@ -53,8 +53,9 @@ class WarningLog:
             self._seen.add(text)
             self.messages.append(text)
 
-    def add(self, text: str) -> None:
-        """A new warning: stored, and reported unless it came before."""
+    def add(self, text: str, category: type[Warning] | None = None) -> None:
+        """A new warning: stored, and reported unless it came before. ``category``: the
+        Python warning class it is re-issued as (default :class:`RunWarning`)."""
         if text in self._seen:
             return
         self._seen.add(text)
@@ -62,22 +63,22 @@ class WarningLog:
         if self.report is not None:
             self.report(text)
         else:
-            self._deferred.append(text)
+            self._deferred.append((text, category))
 
     def take(self, caught: list[warnings.WarningMessage]) -> None:
         """Add the warnings recorded since the last call."""
         for w in caught[self._taken:]:
             if issubclass(w.category, DeprecationWarning | PendingDeprecationWarning):
                 continue
-            self.add(str(w.message))
+            self.add(str(w.message), w.category)
         self._taken = len(caught)
 
     def flush_deferred(self) -> None:
         """Re-issue the deferred messages as Python warnings (once each)."""
         from floatline.model.run import RunWarning
 
-        for text in self._deferred:
-            warnings.warn(text, RunWarning, stacklevel=3)
+        for text, category in self._deferred:
+            warnings.warn(text, category or RunWarning, stacklevel=3)
         self._deferred.clear()
 
     def attributes(self) -> dict[str, Any]:

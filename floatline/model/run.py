@@ -504,7 +504,7 @@ def natural_modes_of(built: BuiltModel, state: Any, n_modes: int) -> Any:
     return natural_modes(built.system, state, max(1, min(n_modes, n_free - 1)))
 
 
-class AccuracyWarning(UserWarning):
+class AccuracyWarning(RunWarning):
     """Some time steps of a run had to be halved: their accuracy is lower."""
 
 
@@ -749,7 +749,7 @@ def run_built(
         if quality is not None and quality.halvings:
             notes.add(f"{quality.halved_steps} of {quality.steps} time steps were halved "
                       f"({quality.halvings} halvings): their accuracy is lower than the "
-                      f"time step's; see quality.* in {path}")
+                      f"time step's; see quality.* in {path}", AccuracyWarning)
         if not writer.failed:
             attrs = dict(quality.attributes()) if quality is not None else {}
             attrs.update(notes.attributes())

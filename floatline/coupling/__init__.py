@@ -1,4 +1,4 @@
-"""Hydrodynamic loads joined to the finite elements (seed §6)."""
+"""Hydrodynamic loads joined to the finite elements (Ormberg 1991; RIFLEX theory manual)."""
 
 from floatline.coupling.hydro import TERMS, HydroCoupling, HydroState
 from floatline.coupling.subelements import SubElementLayout

@@ -1,4 +1,4 @@
-"""The seed's §6: hydrodynamic loads integrated consistently into the finite elements.
+"""Hydrodynamic loads integrated consistently into the finite elements (RIFLEX theory manual).
 
 :class:`HydroCoupling` is an :class:`floatline.fem.ExtraTerms` hook. At every Newton
 iteration it
@@ -7,7 +7,7 @@ iteration it
    element, with the element's co-rotated frame turned by the interpolated local twist;
 2. evaluates the strip-theory loads of :mod:`floatline.loads` at their instantaneous pose
    relative to the wave surface;
-3. integrates them with the element's displacement functions (§6.1, §6.2):
+3. integrates them with the element's displacement functions (the consistent formulation):
 
    * hydrodynamic mass ``m^h = Σ N^T Δm N`` and damping ``c^h = Σ N^T Δb N`` over
      (v, w, θx) with ``Δm = A_ij(Z_rel) Δx0``, ``Δb = B_ij(Z_rel) Δx0`` (full model) or
@@ -15,7 +15,7 @@ iteration it
    * the external load vector ``S_v = Σ N_v^T f_y^h Δx0``, ``S_w = Σ N_w^T f_z^h Δx0``,
      ``S_θx = Σ N_θx^T f_θx^h Δx0``, ``S_u = ½ F_x^FK [1, 1] + Σ N_u^T f_x^D Δx0``, so that
      the axial force of the element is the effective tension;
-4. adds the water-plane (buoyancy-spring) stiffness of §6.3 as the load-correction
+4. adds the water-plane (buoyancy-spring) stiffness as the load-correction
    stiffness: ``k̃_ww = Σ N^T (−∂f̃_Z/∂Z) N Δx0`` in global Z and ``k_θxθx`` in local torsion,
    both with linear displacement functions.
 
@@ -195,7 +195,7 @@ class HydroCoupling:
     beam_n_sub, bar_n_sub : int or int array
         Sub-elements per element.
     end_pressure : bool
-        Include the end-pressure forces of §1.1 (effective-tension formulation).
+        Include the end-pressure forces (effective-tension formulation).
     integration : {"exact", "midpoint"}
         How the shape functions are integrated over a sub-element
         (:class:`~floatline.coupling.SubElementLayout`).
@@ -205,7 +205,7 @@ class HydroCoupling:
         the shortest wave length; 0: evaluate at every iteration.
     water_plane : {"consistent", "seed"}
         Form of the buoyancy-spring load-correction stiffness (see :meth:`_water_plane`);
-        it changes only the rate of convergence, never the solution (seed §6).
+        it changes only the rate of convergence, never the solution (RIFLEX theory manual).
     """
 
     def __init__(
@@ -488,11 +488,11 @@ class HydroCoupling:
         self, es: _ElementSet, k_roll: FloatArray, k_z: FloatArray, rot_t: FloatArray,
         frame: FloatArray,
     ) -> tuple[FloatArray, FloatArray]:
-        """§6.3: global-Z buoyancy springs (global axes) and the torsional hydrostatic
+        """The water plane: global-Z buoyancy springs (global axes) and the torsional hydrostatic
         stiffness (local axes, linear functions), both (n_el, d, d).
 
         ``water_plane="seed"``: Σ N^T k_Z N Δx0 with linear N on the two nodal Z (symmetric,
-        as the seed). ``"consistent"``: the exact derivative of the integrated buoyancy
+        as the theory). ``"consistent"``: the exact derivative of the integrated buoyancy
         load S = Σ ∫ N^T f dx with respect to the nodal Z — the sub-element centre moves
         with the secant (linear in the nodal Z) but the load goes to all element DOF through
         the Hermitian functions, end moments included — which is not symmetric.
@@ -525,7 +525,7 @@ class HydroCoupling:
 
     def check_validity(self, state: State, t: float, monitor: ValidityMonitor) -> list[int]:
         """Warn (once per element, through ``monitor``) where a wet sub-element's pitch or
-        roll relative to the wave surface exceeds the seed's ±30° (§5); returns the beam
+        roll relative to the wave surface exceeds ±30° (Ormberg 1991); returns the beam
         elements newly warned about. Meant for output steps, not every iteration."""
         new: list[int] = []
         for es in self.sets:

@@ -1,29 +1,29 @@
-"""Sub-elements of the elements, for the hydrodynamic load distribution (seed §6).
+"""Sub-elements of the elements, for the hydrodynamic load distribution (Ormberg 1991).
 
 Each element carries its own number of sub-elements, chosen for the load distribution
 independently of the element length. Sub-element ``i`` of an element spans
 ``[(i)/n, (i+1)/n]`` of the *secant of the deformed element*; its loads are evaluated at its
 mid-point ``ξ_i = (i + ½)/n`` and its initial length is ``Δx0 = L0/n``.
 
-The consistent integration of §6 needs the element's displacement functions over each
-sub-element. They are computed once here as (4, n_dof_el) interpolation matrices, rows
-(u, v, w, θx) in local axes:
+The consistent integration (RIFLEX theory manual) needs the element's displacement
+functions over each sub-element. They are computed once here as (4, n_dof_el)
+interpolation matrices, rows (u, v, w, θx) in local axes:
 
 * beams (12 local DOF): linear N_u and N_θx, cubic Hermitian N_v and N_w (with the initial
   element length in the slope terms, the small-strain assumption);
-* bars (6 translational DOF): linear functions for u, v and w and no θx row (seed §6: "by
-  use of corresponding displacement functions and by omitting rotational degrees of
-  freedom").
+* bars (6 translational DOF): linear functions for u, v and w and no θx row (RIFLEX
+  theory manual: "by use of corresponding displacement functions and by omitting
+  rotational degrees of freedom").
 
-Two integration rules for the sums of §6.1/§6.2, both with the load per unit length constant
-over a sub-element, as the seed assumes:
+Two integration rules for the sums of the consistent formulation, both with the load per
+unit length constant over a sub-element, as the theory assumes:
 
 * ``"exact"`` (default): the shape functions are integrated exactly over each sub-element
   (Gauss–Legendre, 2 points for vectors, 4 for matrices: exact for the cubic N and for
   N^T N). A uniform load then gives exactly the consistent nodal loads q L/2, q L²/12 that
   gravity gets, so a floating pipe in still water settles at its closed-form draft with no
   spurious end bending.
-* ``"midpoint"``: the seed's literal formula, N evaluated at the sub-element's mid-point
+* ``"midpoint"``: the theory's literal formula, N evaluated at the sub-element's mid-point
   times Δx0. Its end moments of a uniform load are off by O(1/n_sub²) (3 % with 4
   sub-elements), which bends the free ends of a floating line slightly.
 """

@@ -1,8 +1,9 @@
 """Displacement (shape) functions of the beam element and the local-to-global DOF map.
 
-These are the functions of seed §6 ("a consistent formulation ... using the same
-displacement functions as for the element deformation"): the hydrodynamic mass, damping and
-load vectors of the coupling layer are sums ``N^T(x_i) f(x_i) dx0`` over sub-elements.
+These are the functions of the consistent formulation of the RIFLEX theory manual ("a
+consistent formulation ... using the same displacement functions as for the element
+deformation"): the hydrodynamic mass, damping and load vectors of the coupling layer are
+sums ``N^T(x_i) f(x_i) dx0`` over sub-elements.
 
 Local element DOF order (12), in the co-rotated element frame ``T`` (rows i1, i2, i3)::
 

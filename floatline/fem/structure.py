@@ -32,7 +32,7 @@ def element_frames(
     """Initial element frames ``T0`` (rows i1, i2, i3), shape (n_el, 3, 3).
 
     i1 along the element; i3 the part of ``up`` normal to i1 (so a horizontal element has
-    ``T33 = 1``, the upright section of the seed); i2 = i3 x i1. Where ``up`` is parallel
+    ``T33 = 1``, the upright section of the theory); i2 = i3 x i1. Where ``up`` is parallel
     to the element the global X axis (then Y) takes its place. ``roll`` [rad] turns i2, i3
     about i1 afterwards.
     """

@@ -1,4 +1,4 @@
-"""The strip-theory load model for partly submerged slender elements (seed §1–§4).
+"""The strip-theory load model for partly submerged slender elements (Ormberg 1991).
 
 Pure functions from arrays of sub-element states to loads per unit length in the local
 frame, each term kept apart; nothing here knows about finite elements or assembly.

@@ -1,4 +1,4 @@
-"""End-pressure forces on the element ends (seed §1.1).
+"""End-pressure forces on the element ends (Hooft 1972; Ormberg 1991).
 
 The axial potential load of a member is the vector sum of the pressure forces on its two end
 surfaces, each taken as the total pressure at the centre of the wetted end area times that
@@ -7,7 +7,7 @@ area:
     F_x^FK = (p_tot^(a) A_w^(a) − p_tot^(b) A_w^(b)) i1,   p_tot = p_dyn − ρ g Z,
 
 with end (a) at the start of the element (outward normal −i1) and end (b) at its end.
-With the normal Froude–Krylov part of §1.2 this completes the buoyancy of a submerged member:
+With the normal Froude–Krylov part this completes the buoyancy of a submerged member:
 for an inclined member in still water the two add up to ρ g A L, vertical.
 """
 
@@ -70,7 +70,7 @@ def element_axial_end_force(
     t: float,
     points: ImmersedPoints | None = None,
 ) -> FloatArray:
-    """F_x^FK = p_tot^(a) A_w^(a) − p_tot^(b) A_w^(b) along i1 for each element (seed §1.1).
+    """F_x^FK = p_tot^(a) A_w^(a) − p_tot^(b) A_w^(b) along i1 for each element (Hooft 1972).
 
     Parameters
     ----------

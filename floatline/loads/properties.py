@@ -1,11 +1,11 @@
-"""Hydrodynamic properties of a section type, and its two radiation models (seed §1.3–§2).
+"""Hydrodynamic properties of a section type, and its two radiation models (Ormberg 1991).
 
 A section type carries its geometry (:mod:`floatline.sections`), its drag coefficients and one
 of two ways of giving the 2D added mass and potential damping per unit length:
 
-* :class:`FrankRadiation` — the full model of seed §1.3/§1.4: A_ij(Z_rel), B_ij(Z_rel) from a
+* :class:`FrankRadiation` — the full model: A_ij(Z_rel), B_ij(Z_rel) from a
   Frank close-fit :class:`~floatline.hydro2d.ImmersionTable` at the wave frequency;
-* :class:`ConstantAddedMass` — the simplified approach of seed §2: A_22 = ρ A_S C_my,
+* :class:`ConstantAddedMass` — the simplified approach: A_22 = ρ A_S C_my,
   A_33 = ρ A_S C_mz, no roll terms and no potential damping.
 
 Both return the same :class:`RadiationCoefficients`, so the load model has one code path and
@@ -30,7 +30,7 @@ FloatArray = NDArray[np.float64]
 class RadiationCoefficients:
     """2D added mass and potential damping per unit length at the instantaneous immersion.
 
-    Indices follow the seed: 2 local sway (y), 3 local heave (z), 4 roll about local x through
+    Indices follow the theory: 2 local sway (y), 3 local heave (z), 4 roll about local x through
     the section centre. The coupling terms are symmetric (A42 = A24, B42 = B24).
 
     Attributes
@@ -63,7 +63,7 @@ class RadiationCoefficients:
                                      self.b22, self.b33, zero, zero)
 
     def mass_matrix(self) -> FloatArray:
-        """Added-mass matrices over (v_y, v_z, θ_x), shape ``(..., 3, 3)`` (seed eq. §1.4)."""
+        """Added-mass matrices over (v_y, v_z, θ_x), shape ``(..., 3, 3)``."""
         return _matrix(self.a22, self.a33, self.a44, self.a24)
 
     def damping_matrix(self) -> FloatArray:
@@ -96,7 +96,7 @@ class _ImmersionTableLike(Protocol):
 
 @dataclass(frozen=True)
 class FrankRadiation:
-    """The full model (seed §1.3, §1.4): coefficients interpolated from a Frank table.
+    """The full model: coefficients interpolated from a Frank table.
 
     Parameters
     ----------
@@ -116,7 +116,7 @@ class FrankRadiation:
 
 @dataclass(frozen=True)
 class ConstantAddedMass:
-    """The simplified approach (seed §2): added mass proportional to the immersed area.
+    """The simplified approach: added mass proportional to the immersed area.
 
     A_22 = ρ A_S C_my and A_33 = ρ A_S C_mz, with C_my, C_mz referred to the completely
     submerged section; no roll added inertia, no coupling and no potential damping.
@@ -168,9 +168,9 @@ class HydroProperties:
         :class:`FrankRadiation` (full model) or :class:`ConstantAddedMass` (simplified).
     cd_y, cd_z : float
         Cross-flow drag coefficients in local y and z, referred to the submerged section
-        (seed §3.2) [-].
+        (the cross-flow principle, Hoerner 1965) [-].
     cd_x : float
-        Axial skin-friction coefficient on the wetted perimeter (seed §3.1) [-].
+        Axial skin-friction coefficient on the wetted perimeter [-].
     rho : float
         Water density [kg/m^3].
     gravity : float

@@ -851,8 +851,8 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
             notes.extend(str(w.message) for w in caught)
 
     if props and sea.components is not None:
-        # Seed §6: sub-elements on the element secant need elements short against the waves
-        # that a floating line follows. Lines with most of their nodes clear of the wave zone
+        # Sub-elements on the element secant need elements short against the waves that a
+        # floating line follows. Lines with most of their nodes clear of the wave zone
         # (mooring lines hanging from a buoy, say) do not follow the surface and are left out.
         comps = sea.components
         reach = 4.0 * math.sqrt(0.5 * float(np.sum(comps.amplitude**2)))  # H_s = 4 sqrt(m0)

@@ -2,8 +2,8 @@
 
 For every sub-element and Newton iteration the strip-theory load terms need the part of
 the cross section below the local wave surface: its area A_S and wetted perimeter L_W
-(§1.2, §3), its centroid r_B (§4), and the water-plane terms dA_S/dZ_rel and the torsional
-hydrostatic stiffness (§6.3). Each shape here returns all of them, vectorised over poses,
+(buoyancy, drag), its centroid r_B (the moment arm), and the water-plane terms dA_S/dZ_rel
+and the torsional hydrostatic stiffness. Each shape here returns all of them, vectorised over poses,
 from exact geometry: closed forms for the circle and the rectangle, exact half-plane
 clipping for a general symmetric polygon. Conventions and equations: ``docs/sections.md``.
 """

@@ -194,4 +194,5 @@ def test_each_warning_once_counted_and_stored(tmp_path: Path) -> None:
         assert "waves change phase by" in json.loads(ds.attrs["warning_messages"])[0]
     quiet = CliRunner().invoke(app, ["run", str(TINY), "-o", str(out), "-q"])
     assert quiet.exit_code == 0
-    assert "waves change phase" not in quiet.output and "1 warning" in quiet.output
+    quiet_text = " ".join(quiet.output.split())  # the console wraps lines at its width
+    assert "waves change phase" not in quiet_text and "1 warning" in quiet_text

@@ -436,8 +436,7 @@ class HydroCoupling:
             frame, n_el = terms.frame, es.n_el
             d = terms.load.shape[1]
             # S in global axes: T^T on every 3-block of the element vector
-            s_global = np.einsum("eji,ebj->ebi", frame,
-                                 terms.load.reshape(n_el, d // 3, 3)).reshape(n_el, d)
+            s_global = np.matmul(terms.load.reshape(n_el, d // 3, 3), frame).reshape(n_el, d)
             force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
                                  minlength=force.size)
             local = terms.local_matrices
@@ -476,8 +475,8 @@ class HydroCoupling:
         d = load.shape[1]
         k_z_global = np.zeros((es.n_el, d, d))
         # T^T per 3-block of rows: the columns of the nodal Z go to global axes
-        k_z_global[:, :, [2, d // 2 + 2]] = np.einsum(
-            "eji,ebjc->ebic", frame, kz_columns.reshape(es.n_el, d // 3, 3, 2)
+        k_z_global[:, :, [2, d // 2 + 2]] = np.matmul(
+            frame.transpose(0, 2, 1)[:, None], kz_columns.reshape(es.n_el, d // 3, 3, 2)
         ).reshape(es.n_el, d, 2)
         terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
         hydro = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(

@@ -402,7 +402,7 @@ class FESystem:
         kin = state.beam if state.beam is not None else b.kinematics(state.position, state.rotation)
         i1 = kin.frame[:, 0]
         q = b.section.mass_per_length[:, None] * self.gravity.vector
-        a = (np.eye(3) - np.einsum("ni,nj->nij", i1, i1)) / kin.length[:, None, None]
+        a = (np.eye(3) - i1[:, :, None] * i1[:, None, :]) / kin.length[:, None, None]
         sq = np.zeros((b.n, 3, 3))
         sq[:, 0, 1], sq[:, 0, 2], sq[:, 1, 2] = -q[:, 2], q[:, 1], -q[:, 0]
         sq[:, 1, 0], sq[:, 2, 0], sq[:, 2, 1] = q[:, 2], -q[:, 1], q[:, 0]

@@ -125,3 +125,27 @@ def bar_kernel(
                     k[e, 3 + i, 3 + j] = v
                     k[e, i, 3 + j] = -v
                     k[e, 3 + i, j] = -v
+
+
+@njit(cache=True, nogil=True)
+def gravity_moment_stiffness(i1: Any, length: Any, c_sq: Any, out: Any) -> None:
+    """The load-correction stiffness of the consistent gravity end moments (n, 12, 12):
+    blk = c skew(q) (I − i1 i1^T)/l with ``c_sq`` = c skew(q) per element, placed as
+    −blk, +blk in the rows of θ1 and +blk, −blk in those of θ2 (columns of x1, x2)."""
+    n = i1.shape[0]
+    for e in range(n):
+        for a in range(12):
+            for b in range(12):
+                out[e, a, b] = 0.0
+        inv_l = 1.0 / length[e]
+        for r in range(3):
+            for c in range(3):
+                acc = 0.0
+                for m in range(3):
+                    proj = (1.0 if m == c else 0.0) - i1[e, m] * i1[e, c]
+                    acc += c_sq[e, r, m] * proj
+                blk = acc * inv_l
+                out[e, 3 + r, c] = -blk
+                out[e, 3 + r, 6 + c] = blk
+                out[e, 9 + r, c] = blk
+                out[e, 9 + r, 6 + c] = -blk

@@ -154,6 +154,7 @@ class FESystem:
         self.spring_nodes = np.flatnonzero(np.any(self.supports.springs > 0.0, axis=1))
         self.tributary = structure.tributary_length()
         self._weight: FloatArray | None = None
+        self._gravity_c_sq: FloatArray | None = None
         self._rotate_nodes = None
 
         if NUMBA_AVAILABLE:
@@ -401,12 +402,20 @@ class FESystem:
         b = self.structure.beams
         kin = state.beam if state.beam is not None else b.kinematics(state.position, state.rotation)
         i1 = kin.frame[:, 0]
-        q = b.section.mass_per_length[:, None] * self.gravity.vector
+        if self._gravity_c_sq is None:  # c skew(q) per element: constant
+            q = b.section.mass_per_length[:, None] * self.gravity.vector
+            sq = np.zeros((b.n, 3, 3))
+            sq[:, 0, 1], sq[:, 0, 2], sq[:, 1, 2] = -q[:, 2], q[:, 1], -q[:, 0]
+            sq[:, 1, 0], sq[:, 2, 0], sq[:, 2, 1] = q[:, 2], -q[:, 1], q[:, 0]
+            self._gravity_c_sq = np.ascontiguousarray((b.length0**2 / 12.0)[:, None, None] * sq)
+        if NUMBA_AVAILABLE:
+            from floatline.fem._fem_kernels import gravity_moment_stiffness
+
+            k = np.empty((b.n, 12, 12))
+            gravity_moment_stiffness(np.ascontiguousarray(i1), kin.length, self._gravity_c_sq, k)
+            return k
         a = (np.eye(3) - i1[:, :, None] * i1[:, None, :]) / kin.length[:, None, None]
-        sq = np.zeros((b.n, 3, 3))
-        sq[:, 0, 1], sq[:, 0, 2], sq[:, 1, 2] = -q[:, 2], q[:, 1], -q[:, 0]
-        sq[:, 1, 0], sq[:, 2, 0], sq[:, 2, 1] = q[:, 2], -q[:, 1], q[:, 0]
-        blk = (b.length0**2 / 12.0)[:, None, None] * (sq @ a)  # dM1/dx1 = +blk
+        blk = self._gravity_c_sq @ a  # dM1/dx1 = +blk
         k = np.zeros((b.n, 12, 12))
         k[:, 3:6, 0:3] = -blk
         k[:, 3:6, 6:9] = blk

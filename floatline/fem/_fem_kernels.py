@@ -149,3 +149,19 @@ def gravity_moment_stiffness(i1: Any, length: Any, c_sq: Any, out: Any) -> None:
                 out[e, 3 + r, 6 + c] = blk
                 out[e, 9 + r, c] = blk
                 out[e, 9 + r, 6 + c] = -blk
+
+
+@njit(cache=True, nogil=True)
+def add_gravity_moments(i1: Any, q: Any, c: Any, dofs: Any, out: Any) -> None:
+    """``out[θ1] += c (i1 × q)``, ``out[θ2] -= c (i1 × q)`` per beam: the consistent end
+    moments of a uniform load q [N/m] on the current secant, c = l0²/12; ``dofs`` (n, 12)."""
+    for e in range(i1.shape[0]):
+        mx = c[e] * (i1[e, 1] * q[e, 2] - i1[e, 2] * q[e, 1])
+        my = c[e] * (i1[e, 2] * q[e, 0] - i1[e, 0] * q[e, 2])
+        mz = c[e] * (i1[e, 0] * q[e, 1] - i1[e, 1] * q[e, 0])
+        out[dofs[e, 3]] += mx
+        out[dofs[e, 4]] += my
+        out[dofs[e, 5]] += mz
+        out[dofs[e, 9]] -= mx
+        out[dofs[e, 10]] -= my
+        out[dofs[e, 11]] -= mz

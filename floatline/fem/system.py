@@ -382,6 +382,12 @@ class FESystem:
                 else b.kinematics(state.position, state.rotation)
             )
             i1 = kin.frame[:, 0]
+            if NUMBA_AVAILABLE:
+                from floatline.fem._fem_kernels import add_gravity_moments
+
+                add_gravity_moments(np.ascontiguousarray(i1), np.ascontiguousarray(q),
+                                    b.length0**2 / 12.0, b.dofs, out)
+                return out
             mom = np.empty_like(q)  # i1 × q, written out (np.cross costs 60 µs here)
             mom[:, 0] = i1[:, 1] * q[:, 2] - i1[:, 2] * q[:, 1]
             mom[:, 1] = i1[:, 2] * q[:, 0] - i1[:, 0] * q[:, 2]

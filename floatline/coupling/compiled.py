@@ -108,8 +108,8 @@ class CircleLinePlan:
               ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
                          dict[str, FloatArray]]:
         """Local element vectors and matrices, the buoyancy-spring columns (n_el, d, 2), and
-        the per-sub-element arrays the results need (``stacked``: the three matrices as one
-        (3, n_el, d, d) array, for one rotation to global axes)."""
+        the per-sub-element arrays the results need (``stacked``: mass, drag tangent and
+        damping as one (3, n_el, d, d) array, for one rotation to global axes)."""
         from floatline.coupling import _circle_kernels as kern
 
         lay = es.layout
@@ -144,8 +144,10 @@ class CircleLinePlan:
         end_area = area[n_sub:]
         pressure = np.where(end_area > 0.0, p_dyn - rho * g * bc[n_sub:, 2], 0.0)
         s_local = np.empty((n_el, d))
-        stacked = np.empty((3, n_el, d, d))  # mass, damping, drag tangent: rotated together
-        m_local, c_local, d_local = stacked[0], stacked[1], stacked[2]
+        # mass, drag tangent, damping: rotated together (the first two alone when the
+        # simplified model has no potential damping)
+        stacked = np.empty((3, n_el, d, d))
+        m_local, d_local, c_local = stacked[0], stacked[1], stacked[2]
         kz_columns = np.empty((n_el, d, 2))
         end_force = np.empty(n_el)
         fk, diff, drag = (np.empty((n_sub, 3)) for _ in range(3))

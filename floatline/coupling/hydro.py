@@ -161,15 +161,17 @@ class ElementTerms:
         S = Σ_i ∫ N^T f^h dx over the sub-elements, plus the end-pressure force on the axial
         DOF, in the element frames [N, N m].
     local_matrices : (k, n_el, d, d)
-        In the element frames: added mass Σ ∫ N^T A N dx, potential damping Σ ∫ N^T B N dx,
-        drag tangent Σ ∫ N^T ∂f^D/∂u_r N dx and, when present (k = 4), the torsional
-        water-plane stiffness.
+        In the element frames, named by ``names``: ``mass`` Σ ∫ N^T A N dx (added mass),
+        ``damping`` Σ ∫ N^T B N dx (potential damping), ``drag_tangent``
+        Σ ∫ N^T ∂f^D/∂u_r N dx and ``roll_stiffness`` (the torsional water-plane stiffness).
     buoyancy_spring : (n_el, d, d)
         The water-plane (buoyancy-spring) load-correction stiffness, global axes.
     frame : (n_el, 3, 3)
         Element frames T (rows i1, i2, i3).
     hydro : HydroState
         The state for output.
+    names : tuple of str
+        What each of ``local_matrices`` is; a term left out is zero (and returned as zeros).
     """
 
     load: FloatArray
@@ -177,6 +179,7 @@ class ElementTerms:
     buoyancy_spring: FloatArray
     frame: FloatArray
     hydro: HydroState
+    names: tuple[str, ...] = ("mass", "damping", "drag_tangent", "roll_stiffness")
 
 
 class HydroCoupling:
@@ -441,14 +444,17 @@ class HydroCoupling:
                                  minlength=force.size)
             local = terms.local_matrices
             if load_factor != 1.0:  # the load-dependent terms scale with the load factor
-                local[2:] *= load_factor
-            rotated = local_to_global(local, frame)
+                for k, name in enumerate(terms.names):
+                    if name in ("drag_tangent", "roll_stiffness"):
+                        local[k] *= load_factor
+            rotated = dict(zip(terms.names, local_to_global(local, frame), strict=True))
             k_global = load_factor * terms.buoyancy_spring
-            if rotated.shape[0] > 3:
-                k_global = k_global + rotated[3]
-            mats["mass"][es.kind] = rotated[0]
-            mats["damping"][es.kind] = rotated[1]
-            mats["damping_tangent"][es.kind] = rotated[2]
+            if "roll_stiffness" in rotated:
+                k_global = k_global + rotated["roll_stiffness"]
+            mats["mass"][es.kind] = rotated["mass"]
+            # no potential damping (the simplified model): zeros, not rotated
+            mats["damping"][es.kind] = rotated.get("damping", np.zeros_like(rotated["mass"]))
+            mats["damping_tangent"][es.kind] = rotated["drag_tangent"]
             mats["stiffness"][es.kind] = k_global
         return Contribution(
             force=force,
@@ -481,7 +487,11 @@ class HydroCoupling:
         terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
         hydro = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
             es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]))
-        return ElementTerms(load, out["stacked"], k_z_global, frame, hydro)
+        if plan.use_table:
+            return ElementTerms(load, out["stacked"], k_z_global, frame, hydro,
+                                ("mass", "drag_tangent", "damping"))
+        return ElementTerms(load, out["stacked"][:2], k_z_global, frame, hydro,
+                            ("mass", "drag_tangent"))
 
     def _water_plane(
         self, es: _ElementSet, k_roll: FloatArray, k_z: FloatArray, rot_t: FloatArray,

@@ -205,9 +205,9 @@ def loads_and_integrals(
         fk_x = rho * a_s * gx_ if axial_fk else 0.0
         fk_y = rho * a_s * gy_
         fk_z = rho * a_s * gz_
+        norm = math.hypot(up[s, 0], up[s, 1])  # |t'|
         # 2D coefficients (roll terms zero for a circle)
         if use_table:
-            norm = math.hypot(up[s, 0], up[s, 1])
             zt = z_rel[s] / norm if norm > 0.0 else z_rel[s]
             _table_row(zt, knots, cubics, coef)
             a22, a33, b22, b33 = coef[0], coef[1], coef[4], coef[5]
@@ -229,7 +229,6 @@ def loads_and_integrals(
         dr_z = c_z * speed * urz
         inv = 1.0 / speed if speed > 0.0 else 0.0
         # the pressure moment about the centre: ρ (A_S r_B × G − G_t I_w), I_w = −A_S u_B
-        norm = math.hypot(up[s, 0], up[s, 1])
         inv_n = 1.0 / norm if norm > 0.0 else 0.0
         n_y = up[s, 0] * inv_n
         n_z = up[s, 1] * inv_n

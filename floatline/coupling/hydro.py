@@ -544,10 +544,8 @@ class HydroCoupling:
             centre, _ = self._sub_points(es, state)
             wet = self.last[es.kind].area > 0.0
             # a section whose immersion does not depend on its roll (a circle) has no roll limit
-            roll_matters = np.ones(es.layout.n_sub, dtype=bool)
-            for type_index, sub_mask, _ in es.groups:
-                if getattr(self.properties[type_index].section, "axisymmetric", False):
-                    roll_matters[sub_mask] = False
+            round_ = self._round.get(es.kind)
+            roll_matters = None if round_ is None else ~round_
             new += monitor.check_inclination(es.layout.element, sub_frame, centre, wet,
                                              self.sea, t, roll_matters)
         return new

@@ -83,31 +83,27 @@ class StepCachedSea:
         del entries[:-_MAX_ENTRIES]
         return value
 
+    def _cached(self, kind: str, t: float, points: FloatArray, compute: Any) -> Any:
+        """The stored result of ``kind`` near ``points`` at ``t``, or ``compute()`` stored."""
+        hit = self._lookup(kind, t, points)
+        return hit if hit is not None else self._store(kind, points, compute())
+
     def elevation(self, x: FloatArray, y: FloatArray, t: float) -> FloatArray:
         """η(X, Y, t) [m], reused within the tolerance."""
         points = np.column_stack([np.ravel(x), np.ravel(y)])
-        hit = self._lookup("elevation", t, points)
-        if hit is not None:
-            return hit  # type: ignore[no-any-return]
-        return self._store("elevation", points, self.sea.elevation(x, y, t))  # type: ignore[no-any-return]
+        return self._cached("elevation", t, points, lambda: self.sea.elevation(x, y, t))  # type: ignore[no-any-return]
 
     def elevation_slope(
         self, x: FloatArray, y: FloatArray, t: float
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """η(X, Y, t) and its slopes ∂η/∂X, ∂η/∂Y, reused within the tolerance."""
         points = np.column_stack([np.ravel(x), np.ravel(y)])
-        hit = self._lookup("slope", t, points)
-        if hit is not None:
-            return hit  # type: ignore[no-any-return]
-        return self._store("slope", points, surface_slope(self.sea, x, y, t))  # type: ignore[no-any-return]
+        return self._cached("slope", t, points, lambda: surface_slope(self.sea, x, y, t))  # type: ignore[no-any-return]
 
     def kinematics(self, points: FloatArray, t: float) -> Kinematics:
         """Wave kinematics at ``points`` (n, 3), reused within the tolerance."""
         p = np.asarray(points, dtype=float)
-        hit = self._lookup("kinematics", t, p)
-        if hit is not None:
-            return hit  # type: ignore[no-any-return]
-        return self._store("kinematics", p, self.sea.kinematics(p, t))  # type: ignore[no-any-return]
+        return self._cached("kinematics", t, p, lambda: self.sea.kinematics(p, t))  # type: ignore[no-any-return]
 
     def current_velocity(self, z: FloatArray) -> FloatArray:
         """Current velocity (n, 3) [m/s] (cheap: not cached)."""

@@ -290,14 +290,21 @@ class Sea:
         theta += base
         return theta
 
-    def elevation(self, x: ArrayLike, y: ArrayLike, t: float) -> NDArray[np.float64]:
-        """Surface elevation η(X, Y, t) [m] at points (n,) (ramp included)."""
+    def _flat_points(
+        self, x: ArrayLike, y: ArrayLike, t: float
+    ) -> tuple[tuple[int, ...], NDArray[np.float64], NDArray[np.float64], float, float]:
+        """(shape, X, Y flattened and contiguous, t, ramp factor r(t)) of a call at points."""
         xa = np.atleast_1d(np.asarray(x, dtype=float))
         ya = np.atleast_1d(np.asarray(y, dtype=float))
         xa, ya = np.broadcast_arrays(xa, ya)
         t = float(t)
         r, _ = self.ramp(t)
-        x1, y1 = np.ascontiguousarray(xa.ravel()), np.ascontiguousarray(ya.ravel())
+        return (xa.shape, np.ascontiguousarray(xa.ravel()), np.ascontiguousarray(ya.ravel()),
+                t, r)
+
+    def elevation(self, x: ArrayLike, y: ArrayLike, t: float) -> NDArray[np.float64]:
+        """Surface elevation η(X, Y, t) [m] at points (n,) (ramp included)."""
+        shape, x1, y1, t, r = self._flat_points(x, y, t)
         eta = np.empty(x1.size)
         if self.engine == "numba" and self.n_components > 0:
             base = np.remainder(self._omega * t + self._phase, _TWO_PI)
@@ -309,7 +316,7 @@ class Sea:
                 _, cos_theta = sincos(self._phase_matrix(x1[sl], y1[sl], t))
                 np.matmul(cos_theta, self._a, out=eta[sl])
             eta *= r
-        return eta.reshape(xa.shape)
+        return eta.reshape(shape)
 
     def elevation_slope(
         self, x: ArrayLike, y: ArrayLike, t: float
@@ -320,12 +327,7 @@ class Sea:
         ∂η/∂X = r Σ a_j k_x,j sin θ_j (and the same with k_y in Y): the tangent plane of the
         local wave surface, which the sections are cut by (:mod:`floatline.loads.strip`).
         """
-        xa = np.atleast_1d(np.asarray(x, dtype=float))
-        ya = np.atleast_1d(np.asarray(y, dtype=float))
-        xa, ya = np.broadcast_arrays(xa, ya)
-        t = float(t)
-        r, _ = self.ramp(t)
-        x1, y1 = np.ascontiguousarray(xa.ravel()), np.ascontiguousarray(ya.ravel())
+        shape, x1, y1, t, r = self._flat_points(x, y, t)
         eta = np.zeros(x1.size)
         gx = np.zeros(x1.size)
         gy = np.zeros(x1.size)
@@ -346,7 +348,7 @@ class Sea:
             eta *= r
             gx *= r
             gy *= r
-        return eta.reshape(xa.shape), gx.reshape(xa.shape), gy.reshape(xa.shape)
+        return eta.reshape(shape), gx.reshape(shape), gy.reshape(shape)
 
     def current_velocity(self, z: ArrayLike) -> NDArray[np.float64]:
         """Current velocity (n, 3) [m/s] at heights Z (n,) [m]; zeros without current."""

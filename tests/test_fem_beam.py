@@ -254,3 +254,27 @@ def test_local_to_global_of_stacked_bar_and_beam_matrices(d: int, compiled: bool
     np.testing.assert_allclose(local_to_global(strided, t), expected, rtol=0, atol=1e-13)
     with pytest.raises(ValueError, match="multiple of 3"):
         local_to_global(np.zeros((n, 4, 4)), t)
+
+
+def test_compiled_kinematics_equal_the_numpy_reference() -> None:
+    """The co-rotated frames, lengths and local rotations of a bent, twisted and stretched
+    line: the compiled kernel (used by ``kinematics`` with numba) against the numpy path,
+    to round-off (1e-12 of unit-sized quantities)."""
+    from floatline.fem.beam import NUMBA_AVAILABLE
+
+    if not NUMBA_AVAILABLE:
+        pytest.skip("numba not installed")
+    rng = np.random.default_rng(3)
+    n_el = 9
+    nodes = np.column_stack([np.linspace(0.0, 9.0, n_el + 1), np.zeros(n_el + 1),
+                             np.zeros(n_el + 1)])
+    conn = np.column_stack([np.arange(n_el), np.arange(1, n_el + 1)])
+    b = BeamElements(conn, nodes, BeamSection.from_stiffness(1.0, 1e3, 5.0, 5.0, 5.0),
+                     element_frames(nodes, conn))
+    pos = nodes + 0.05 * rng.standard_normal(nodes.shape)
+    rot = exp_so3(0.2 * rng.standard_normal((n_el + 1, 3)))
+    compiled = b.kinematics(pos, rot)
+    reference = b._kinematics(pos, rot)[0]
+    for name in ("frame", "length", "extension", "local_rotation"):
+        np.testing.assert_allclose(getattr(compiled, name), getattr(reference, name),
+                                   rtol=0, atol=1e-12, err_msg=name)

@@ -164,7 +164,10 @@ class BeamElements:
 
     # ------------------------------------------------------------------ kinematics
     def kinematics(self, position: FloatArray, rotation: FloatArray) -> BeamKinematics:
-        """Co-rotated frames and local deformations from nodal positions and rotations."""
+        """Co-rotated frames and local deformations from nodal positions and rotations
+        (by the compiled kernel when :attr:`engine` is 'numba', without its tangent)."""
+        if self.engine == "numba":
+            return self._internal_force_numba(position, rotation, tangent=False)[0]
         return self._kinematics(position, rotation)[0]
 
     def _kinematics(

@@ -278,3 +278,16 @@ def test_compiled_kinematics_equal_the_numpy_reference() -> None:
     for name in ("frame", "length", "extension", "local_rotation"):
         np.testing.assert_allclose(getattr(compiled, name), getattr(reference, name),
                                    rtol=0, atol=1e-12, err_msg=name)
+
+
+@pytest.mark.parametrize("size", [0.0, 1e-6, 3e-5, 0.3, 2.5])
+def test_exp_and_tangent_of_one_vector_equal_the_batched_functions(size: float) -> None:
+    """The scalar pair used for prescribed nodes against exp_so3 and tangent_operator, on
+    both sides of the series threshold (1e-4 rad), to round-off."""
+    from floatline.fem.rotations import exp_and_tangent
+
+    direction = np.array([0.3, -0.5, 0.81])
+    theta = size * direction / np.linalg.norm(direction)
+    r, ts = exp_and_tangent(theta)
+    np.testing.assert_allclose(r, exp_so3(theta[None])[0], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(ts, tangent_operator(theta[None])[0], rtol=0, atol=1e-15)

@@ -137,7 +137,13 @@ class CircleLinePlan:
         ends = state.position[es.connectivity]
         points = np.concatenate([centre, ends[:, 0], ends[:, 1]])
         frames = np.concatenate([sub_frame, frame, frame])
-        eta, gx, gy = surface_slope(sea, points[:, 0], points[:, 1], t)
+        # the surface at the sub-element centres and at each node once (element ends that
+        # share a node share its elevation and slope)
+        nodes, end_index = np.unique(es.connectivity.T.ravel(), return_inverse=True)
+        at = np.concatenate([centre[:, :2], state.position[nodes, :2]])
+        eta_at, gx_at, gy_at = surface_slope(sea, at[:, 0], at[:, 1], t)
+        pick = np.concatenate([np.arange(n_sub), n_sub + end_index])
+        eta, gx, gy = eta_at[pick], gx_at[pick], gy_at[pick]
         n = points.shape[0]
         z_rel, area, wetted, y_b, z_b, waterline, darea = (np.empty(n) for _ in range(7))
         up = np.empty((n, 2))

@@ -11,6 +11,8 @@ which is exact for any size of increment; there is no additive update of angles.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -190,3 +192,27 @@ def moment_correction(theta: FloatArray, m: FloatArray) -> FloatArray:
         + mu[..., None, None] * np.einsum("...i,...j->...ij", ssm, theta)
         - 0.5 * skew(m)
     )
+
+
+def exp_and_tangent(theta: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``exp(skew(theta))`` and ``T_s(theta)`` of one rotation vector (3,), together.
+
+    The formulas of :func:`exp_so3` and :func:`tangent_operator` (the same series below
+    :data:`_SMALL`), in scalar arithmetic: for the few prescribed nodes of a model, where the
+    batched functions' array overhead would dominate.
+    """
+    x, y, z = (float(v) for v in theta)
+    a2 = x * x + y * y + z * z
+    if a2 < _SMALL * _SMALL:
+        e1, e2 = 1.0 - a2 / 6.0, 0.5 - a2 / 24.0
+        t2 = 1.0 / 6.0 - a2 / 120.0
+    else:
+        a = math.sqrt(a2)
+        sin_a, cos_a = math.sin(a), math.cos(a)
+        e1, e2 = sin_a / a, (1.0 - cos_a) / a2
+        t2 = (a - sin_a) / (a2 * a)
+    s = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    s2 = s @ s
+    eye = np.eye(3)
+    # T_s's first coefficient (1 - cos a)/a^2 is exp's second
+    return eye + e1 * s + e2 * s2, eye + e2 * s + t2 * s2

@@ -20,7 +20,12 @@ from numpy.typing import NDArray
 from floatline.fem.assembly import NUMBA_AVAILABLE, Assembler, SolverKind, matvec, scatter_vector
 from floatline.fem.extra_terms import Contribution, ElementMatrices, ExtraTerms
 from floatline.fem.loads import Gravity, NodalLoads
-from floatline.fem.rotations import exp_so3, inverse_tangent_operator, log_so3, tangent_operator
+from floatline.fem.rotations import (
+    exp_and_tangent,
+    exp_so3,
+    inverse_tangent_operator,
+    log_so3,
+)
 from floatline.fem.seabed import FlatSeabed
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import State, Structure
@@ -217,15 +222,15 @@ class FESystem:
             d = scale * np.asarray(p.motion.displacement(t), dtype=float)
             m = p.mask
             state.position[p.node, m[:3]] = x0[p.node, m[:3]] + d[:3][m[:3]]
-            if m[3:].all():
-                state.rotation[p.node] = exp_so3(d[3:][None])[0]
+            rotates = bool(m[3:].all())
+            if rotates:
+                state.rotation[p.node], ts = exp_and_tangent(d[3:])
             if kinematics:
                 v = scale * np.asarray(p.motion.velocity(t), dtype=float)
                 a = scale * np.asarray(p.motion.acceleration(t), dtype=float)
-                if m[3:].all():
+                if rotates:
                     # spatial angular velocity of R = exp(skew(theta)): omega = T_s theta';
                     # alpha = T_s theta'' (the term dT_s/dt theta' is second order)
-                    ts = tangent_operator(d[3:][None])[0]
                     v[3:] = ts @ v[3:]
                     a[3:] = ts @ a[3:]
                 state.velocity[p.node, m] = v[m]

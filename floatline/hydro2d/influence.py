@@ -140,15 +140,17 @@ def wave_influence(
     c = (d[:, 1] - 1j * d[:, 0]) / length
     i0, i1 = segments.start, segments.end
     de = (e_ks[:, i1] - e_ks[:, i0]) / c
-    pot = gy = gz = None
+    pot: ComplexArray | None = None
+    gy: ComplexArray | None = None
+    gz: ComplexArray | None = None
     if potential:
         assert h is not None
         dh = (h[:, i1] - h[:, i0]) / c
-        pot = -2.0 * dh.real - 2j * np.pi * de.real / k
+        pot = np.asarray(-2.0 * dh.real - 2j * np.pi * de.real / k, dtype=np.complex128)
     if gradient:
         df = (f_tilde[:, i1] - f_tilde[:, i0]) / c
-        gz = -2.0 * df.real - 2j * np.pi * de.real
-        gy = 2.0 * df.imag + 2j * np.pi * de.imag
+        gz = np.asarray(-2.0 * df.real - 2j * np.pi * de.real, dtype=np.complex128)
+        gy = np.asarray(2.0 * df.imag + 2j * np.pi * de.imag, dtype=np.complex128)
     return pot, gy, gz
 
 

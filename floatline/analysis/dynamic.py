@@ -227,6 +227,13 @@ class _Stepper:
         sv = s.velocity.reshape(-1)
         sa = s.acceleration.reshape(-1)
         history: list[float] = []
+        # The seabed friction's secant tangent (robust where a node stops or turns) makes
+        # the iterations converge linearly. Once a correction meets the displacement
+        # tolerance the iterate is inside Newton's quadratic region: the exact tangent
+        # from there (NewtonOptions.exact_friction). Measured on the fish-farm ring (60 s):
+        # 7.7 -> 4.7 iterations per step, no halvings, and closer to a run converged to
+        # 1e-10 (largest tension per element 0.28 % off, against 1.6 % with the secant).
+        exact_friction = False
         limit = self.opts.max_iterations
         it = 0
         prev: Norms | None = None
@@ -248,7 +255,8 @@ class _Stepper:
                 or it > 1
             )
             try:
-                ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True, tangent=need)
+                ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True, tangent=need,
+                                   exact_friction=exact_friction)
             except CollapsedElementError:
                 return False, s, g_n, it, norms
             inertia = self._inertia(ev, sa, acc_n)
@@ -284,6 +292,9 @@ class _Stepper:
             # kinematics and the hook's last evaluation all belong to the accepted state
             if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
                 return True, s, g, it - 1, norms
+            if self.opts.exact_friction and not exact_friction and sysm.seabed is not None:
+                exact_friction = norms.displacement_converged(
+                    self.opts, sysm.length_scale, sysm.rotation_scale)
             dd += delta
             sysm.apply_increment(s, delta)
             rates = _contraction(prev, norms)

@@ -44,6 +44,13 @@ class NewtonOptions:
         iterations contract fast enough that its error estimate (Deuflhard's; Hairer &
         Wanner's stopping rule for simplified Newton) is within the tolerances, see
         :meth:`Norms.converged_after_correction`.
+    exact_friction : bool
+        Dynamic analysis: once a correction meets the displacement tolerance, the seabed
+        friction enters the later iterations of the step with its exact tangent instead
+        of its secant (:class:`~floatline.fem.seabed.FlatSeabed`): the secant, which keeps
+        Newton's method from overshooting where a sliding node stops or turns, converges
+        only linearly; this close to the solution the exact tangent converges
+        quadratically and no longer overshoots.
     """
 
     max_iterations: int = 25
@@ -52,6 +59,7 @@ class NewtonOptions:
     line_search: bool = False
     modified: bool = False
     accept_contracting: bool = True
+    exact_friction: bool = True
 
     def __post_init__(self) -> None:
         if self.max_iterations < 1:
@@ -94,6 +102,13 @@ class Norms:
             and self.translation <= opts.displacement_tolerance * length_scale
             and self.rotation <= opts.displacement_tolerance * rotation_scale
         )
+
+    def displacement_converged(
+        self, opts: NewtonOptions, length_scale: float, rotation_scale: float = 1.0
+    ) -> bool:
+        """The correction criteria of :meth:`converged` alone (translation and rotation)."""
+        return (self.translation <= opts.displacement_tolerance * length_scale
+                and self.rotation <= opts.displacement_tolerance * rotation_scale)
 
     def converged_after_correction(
         self, rates: tuple[float, float, float], opts: NewtonOptions, length_scale: float,

@@ -112,12 +112,14 @@ class FlatSeabed:
         velocity: FloatArray | None,
         tributary_length: FloatArray,
         reference: FloatArray | None = None,
+        secant: bool | None = None,
     ) -> SeabedResponse:
         """Contact forces for nodes at ``position`` (n, 3) moving at ``velocity`` (n, 3).
 
         Without a velocity (static analysis) and with ``reference`` positions (n, 3), the
         friction acts on the horizontal displacement from ``reference`` (slip distance
-        ``static_slip_distance``).
+        ``static_slip_distance``). ``secant`` chooses the dynamic friction's tangent for
+        this call (None: :attr:`secant_friction_tangent`).
         """
         n = position.shape[0]
         offset = np.asarray(self.offset, dtype=float)
@@ -151,7 +153,7 @@ class FlatSeabed:
                 eye - np.einsum("ni,nj->nij", vt, vt) / (s**2)[:, None, None]
             )
             if velocity is not None:
-                if self.secant_friction_tangent:
+                if self.secant_friction_tangent if secant is None else secant:
                     # the secant mu F_n / s I: the friction as a viscous force -c(v) v with
                     # c frozen. Along a fast slide the exact tangent is ~0 (saturated), and a
                     # Newton step from there overshoots the steep S-curve through v = 0 (a

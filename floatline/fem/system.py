@@ -246,6 +246,7 @@ class FESystem:
         dynamic: bool = False,
         mass: bool | None = None,
         tangent: bool = True,
+        exact_friction: bool = False,
     ) -> Evaluation:
         """Forces (and with ``matrices`` the batched K, M, C) at ``state``.
 
@@ -256,7 +257,8 @@ class FESystem:
         damping needs the structure's) and the damping tangent — keeping the mass and
         damping of the residual ``M a + C v + f_int - f_ext``: a modified-Newton iteration
         on a kept factorisation needs no more. Sets ``state.beam``, ``state.bar`` (the
-        element kinematics) and ``state.time``.
+        element kinematics) and ``state.time``. ``exact_friction``: the seabed friction's
+        exact tangent instead of its secant (see :class:`~floatline.fem.seabed.FlatSeabed`).
         """
         need_mass = matrices and (dynamic if mass is None else mass)
         # the structure's stiffness: for the tangent, or for Rayleigh's a1 K v
@@ -341,6 +343,7 @@ class FESystem:
             resp = self.seabed.response(
                 state.position, state.velocity[:, :3] if dynamic else None, self.tributary,
                 reference=None if dynamic else st.nodes,
+                secant=False if exact_friction else None,
             )
             f_ext[self.groups["node"][:, :3].ravel()] += resp.force.ravel()
             if tangent:

@@ -1,0 +1,81 @@
+"""The seabed friction's tangents, and the exact tangent near convergence in dynamics.
+
+The regularised Coulomb law F_t = −μ F_n v_t / sqrt(|v_t|² + v_s²) has the exact derivative
+−dF_t/dv_t = μ F_n (I/s − v vᵀ/s³), s = sqrt(|v|² + v_s²); the secant μ F_n / s I is what the
+iterations start with. Checked here against central differences of the force, and, in a
+time-domain run of a line dragged to and fro over the bed (nodes that slide, stop and turn),
+that switching to the exact tangent near convergence gives the answer of a run converged
+far tighter, in fewer iterations.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from floatline.analysis import NewtonOptions, solve_dynamic
+from floatline.fem import FESystem, FlatSeabed, Gravity, Structure, Supports
+from floatline.fem.structure import chain, line_nodes
+from floatline.fem.supports import HarmonicMotion
+
+DEPTH, KN, MU, VS = 30.0, 2e4, 0.5, 0.01
+
+
+def _force(seabed: FlatSeabed, v: np.ndarray) -> np.ndarray:
+    pos = np.array([[0.0, 0.0, -DEPTH - 0.05]])
+    return seabed.response(pos, np.array([[*v, 0.0]]), np.array([2.0])).force[0, :2]
+
+
+def test_exact_friction_tangent_is_the_derivative_of_the_force() -> None:
+    """−dF/dv by central differences (step 1e-7 m/s: error ~1e-7 of the entries), at a
+    velocity of a few v_s where the secant and the exact tangent differ by a factor ~3."""
+    seabed = FlatSeabed(depth=DEPTH, normal_stiffness=KN, friction=MU, slip_velocity=VS)
+    v = np.array([0.02, -0.015])
+    pos = np.array([[0.0, 0.0, -DEPTH - 0.05]])
+    exact = seabed.response(pos, np.array([[*v, 0.0]]), np.array([2.0]),
+                            secant=False).damping[0, :2, :2]
+    h = 1e-7
+    fd = -np.column_stack([(_force(seabed, v + h * e) - _force(seabed, v - h * e)) / (2 * h)
+                           for e in np.eye(2)])
+    np.testing.assert_allclose(exact, fd, rtol=1e-6, atol=1e-6 * np.abs(fd).max())
+    secant = seabed.response(pos, np.array([[*v, 0.0]]), np.array([2.0])).damping[0, :2, :2]
+    f_n = KN * 2.0 * 0.05
+    s = np.hypot(np.hypot(*v), VS)
+    np.testing.assert_allclose(secant, MU * f_n / s * np.eye(2), rtol=1e-12)
+    assert not np.allclose(secant, exact, rtol=0.1)  # the two differ here
+
+
+def _dragged_line(options: NewtonOptions) -> tuple[np.ndarray, float]:
+    """A 20 m chain of bars lying on the bed, its first node dragged ±1 m along the line
+    and across it (period 6 s): the nodes slide, stop and turn."""
+    n_el, mass = 10, 20.0
+    x = line_nodes([0.0, 0.0, -DEPTH], [20.0, 0.0, -DEPTH], n_el)
+    st = Structure.build(x, bar_connectivity=chain(n_el + 1), bar_ea=1e7,
+                         bar_mass_per_length=mass)
+    motion = HarmonicMotion(amplitude=np.array([1.0, 1.0, 0, 0, 0, 0]),
+                            omega=2 * np.pi / 6.0, phase=np.array([-np.pi / 2, 0, 0, 0, 0, 0]),
+                            offset=np.array([0.0, -1.0, 0, 0, 0, 0]))
+    sup = Supports(n_el + 1).prescribe(0, motion, dofs=["ux", "uy", "uz"]).fix(n_el, ["uz"])
+    seabed = FlatSeabed(depth=DEPTH, normal_stiffness=KN, friction=MU, slip_velocity=VS)
+    sysm = FESystem(st, sup, gravity=Gravity(g=9.81), seabed=seabed)
+    s0 = sysm.initial_state()
+    s0.position[:, 2] -= mass * 9.81 / KN  # resting penetration under its own weight
+    hist = solve_dynamic(sysm, t_end=9.0, dt=0.05, state=s0, options=options, output_every=20)
+    return hist.position, float(np.mean(hist.iterations))
+
+
+def test_exact_tangent_near_convergence_gives_the_tight_answer_in_fewer_iterations() -> None:
+    """The tangent changes the iterations, not the solution: both runs at the default
+    tolerances stay within a millimetre (a thousandth of the 1 m drag) of a run converged
+    to 1e-12, the switched one at least as close (measured 0.19 mm against 0.42 mm with the
+    secant alone: its last iterations converge quadratically, not linearly), in fewer
+    iterations (measured 8.8 against 11.1 per step)."""
+    tight, _ = _dragged_line(NewtonOptions(force_tolerance=1e-12, displacement_tolerance=1e-13,
+                                           accept_contracting=False, max_iterations=60))
+    switched, its_switched = _dragged_line(NewtonOptions())
+    secant, its_secant = _dragged_line(NewtonOptions(exact_friction=False))
+    err_switched = np.max(np.abs(switched - tight))
+    err_secant = np.max(np.abs(secant - tight))
+    assert err_switched < 1e-3
+    assert err_secant < 1e-3
+    assert err_switched <= err_secant
+    assert its_switched < its_secant

@@ -63,6 +63,11 @@ class CircleLinePlan:
     #: links, have no hydrodynamic loads)
     active_sub: NDArray[np.bool_]
     active_el: NDArray[np.bool_]
+    #: the set's nodes, and where each surface point (sub-element centres, then the element
+    #: starts and ends) finds its value among the centres and these nodes: the surface is
+    #: evaluated once per node
+    end_nodes: IntArray
+    end_index: IntArray
 
     @classmethod
     def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str
@@ -108,9 +113,12 @@ class CircleLinePlan:
         ms = lay.matrix_shape[:, :, rows, cols]  # (n_sub, n_points, d)
         ms = np.where(dof_row >= 0, ms, 0.0)
         mat_basis = np.einsum("sga,sgb->sab", ms, ms)
+        end_nodes, end_index = np.unique(np.asarray(es.connectivity).T.ravel(),
+                                         return_inverse=True)
         return cls(props, dof_row, np.ascontiguousarray(vec_basis),
                    np.ascontiguousarray(mat_basis), use_table, knots, cubics, rho_cm,
-                   active_sub, active_el)
+                   active_sub, active_el, end_nodes.astype(np.int64),
+                   np.concatenate([np.arange(lay.n_sub), lay.n_sub + end_index]))
 
     def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any, sea: Any,
               t: float, end_pressure: bool
@@ -139,10 +147,9 @@ class CircleLinePlan:
         frames = np.concatenate([sub_frame, frame, frame])
         # the surface at the sub-element centres and at each node once (element ends that
         # share a node share its elevation and slope)
-        nodes, end_index = np.unique(es.connectivity.T.ravel(), return_inverse=True)
-        at = np.concatenate([centre[:, :2], state.position[nodes, :2]])
+        at = np.concatenate([centre[:, :2], state.position[self.end_nodes, :2]])
         eta_at, gx_at, gy_at = surface_slope(sea, at[:, 0], at[:, 1], t)
-        pick = np.concatenate([np.arange(n_sub), n_sub + end_index])
+        pick = self.end_index  # sub-elements, then each element end's node
         eta, gx, gy = eta_at[pick], gx_at[pick], gy_at[pick]
         n = points.shape[0]
         z_rel, area, wetted, y_b, z_b, waterline, darea = (np.empty(n) for _ in range(7))

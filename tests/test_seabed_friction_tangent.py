@@ -66,9 +66,9 @@ def _dragged_line(options: NewtonOptions) -> tuple[np.ndarray, float]:
 def test_exact_tangent_near_convergence_gives_the_tight_answer_in_fewer_iterations() -> None:
     """The tangent changes the iterations, not the solution: both runs at the default
     tolerances stay within a millimetre (a thousandth of the 1 m drag) of a run converged
-    to 1e-12, the switched one at least as close (measured 0.19 mm against 0.42 mm with the
+    to 1e-12, the switched one at least as close (measured 0.20 mm against 0.42 mm with the
     secant alone: its last iterations converge quadratically, not linearly), in fewer
-    iterations (measured 8.8 against 11.1 per step)."""
+    iterations (measured 5.7 against 11.1 per step)."""
     tight, _ = _dragged_line(NewtonOptions(force_tolerance=1e-12, displacement_tolerance=1e-13,
                                            accept_contracting=False, max_iterations=60))
     switched, its_switched = _dragged_line(NewtonOptions())

@@ -175,6 +175,12 @@ class TimeHistory:
 
 PREDICTORS = ("displacement", "velocity", "acceleration")
 
+#: The seabed friction's exact tangent is taken once a step's correction is within this
+#: many times the displacement tolerance (NewtonOptions.exact_friction); measured on the
+#: fish-farm ring, 1, 10, 100, 1000 and "from the first iteration" gave 4.69, 4.14, 4.04,
+#: 4.56 and 4.79 iterations per step, on the 4-slack-chain pipe 7.35, 6.60, 6.52, 6.83, 9.50.
+FRICTION_SWITCH = 100.0
+
 
 class _Stepper:
     def __init__(
@@ -228,12 +234,12 @@ class _Stepper:
         sa = s.acceleration.reshape(-1)
         history: list[float] = []
         # The seabed friction's secant tangent (robust where a node stops or turns) makes
-        # the iterations converge linearly. Once a correction meets the displacement
-        # tolerance the iterate is inside Newton's quadratic region: the exact tangent
-        # from there (NewtonOptions.exact_friction). Measured on the fish-farm ring (60 s):
-        # 7.7 -> 4.7 iterations per step, no halvings, and closer to a run converged to
-        # 1e-10 (largest tension per element 0.28 % off, against 1.6 % with the secant).
+        # the iterations converge linearly. Near the solution (a correction within
+        # FRICTION_SWITCH times the displacement tolerance) the exact tangent converges
+        # quadratically; should the residual grow with it, the secant is taken back for
+        # the rest of the step (NewtonOptions.exact_friction).
         exact_friction = False
+        friction_tried = False
         limit = self.opts.max_iterations
         it = 0
         prev: Norms | None = None
@@ -292,9 +298,14 @@ class _Stepper:
             # kinematics and the hook's last evaluation all belong to the accepted state
             if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
                 return True, s, g, it - 1, norms
-            if self.opts.exact_friction and not exact_friction and sysm.seabed is not None:
+            if exact_friction and len(history) > 1 and res > history[-2]:
+                exact_friction = False  # it overshot after all: the secant again, for good
+                friction_tried = True
+            elif (self.opts.exact_friction and not exact_friction and not friction_tried
+                  and sysm.seabed is not None):
                 exact_friction = norms.displacement_converged(
-                    self.opts, sysm.length_scale, sysm.rotation_scale)
+                    self.opts, FRICTION_SWITCH * sysm.length_scale,
+                    FRICTION_SWITCH * sysm.rotation_scale)
             dd += delta
             sysm.apply_increment(s, delta)
             rates = _contraction(prev, norms)

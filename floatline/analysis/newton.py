@@ -45,12 +45,14 @@ class NewtonOptions:
         Wanner's stopping rule for simplified Newton) is within the tolerances, see
         :meth:`Norms.converged_after_correction`.
     exact_friction : bool
-        Dynamic analysis: once a correction meets the displacement tolerance, the seabed
-        friction enters the later iterations of the step with its exact tangent instead
-        of its secant (:class:`~floatline.fem.seabed.FlatSeabed`): the secant, which keeps
-        Newton's method from overshooting where a sliding node stops or turns, converges
-        only linearly; this close to the solution the exact tangent converges
-        quadratically and no longer overshoots.
+        Dynamic analysis: once a correction is within
+        :data:`floatline.analysis.dynamic.FRICTION_SWITCH` times the displacement
+        tolerance, the seabed friction enters the later iterations of the step with its
+        exact tangent instead of its secant (:class:`~floatline.fem.seabed.FlatSeabed`):
+        the secant, which keeps Newton's method from overshooting where a sliding node
+        stops or turns, converges only linearly; close to the solution the exact tangent
+        converges quadratically. If the residual grows after the switch, the secant is
+        taken back for the rest of the step.
     """
 
     max_iterations: int = 25

@@ -95,9 +95,20 @@ class NodalLoads:
         return cls(np.array([node]), v[None, :], time_function)
 
     def vector(self, n_dof: int, t: float) -> FloatArray:
-        """Global load vector (n_dof,) at time t."""
-        out = np.zeros(n_dof)
-        scale = 1.0 if self.time_function is None else float(self.time_function(t))
-        idx = (6 * self.nodes[:, None] + np.arange(6)).ravel()
-        np.add.at(out, idx, scale * self.values.ravel())
-        return out
+        """Global load vector (n_dof,) at time t (a new array)."""
+        unit = self._unit_vector(n_dof)
+        if self.time_function is None:
+            return unit.copy()
+        return float(self.time_function(t)) * unit
+
+    def _unit_vector(self, n_dof: int) -> FloatArray:
+        """The loads at scale 1 as a global vector, made once per size (read-only)."""
+        cache: dict[int, FloatArray] = self.__dict__.setdefault("_unit", {})
+        unit = cache.get(n_dof)
+        if unit is None:
+            unit = np.zeros(n_dof)
+            idx = (6 * self.nodes[:, None] + np.arange(6)).ravel()
+            np.add.at(unit, idx, self.values.ravel())
+            unit.setflags(write=False)
+            cache[n_dof] = unit
+        return unit

@@ -10,6 +10,7 @@ precomputed pattern. No Python loop runs over elements.
 from __future__ import annotations
 
 import inspect
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal, cast
@@ -169,6 +170,9 @@ class FESystem:
         self.has_springs = bool(np.any(self.supports.springs > 0.0))
         #: nodes with a spring to ground (only their displacements are needed for it)
         self.spring_nodes = np.flatnonzero(np.any(self.supports.springs > 0.0, axis=1))
+        #: the springs of those nodes (n_spring, 6), and whether any resists rotation
+        self._spring_k = self.supports.springs[self.spring_nodes]
+        self._rotational_springs = bool(np.any(self._spring_k[:, 3:] != 0.0))
         self.tributary = structure.tributary_length()
         self._weight: FloatArray | None = None
         self._gravity_c_sq: FloatArray | None = None
@@ -301,8 +305,8 @@ class FESystem:
         # springs to ground
         if self.has_springs:
             sn = self.spring_nodes
-            k_sn = self.supports.springs[sn]
-            rotational = bool(np.any(k_sn[:, 3:] != 0.0))
+            k_sn = self._spring_k
+            rotational = self._rotational_springs
             disp = np.zeros((sn.size, 6))
             disp[:, :3] = state.position[sn] - st.nodes[sn]
             t_inv = None
@@ -330,14 +334,14 @@ class FESystem:
         if self.gravity is not None:
             fg = lf * self.gravity_vector(state)
             f_ext += fg
-            ev.load_norm += float(np.linalg.norm(fg))
+            ev.load_norm += math.sqrt(float(fg @ fg))
             if tangent and st.beams is not None and self.gravity.consistent_moments:
                 ev.stiffness.append(("beam", lf * self._gravity_moment_stiffness(state)))
 
         for ld in self.loads:
             fl = lf * ld.vector(n_dof, t)
             f_ext += fl
-            ev.load_norm += float(np.linalg.norm(fl))
+            ev.load_norm += math.sqrt(float(fl @ fl))
         # seabed
         if self.seabed is not None:
             resp = self.seabed.response(
@@ -370,7 +374,7 @@ class FESystem:
         if f.shape != (self.n_dof,):
             raise ValueError(f"extra-terms force has shape {f.shape}: expected ({self.n_dof},)")
         ev.f_ext += f
-        ev.load_norm += float(np.linalg.norm(f))
+        ev.load_norm += math.sqrt(float(f @ f))
         if not matrices:
             return
         pairs = (

@@ -79,3 +79,15 @@ def test_exact_tangent_near_convergence_gives_the_tight_answer_in_fewer_iteratio
     assert err_secant < 1e-3
     assert err_switched <= err_secant
     assert its_switched < its_secant
+
+
+def test_no_contact_is_reported_and_adds_nothing() -> None:
+    """Nodes above the bed: ``touching`` is False and force, stiffness and damping are zero
+    (the system then adds no seabed matrices at all)."""
+    seabed = FlatSeabed(depth=DEPTH, normal_stiffness=KN, friction=MU, slip_velocity=VS)
+    pos = np.array([[0.0, 0.0, -DEPTH + 0.5], [1.0, 0.0, -1.0]])
+    resp = seabed.response(pos, np.ones((2, 3)), np.ones(2))
+    assert resp.touching is False
+    for arr in (resp.force, resp.stiffness, resp.damping):
+        assert not np.any(arr)
+    assert seabed.response(pos - [0.0, 0.0, 0.6], np.ones((2, 3)), np.ones(2)).touching

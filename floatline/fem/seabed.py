@@ -45,11 +45,14 @@ class SeabedResponse:
         ``-dF/dx`` [N/m] (enters K).
     damping : (n_node, 3, 3)
         ``-dF/dv`` [N s/m] (enters C of the tangent only; the force is in ``force``).
+    touching : bool
+        Some node touches the bed; without, all of the above are zero.
     """
 
     force: FloatArray
     stiffness: FloatArray
     damping: FloatArray
+    touching: bool = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,6 +131,9 @@ class FlatSeabed:
         pen = -self.depth + offset - position[:, 2]
         contact = pen >= 0.0  # touching counts: the normal stiffness is there from the start
 
+        if not contact.any():  # a floating line far above the bed, say
+            return SeabedResponse(np.zeros((n, 3)), np.zeros((n, 3, 3)), np.zeros((n, 3, 3)),
+                                  touching=False)
         kn = self.normal_stiffness * tributary_length * contact
         fn = kn * pen
         force = np.zeros((n, 3))

@@ -349,15 +349,16 @@ class FESystem:
                 reference=None if dynamic else st.nodes,
                 secant=False if exact_friction else None,
             )
-            f_ext[self.groups["node"][:, :3].ravel()] += resp.force.ravel()
-            if tangent:
-                k6 = np.zeros((st.n_node, 6, 6))
-                k6[:, :3, :3] = resp.stiffness
-                ev.stiffness.append(("node", k6))
-                if dynamic:
-                    c6 = np.zeros((st.n_node, 6, 6))
-                    c6[:, :3, :3] = resp.damping
-                    ev.damping_tangent.append(("node", c6))
+            if resp.touching:  # else all zero: nothing to add, scatter or assemble
+                f_ext[self.groups["node"][:, :3].ravel()] += resp.force.ravel()
+                if tangent:
+                    k6 = np.zeros((st.n_node, 6, 6))
+                    k6[:, :3, :3] = resp.stiffness
+                    ev.stiffness.append(("node", k6))
+                    if dynamic:
+                        c6 = np.zeros((st.n_node, 6, 6))
+                        c6[:, :3, :3] = resp.damping
+                        ev.damping_tangent.append(("node", c6))
         # the hooks
         for hook, takes_flag in zip(self.extras, self._hook_tangent_flag, strict=True):
             if takes_flag:

@@ -11,6 +11,7 @@ far tighter, in fewer iterations.
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from floatline.analysis import NewtonOptions, solve_dynamic
 from floatline.fem import FESystem, FlatSeabed, Gravity, Structure, Supports
@@ -26,8 +27,9 @@ def _force(seabed: FlatSeabed, v: np.ndarray) -> np.ndarray:
 
 
 def test_exact_friction_tangent_is_the_derivative_of_the_force() -> None:
-    """−dF/dv by central differences (step 1e-7 m/s: error ~1e-7 of the entries), at a
-    velocity of a few v_s where the secant and the exact tangent differ by a factor ~3."""
+    """−dF/dv by central differences (step 1e-7 m/s; measured error ~1e-11 of the entries),
+    at a velocity of a few v_s, where along the sliding direction the exact tangent is
+    v_s²/s² = 1/7.25 of the secant."""
     seabed = FlatSeabed(depth=DEPTH, normal_stiffness=KN, friction=MU, slip_velocity=VS)
     v = np.array([0.02, -0.015])
     pos = np.array([[0.0, 0.0, -DEPTH - 0.05]])
@@ -44,9 +46,11 @@ def test_exact_friction_tangent_is_the_derivative_of_the_force() -> None:
     assert not np.allclose(secant, exact, rtol=0.1)  # the two differ here
 
 
-def _dragged_line(options: NewtonOptions) -> tuple[np.ndarray, float]:
+def _dragged_line(options: NewtonOptions, slip_velocity: float = VS
+                  ) -> tuple[np.ndarray, float, int]:
     """A 20 m chain of bars lying on the bed, its first node dragged ±1 m along the line
-    and across it (period 6 s): the nodes slide, stop and turn."""
+    and across it (period 6 s): the nodes slide, stop and turn. Returns the positions, the
+    mean iterations per step and the exact tangent's reverts."""
     n_el, mass = 10, 20.0
     x = line_nodes([0.0, 0.0, -DEPTH], [20.0, 0.0, -DEPTH], n_el)
     st = Structure.build(x, bar_connectivity=chain(n_el + 1), bar_ea=1e7,
@@ -55,30 +59,50 @@ def _dragged_line(options: NewtonOptions) -> tuple[np.ndarray, float]:
                             omega=2 * np.pi / 6.0, phase=np.array([-np.pi / 2, 0, 0, 0, 0, 0]),
                             offset=np.array([0.0, -1.0, 0, 0, 0, 0]))
     sup = Supports(n_el + 1).prescribe(0, motion, dofs=["ux", "uy", "uz"]).fix(n_el, ["uz"])
-    seabed = FlatSeabed(depth=DEPTH, normal_stiffness=KN, friction=MU, slip_velocity=VS)
+    seabed = FlatSeabed(depth=DEPTH, normal_stiffness=KN, friction=MU,
+                        slip_velocity=slip_velocity)
     sysm = FESystem(st, sup, gravity=Gravity(g=9.81), seabed=seabed)
     s0 = sysm.initial_state()
     s0.position[:, 2] -= mass * 9.81 / KN  # resting penetration under its own weight
     hist = solve_dynamic(sysm, t_end=9.0, dt=0.05, state=s0, options=options, output_every=20)
-    return hist.position, float(np.mean(hist.iterations))
+    assert not hist.events  # no halving
+    return hist.position, float(np.mean(hist.iterations)), hist.friction_reverts
 
 
-def test_exact_tangent_near_convergence_gives_the_tight_answer_in_fewer_iterations() -> None:
-    """The tangent changes the iterations, not the solution: both runs at the default
-    tolerances stay within a millimetre (a thousandth of the 1 m drag) of a run converged
-    to 1e-12, the switched one at least as close (measured 0.20 mm against 0.42 mm with the
-    secant alone: its last iterations converge quadratically, not linearly), in fewer
-    iterations (measured 5.7 against 11.1 per step)."""
-    tight, _ = _dragged_line(NewtonOptions(force_tolerance=1e-12, displacement_tolerance=1e-13,
-                                           accept_contracting=False, max_iterations=60))
-    switched, its_switched = _dragged_line(NewtonOptions())
-    secant, its_secant = _dragged_line(NewtonOptions(exact_friction=False))
-    err_switched = np.max(np.abs(switched - tight))
-    err_secant = np.max(np.abs(secant - tight))
-    assert err_switched < 1e-3
-    assert err_secant < 1e-3
-    assert err_switched <= err_secant
-    assert its_switched < its_secant
+#: the reference: converged to 1e-12 with the secant alone (independent of the switch)
+_TIGHT = NewtonOptions(force_tolerance=1e-12, displacement_tolerance=1e-13,
+                       accept_contracting=False, max_iterations=400, exact_friction=False)
+
+
+@pytest.mark.parametrize("modified", [False, True])
+def test_exact_tangent_near_convergence_gives_the_tight_answer_in_fewer_iterations(
+        modified: bool) -> None:
+    """The tangent changes the iterations, not the solution: at the default tolerances both
+    runs stay within a millimetre (a thousandth of the 1 m drag; measured 0.20 mm with the
+    switch, 0.42 / 0.32 mm with the secant alone, full / modified Newton) of a run converged
+    to 1e-12, and the switch takes at most 70 % of the secant's iterations (measured 5.7
+    against 11.1 / 11.6 per step: quadratic, not linear, convergence at the end of a step).
+    Modified Newton (the model files' default) must not carry the exact tangent into the
+    next step's first iteration."""
+    tight, _, _ = _dragged_line(_TIGHT)
+    switched, its_switched, _ = _dragged_line(NewtonOptions(modified=modified))
+    secant, its_secant, _ = _dragged_line(NewtonOptions(modified=modified,
+                                                        exact_friction=False))
+    assert np.max(np.abs(switched - tight)) < 1e-3
+    assert np.max(np.abs(secant - tight)) < 1e-3
+    assert its_switched < 0.7 * its_secant
+
+
+def test_an_overshooting_exact_tangent_is_taken_back() -> None:
+    """With a ten times sharper friction law (v_s = 1 mm/s) the exact tangent's correction
+    sometimes raises the residual (measured: 17 times in 180 steps); the iterate is then
+    evaluated again with the secant, and the run still converges without a halving to the
+    tight run's answer within a millimetre (measured 0.005 mm). Without the return to the
+    secant this run halves steps (tried); so does the secant alone at 25 iterations."""
+    tight, _, _ = _dragged_line(_TIGHT, slip_velocity=1e-3)
+    switched, _, reverts = _dragged_line(NewtonOptions(modified=True), slip_velocity=1e-3)
+    assert reverts > 0
+    assert np.max(np.abs(switched - tight)) < 1e-3
 
 
 def test_no_contact_is_reported_and_adds_nothing() -> None:

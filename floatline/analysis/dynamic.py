@@ -155,6 +155,9 @@ class TimeHistory:
         Step halvings and other incidents.
     state : State
         The final state.
+    friction_reverts : int
+        Iterations whose correction from the seabed friction's exact tangent raised the
+        residual and were evaluated again with its secant (NewtonOptions.exact_friction).
     """
 
     time: FloatArray
@@ -165,6 +168,7 @@ class TimeHistory:
     iterations: list[int] = field(default_factory=list)
     events: list[StepEvent] = field(default_factory=list)
     state: State | None = None
+    friction_reverts: int = 0
 
 
 #: Start of the Newton iterations of a step: the last displacement ("displacement"), the
@@ -176,9 +180,10 @@ class TimeHistory:
 PREDICTORS = ("displacement", "velocity", "acceleration")
 
 #: The seabed friction's exact tangent is taken once a step's correction is within this
-#: many times the displacement tolerance (NewtonOptions.exact_friction); measured on the
-#: fish-farm ring, 1, 10, 100, 1000 and "from the first iteration" gave 4.69, 4.14, 4.04,
-#: 4.56 and 4.79 iterations per step, on the 4-slack-chain pipe 7.35, 6.60, 6.52, 6.83, 9.50.
+#: many times the displacement tolerance (NewtonOptions.exact_friction). Measured with the
+#: model files' modified Newton, iterations per step for 1, 10, 100 and 1000: fish-farm
+#: ring 4.70, 3.92, 3.78, 3.69; pipe on four slack chains 6.70, 5.22, 5.04, 5.38 (the secant
+#: alone: 7.73 and 11.10).
 FRICTION_SWITCH = 100.0
 
 
@@ -197,6 +202,10 @@ class _Stepper:
         #: counts: factorisations of the effective tangent, steps accepted on a correction
         self.refactorisations = 0
         self.accepted_corrected = 0
+        #: the kept factorisation holds the seabed friction's exact tangent
+        self.factor_exact = False
+        #: steps whose exact friction tangent overshot (evaluated again with the secant)
+        self.friction_reverts = 0
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -236,10 +245,12 @@ class _Stepper:
         # The seabed friction's secant tangent (robust where a node stops or turns) makes
         # the iterations converge linearly. Near the solution (a correction within
         # FRICTION_SWITCH times the displacement tolerance) the exact tangent converges
-        # quadratically; should the residual grow with it, the secant is taken back for
+        # quadratically. Should the residual grow after a correction from the exact
+        # tangent, that iterate is evaluated again with the secant, which then stays for
         # the rest of the step (NewtonOptions.exact_friction).
-        exact_friction = False
-        friction_tried = False
+        exact_friction = False  # the tangent of the next evaluation
+        friction_tried = False  # the exact tangent overshot in this step: not again
+        delta_exact = False  # the last correction came from an exact-tangent factorisation
         limit = self.opts.max_iterations
         it = 0
         prev: Norms | None = None
@@ -254,11 +265,14 @@ class _Stepper:
             # evaluate the residual only) was tried: it saved 3 % of the CPU time on
             # hose-200 (3.42 against 3.51 s for 60 s), and a pipe on four slack chains
             # diverged with it.
+            # (a factorisation with the friction's exact tangent is not kept for the next
+            # step: its first iteration would meet a stopping node without the secant)
             need = (
                 self.factor is None
                 or self.factor_dt != dt
                 or not self.opts.modified
                 or it > 1
+                or self.factor_exact
             )
             try:
                 ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True, tangent=need,
@@ -286,6 +300,7 @@ class _Stepper:
                     log.debug("singular effective tangent at t = %g: %s", t1, exc)
                     return False, s, g, it, Norms(res, ref, du_t, du_r)
                 self.factor_dt = dt
+                self.factor_exact = exact_friction
                 self.refactorisations += 1
             assert self.factor is not None
             delta = self.factor.solve(r) * freef
@@ -298,14 +313,19 @@ class _Stepper:
             # kinematics and the hook's last evaluation all belong to the accepted state
             if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
                 return True, s, g, it - 1, norms
-            if exact_friction and len(history) > 1 and res > history[-2]:
-                exact_friction = False  # it overshot after all: the secant again, for good
-                friction_tried = True
-            elif (self.opts.exact_friction and not exact_friction and not friction_tried
-                  and sysm.seabed is not None):
+            if delta_exact and res > history[-2]:
+                # the exact tangent's correction overshot: this iterate again, with the
+                # secant; no contraction rate spans the change of tangent
+                exact_friction, friction_tried, delta_exact = False, True, False
+                prev = None
+                self.friction_reverts += 1
+                continue
+            if (self.opts.exact_friction and not exact_friction and not friction_tried
+                    and sysm.seabed is not None):
                 exact_friction = norms.displacement_converged(
                     self.opts, FRICTION_SWITCH * sysm.length_scale,
                     FRICTION_SWITCH * sysm.rotation_scale)
+            delta_exact = self.factor_exact
             dd += delta
             sysm.apply_increment(s, delta)
             rates = _contraction(prev, norms)
@@ -489,4 +509,5 @@ def solve_dynamic(
         iterations=hist_its,
         events=events,
         state=st,
+        friction_reverts=stepper.friction_reverts,
     )

@@ -51,8 +51,10 @@ class NewtonOptions:
         exact tangent instead of its secant (:class:`~floatline.fem.seabed.FlatSeabed`):
         the secant, which keeps Newton's method from overshooting where a sliding node
         stops or turns, converges only linearly; close to the solution the exact tangent
-        converges quadratically. If the residual grows after the switch, the secant is
-        taken back for the rest of the step.
+        converges quadratically. Should a correction from the exact tangent raise the
+        residual, that iterate is evaluated again with the secant, which then stays for
+        the rest of the step; and a factorisation with the exact tangent is not kept for
+        the next step's first iteration (``modified``).
     """
 
     max_iterations: int = 25

@@ -79,7 +79,10 @@ class FlatSeabed:
         instead of the exact ``mu F_n (I/s - v v^T/s^3)`` (the force is the same): Newton
         then converges when a sliding node stops or turns, where the exact tangent,
         near zero along a saturated slide, overshoots (measured: 22 % of the time steps of
-        a slack-chain model halved with the exact tangent, none with the secant).
+        a slack-chain model halved with the exact tangent, none with the secant). The
+        time stepper still takes the exact tangent near each step's solution, where it
+        converges quadratically and no longer overshoots (``NewtonOptions.exact_friction``;
+        ``response(..., secant=False)``).
     """
 
     depth: float

@@ -25,7 +25,9 @@ class Seabed(Strict):
         "1 m into the seabed feels k_n newton per metre of line.",
     )
     friction: NonNegative = Field(
-        0.0, description="Coulomb friction coefficient mu [-] (dynamic analysis only)."
+        0.0, description="Coulomb friction coefficient mu [-]: on the sliding velocity in the time "
+        "steps, on the displacement from the laid-out position (slip distance 1 m) in "
+        "the static analysis."
     )
     slip_velocity: Positive = Field(
         0.01, description="Velocity [m/s] that regularises the friction law near standstill."

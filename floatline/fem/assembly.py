@@ -81,7 +81,13 @@ class Assembler:
         DOF removed from the system (rows and columns zeroed, unit diagonal).
     solver : 'auto', 'banded' or 'sparse'
         'auto' takes the banded LU when the renumbered half-bandwidth is at most
-        ``max_band``.
+        ``max_band``, SuperLU on the same (reverse Cuthill-McKee) ordering above it.
+        Measured per factorisation of a dynamic effective tangent: half-bandwidth 11 (the
+        README's hose, 246 DOF) banded 74 µs, sparse 451 µs; 32 (the CALM-buoy example, 732
+        DOF) 374 against 429 µs; 41 (the fish-farm ring, 768 DOF, whose band is 8 times
+        fuller than its factors) 997 against 487 µs; the ring's 60 s then took 14.5 and 13.4 s
+        of CPU against 14.9 and 13.8 s (the sparse solves are slower: 148 against 85 µs),
+        its results the same to 6e-10 m.
     """
 
     def __init__(
@@ -90,7 +96,7 @@ class Assembler:
         groups: Mapping[str, IntArray],
         constrained: NDArray[np.bool_],
         solver: SolverKind = "auto",
-        max_band: int = 120,
+        max_band: int = 36,
     ) -> None:
         if solver not in ("auto", "banded", "sparse"):
             raise ValueError(f"solver = {solver!r}: expected 'auto', 'banded' or 'sparse'")
@@ -231,7 +237,10 @@ class Assembler:
             return Factorization("banded", (lu, piv), self.kl, self.ku, self.perm, self.iperm)
         mat = sp.csc_matrix((storage, self._csc_indices, self._csc_indptr), shape=(n, n))
         try:
-            lu_sp = splu(mat)
+            # the rows and columns are in the renumbered (reverse Cuthill-McKee) order
+            # already: kept ("NATURAL"), it gave the fewest fill-ins and the fastest
+            # factorisation on the examples (ring: 487 µs against 695 with COLAMD)
+            lu_sp = splu(mat, permc_spec="NATURAL")
         except RuntimeError as exc:
             raise SingularMatrixError(f"sparse LU failed: {exc}") from exc
         return Factorization("sparse", lu_sp, 0, 0, self.perm, self.iperm)

@@ -291,3 +291,12 @@ def test_exp_and_tangent_of_one_vector_equal_the_batched_functions(size: float) 
     r, ts = exp_and_tangent(theta)
     np.testing.assert_allclose(r, exp_so3(theta[None])[0], rtol=0, atol=1e-15)
     np.testing.assert_allclose(ts, tangent_operator(theta[None])[0], rtol=0, atol=1e-15)
+
+
+def test_cross3_equals_numpy_cross() -> None:
+    from floatline.fem.rotations import cross3
+
+    rng = np.random.default_rng(11)
+    for _ in range(5):
+        a, b = rng.standard_normal(3), rng.standard_normal(3)
+        np.testing.assert_allclose(cross3(a, b), np.cross(a, b), rtol=0, atol=1e-15)

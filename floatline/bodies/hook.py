@@ -45,7 +45,7 @@ from numpy.typing import ArrayLike, NDArray
 from floatline.bodies.body import Body, CylinderHydrostatics, LinearHydrostatics
 from floatline.constants import SEA_WATER_DENSITY, STANDARD_GRAVITY
 from floatline.fem.extra_terms import Contribution, ElementMatrices
-from floatline.fem.rotations import inverse_tangent_operator, log_so3
+from floatline.fem.rotations import cross3, inverse_tangent_operator, log_so3
 from floatline.fem.structure import State, Structure
 
 FloatArray = NDArray[np.float64]
@@ -62,13 +62,6 @@ _EZ = np.array([0.0, 0.0, 1.0])
 
 def _skew(v: FloatArray) -> FloatArray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
-
-
-def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    """a × b of two 3-vectors, written out (np.cross costs ~10 µs a call in axis handling)."""
-    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
-    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 @dataclass(frozen=True)
@@ -214,18 +207,18 @@ class BodyHydro:
         m6 += a6
         # velocity terms of the rigid body (centripetal and gyroscopic)
         if np.any(w != 0.0):
-            cen = m * _cross(w, _cross(w, r_g))
+            cen = m * cross3(w, cross3(w, r_g))
             f[:3] -= cen
-            f[3:] -= _cross(r_g, cen) + _cross(w, j_g @ w)
+            f[3:] -= cross3(r_g, cen) + cross3(w, j_g @ w)
             if tangent:  # their velocity tangent
                 s_w = _skew(w)
-                d_cen = -m * (_skew(_cross(w, r_g)) + s_w @ s_g)
+                d_cen = -m * (_skew(cross3(w, r_g)) + s_w @ s_g)
                 ct6[:3, 3:] += d_cen
                 ct6[3:, 3:] += s_g @ d_cen + s_w @ j_g - _skew(j_g @ w)
         # ---- weight at the centre of gravity
         weight = np.array([0.0, 0.0, -lf * m * g])
         f[:3] += weight
-        f[3:] += _cross(r_g, weight)
+        f[3:] += cross3(r_g, weight)
         if tangent:
             k6[3:, 3:] += -_skew(weight) @ s_g
         # ---- hydrostatics
@@ -251,16 +244,16 @@ class BodyHydro:
             r_b = r_k + 0.5 * d * e
             f_b = np.array([0.0, 0.0, lf * rho * g * volume])
             f[:3] += f_b
-            f[3:] += _cross(r_b, f_b)
+            f[3:] += cross3(r_b, f_b)
             normal = np.array([-gx, -gy, 1.0]) / math.sqrt(1.0 + gx * gx + gy * gy)
             piercing = 0.0 < d_raw < hs.height
             if piercing:
-                f[3:] += -lf * rho * g * hs.water_plane_inertia * _cross(normal, e)
+                f[3:] += -lf * rho * g * hs.water_plane_inertia * cross3(normal, e)
             if tangent:
                 k6[3:, 3:] += -_skew(f_b) @ _skew(r_b)
                 if piercing:
                     c = lf * rho * g * hs.area / ez
-                    wv = _cross(r_k + d * e, _EZ)
+                    wv = cross3(r_k + d * e, _EZ)
                     # d d = (-dZ + slope . (dX, dY) - w . dtheta) / e_z (the wave slope
                     # moves eta with the axis; the rest of the sea's gradient is left out)
                     dz = np.array([-gx, -gy, 1.0])
@@ -280,7 +273,7 @@ class BodyHydro:
             q_w = np.array([0.0, 0.0, eta, gy, -gx, 0.0])
             f_b = np.array([0.0, 0.0, lf * hs.buoyancy])
             f[:3] += f_b
-            f[3:] += _cross(hs.centre_of_buoyancy, f_b)
+            f[3:] += cross3(hs.centre_of_buoyancy, f_b)
             f -= lf * (hs.stiffness @ (q - q_w))
             if tangent:
                 kc = lf * hs.stiffness.copy()
@@ -302,14 +295,14 @@ class BodyHydro:
                     # -C (q - q_w) already holds the moment of the horizontal pressure
                     # gradient (the rho g V z_B slope of C44, C55): only the vertical part's
                     # moment here, else the long-wave pitch and roll moment counts twice
-                    f[3:] += _cross(r_b, np.array([0.0, 0.0, f_i[2]]))
+                    f[3:] += cross3(r_b, np.array([0.0, 0.0, f_i[2]]))
                 else:
-                    f[3:] += _cross(r_b, f_i)
+                    f[3:] += cross3(r_b, f_i)
                 f += lf * (a6[:, :3] @ acc)
             cd = b.drag_coefficient
             if area is not None and np.any(cd > 0.0):
                 kd = 0.5 * rho * cd * area
-                v_b = v + _cross(w, r_b)
+                v_b = v + cross3(w, r_b)
                 u_r = rot.T @ (u - v_b)
                 if isinstance(hs, CylinderHydrostatics):
                     # a vertical circular cylinder: cross-flow drag on the in-plane relative
@@ -327,7 +320,7 @@ class BodyHydro:
                     dloc = np.diag(2.0 * kd * np.abs(u_r))
                 f_d = lf * (rot @ f_local)
                 f[:3] += f_d
-                f[3:] += _cross(r_b, f_d)
+                f[3:] += cross3(r_b, f_d)
                 if tangent:
                     gmat = np.hstack([np.eye(3), -_skew(r_b)])  # v_B = G (v, w)
                     dmat = rot @ (lf * dloc) @ rot.T

@@ -216,3 +216,11 @@ def exp_and_tangent(theta: FloatArray) -> tuple[FloatArray, FloatArray]:
     eye = np.eye(3)
     # T_s's first coefficient (1 - cos a)/a^2 is exp's second
     return eye + e1 * s + e2 * s2, eye + e2 * s + t2 * s2
+
+
+def cross3(a: FloatArray, b: FloatArray) -> FloatArray:
+    """a × b of two 3-vectors, written out: ``np.cross`` spends about 10 µs a call on its
+    axis handling, which dominates where a few vectors are crossed at a time."""
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])

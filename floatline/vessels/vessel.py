@@ -33,6 +33,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from floatline.fem.rotations import cross3
 from floatline.vessels.rao_table import RaoTable
 
 FloatArray = NDArray[np.float64]
@@ -78,7 +79,7 @@ def rotated_offset(theta: ArrayLike, r: ArrayLike, rate: ArrayLike | None = None
     b1, b2 = b_s * s1, b_ss * s1 * s1 + b_s * s2
     # c1 = θ × r, c2 = θ × (θ × r) = θ (θ·r) − r s, and their derivatives (r is fixed)
     tr, dtr, ddtr = float(th @ rv), float(dth @ rv), float(ddth @ rv)
-    c1, c1d, c1dd = np.cross(th, rv), np.cross(dth, rv), np.cross(ddth, rv)
+    c1, c1d, c1dd = cross3(th, rv), cross3(dth, rv), cross3(ddth, rv)
     c2 = th * tr - rv * s
     c2d = dth * tr + th * dtr - rv * s1
     c2dd = ddth * tr + 2.0 * dth * dtr + th * ddtr - rv * s2

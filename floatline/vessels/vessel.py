@@ -43,14 +43,24 @@ _TWO_PI = 2.0 * math.pi
 _N_SERIES = 40
 
 
-def _series(offset: int) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """Coefficients (highest power first, for np.polyval) of f(s) = Σ (−s)^n / (2n+offset)!
-    and of its first two derivatives in s."""
+def _series(offset: int) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+    """Coefficients (highest power first, for :func:`_horner`) of
+    f(s) = Σ (−s)^n / (2n+offset)! and of its first two derivatives in s."""
     n = np.arange(_N_SERIES, dtype=float)
     c = np.array([(-1.0) ** k / math.factorial(2 * k + offset) for k in range(_N_SERIES)])
     d1 = (n[1:] * c[1:])
     d2 = (n[2:] * (n[2:] - 1.0) * c[2:])
-    return c[::-1], d1[::-1], d2[::-1]
+    return (tuple(float(x) for x in c[::-1]), tuple(float(x) for x in d1[::-1]),
+            tuple(float(x) for x in d2[::-1]))
+
+
+def _horner(coefficients: tuple[float, ...], s: float) -> float:
+    """The polynomial with ``coefficients`` (highest power first) at ``s`` (np.polyval's
+    value, in float arithmetic: np.polyval costs ~50 µs a call on arrays of one)."""
+    out = 0.0
+    for c in coefficients:
+        out = out * s + c
+    return out
 
 
 _A_SERIES = _series(1)  # a(s) = sin x / x, x = √s
@@ -73,8 +83,8 @@ def rotated_offset(theta: ArrayLike, r: ArrayLike, rate: ArrayLike | None = None
     s = float(th @ th)
     s1 = 2.0 * float(th @ dth)
     s2 = 2.0 * (float(dth @ dth) + float(th @ ddth))
-    a, a_s, a_ss = (float(np.polyval(c, s)) for c in _A_SERIES)
-    b, b_s, b_ss = (float(np.polyval(c, s)) for c in _B_SERIES)
+    a, a_s, a_ss = (_horner(c, s) for c in _A_SERIES)
+    b, b_s, b_ss = (_horner(c, s) for c in _B_SERIES)
     a1, a2 = a_s * s1, a_ss * s1 * s1 + a_s * s2
     b1, b2 = b_s * s1, b_ss * s1 * s1 + b_s * s2
     # c1 = θ × r, c2 = θ × (θ × r) = θ (θ·r) − r s, and their derivatives (r is fixed)

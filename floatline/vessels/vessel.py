@@ -33,7 +33,6 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from floatline.fem.rotations import cross3
 from floatline.vessels.rao_table import RaoTable
 
 FloatArray = NDArray[np.float64]
@@ -52,6 +51,14 @@ def _series(offset: int) -> tuple[tuple[float, ...], tuple[float, ...], tuple[fl
     d2 = (n[2:] * (n[2:] - 1.0) * c[2:])
     return (tuple(float(x) for x in c[::-1]), tuple(float(x) for x in d1[::-1]),
             tuple(float(x) for x in d2[::-1]))
+
+
+def _cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """a × b of two 3-vectors, written out (np.cross's axis handling costs ~10 µs a call).
+    The vessels do not import the structure's packages, which have their own
+    (floatline.fem.rotations.cross3)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 def _horner(coefficients: tuple[float, ...], s: float) -> float:
@@ -89,7 +96,7 @@ def rotated_offset(theta: ArrayLike, r: ArrayLike, rate: ArrayLike | None = None
     b1, b2 = b_s * s1, b_ss * s1 * s1 + b_s * s2
     # c1 = θ × r, c2 = θ × (θ × r) = θ (θ·r) − r s, and their derivatives (r is fixed)
     tr, dtr, ddtr = float(th @ rv), float(dth @ rv), float(ddth @ rv)
-    c1, c1d, c1dd = cross3(th, rv), cross3(dth, rv), cross3(ddth, rv)
+    c1, c1d, c1dd = _cross(th, rv), _cross(dth, rv), _cross(ddth, rv)
     c2 = th * tr - rv * s
     c2d = dth * tr + th * dtr - rv * s1
     c2dd = ddth * tr + 2.0 * dth * dtr + th * ddtr - rv * s2

@@ -103,8 +103,7 @@ class Norms:
         at_roundoff = self.translation <= 1e-13 * length_scale and self.rotation <= 1e-13
         return at_roundoff or (
             self.residual <= opts.force_tolerance * max(self.reference, 1e-300)
-            and self.translation <= opts.displacement_tolerance * length_scale
-            and self.rotation <= opts.displacement_tolerance * rotation_scale
+            and self.displacement_converged(opts, length_scale, rotation_scale)
         )
 
     def displacement_converged(

@@ -67,7 +67,7 @@ class CircleLinePlan:
     #: starts and ends) finds its value among the centres and these nodes: the surface is
     #: evaluated once per node
     end_nodes: IntArray
-    end_index: IntArray
+    surface_index: IntArray
 
     @classmethod
     def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str
@@ -149,7 +149,7 @@ class CircleLinePlan:
         # share a node share its elevation and slope)
         at = np.concatenate([centre[:, :2], state.position[self.end_nodes, :2]])
         eta_at, gx_at, gy_at = surface_slope(sea, at[:, 0], at[:, 1], t)
-        pick = self.end_index  # sub-elements, then each element end's node
+        pick = self.surface_index  # sub-elements, then each element end's node
         eta, gx, gy = eta_at[pick], gx_at[pick], gy_at[pick]
         n = points.shape[0]
         z_rel, area, wetted, y_b, z_b, waterline, darea = (np.empty(n) for _ in range(7))

@@ -18,7 +18,6 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from typing import Annotated, Any, TypeVar
 
-import click
 import typer
 from rich.console import Console
 from rich.table import Table
@@ -114,6 +113,11 @@ def _internal_error(exc: BaseException) -> None:
 
 F = TypeVar("F", bound=Callable[..., Any])
 
+#: The command-line library's own usage errors (typer.BadParameter and its kin), whichever
+#: click typer uses: click itself, or the copy newer typer releases carry.
+_USAGE_ERROR: type[Exception] = next(
+    c for c in typer.BadParameter.__mro__ if c.__name__ == "ClickException")
+
 
 def _reported(command: F) -> F:
     """A command whose unexpected exceptions end in :func:`_internal_error`, not a traceback."""
@@ -122,7 +126,7 @@ def _reported(command: F) -> F:
     def wrapper(*args: Any, **kwargs: Any) -> Any:
         try:
             return command(*args, **kwargs)
-        except (typer.Exit, typer.Abort, click.exceptions.ClickException, KeyboardInterrupt):
+        except (typer.Exit, typer.Abort, _USAGE_ERROR, KeyboardInterrupt):
             raise
         except MemoryError as exc:
             Console(stderr=True).print(

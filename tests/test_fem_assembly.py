@@ -59,6 +59,14 @@ def test_assembled_solve_matches_a_dense_solve(kind):
     # the plain sum as CSC (for eigen analysis) agrees with the dense sum
     csc = asm.to_csc([("beam", 1.5 * a), ("node", 2.0 * d)]).toarray()
     assert np.allclose(csc, dense)
+    # the compiled assembly (parts of a group summed, then scattered once) and the numpy
+    # one (a bincount per part) give the same storage to round-off
+    stored = {}
+    for use_numba in {False, NUMBA_AVAILABLE}:
+        asm.use_numba = use_numba
+        stored[use_numba] = asm.assemble(parts, scales=[1.0, 2.0, 0.5])
+    assert np.abs(stored[False] - stored[NUMBA_AVAILABLE]).max() < 1e-13 * np.abs(
+        stored[False]).max()
 
 
 def test_matvec_equals_the_assembled_product():

@@ -196,3 +196,45 @@ def test_each_warning_once_counted_and_stored(tmp_path: Path) -> None:
     assert quiet.exit_code == 0
     quiet_text = " ".join(quiet.output.split())  # the console wraps lines at its width
     assert "waves change phase" not in quiet_text and "1 warning" in quiet_text
+
+
+def test_dynamic_reactions_from_the_step_equal_a_fresh_evaluation(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The time stepping leaves its equation of motion on the state it accepts
+    (``State.balance``) and the reactions are taken from it; here each output step's
+    reactions are also computed by evaluating ``M a + C v + f_int - f_ext`` at the state
+    afresh. Steps accepted on an evaluated iterate must agree within 1e-5 of the reaction
+    (the same state, but the wave kinematics within a step are reused from the nearest
+    iterate within a thousandth of the shortest wave length, which need not be the same
+    one for both; measured 6e-7); steps accepted
+    on their last (unevaluated) correction within 1e-4 of the largest reaction: the
+    balance then carries the iterate before plus the tangent's change over the correction,
+    an error of the order of the Newton force tolerance (1e-6 of the reference force, about
+    1 N here; measured 1.0 N of 66.8 kN over 60 s)."""
+    from floatline.model import response
+
+    original = response.SupportPoints.reactions
+    seen: list[tuple[float, float, bool]] = []
+
+    def both(self, system, state, t, static):  # type: ignore[no-untyped-def]
+        kept = original(self, system, state, t, static)
+        if not static:
+            assert state.balance is not None, "an accepted dynamic state without its balance"
+            balance, state.balance = state.balance, None
+            fresh = original(self, system, state, t, static)
+            state.balance = balance
+            seen.append((float(np.max(np.abs(kept - fresh))), float(np.max(np.abs(fresh))),
+                         balance.correction is not None))
+        return kept
+
+    monkeypatch.setattr(response.SupportPoints, "reactions", both)
+    model = load_model(EXAMPLES / "hose.yaml")
+    assert model.spec.analysis.dynamic is not None
+    model.spec.analysis.dynamic.duration = 10.0
+    model.spec.analysis.dynamic.output_interval = 0.1
+    run_built(model.build(), tmp_path / "hose.nc", model_text=model.text)
+    diff, size, corrected = (np.array(c) for c in zip(*seen, strict=True))
+    assert corrected.any() and (~corrected).any(), "both kinds of accepted step expected"
+    assert np.all(diff[~corrected] <= 1e-5 * size[~corrected])
+    assert np.all(diff[corrected] <= 1e-4 * size.max()), diff.max()

@@ -42,7 +42,7 @@ from floatline.analysis.newton import (
 )
 from floatline.fem.assembly import Factorization, SingularMatrixError
 from floatline.fem.bar import CollapsedElementError
-from floatline.fem.structure import State
+from floatline.fem.structure import State, StepBalance
 from floatline.fem.system import Evaluation, FESystem
 
 FloatArray = NDArray[np.float64]
@@ -312,6 +312,7 @@ class _Stepper:
             # it would receive is small; it is accepted as it is, so that g, the state's
             # kinematics and the hook's last evaluation all belong to the accepted state
             if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
+                s.balance = StepBalance(ev.mass, g)
                 return True, s, g, it - 1, norms
             if delta_exact and res > history[-2]:
                 # the exact tangent's correction overshot: this iterate again, with the
@@ -339,8 +340,16 @@ class _Stepper:
                 np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
                 sysm.update_kinematics(s)  # they were the evaluated iterate's
                 # g at the accepted state from its (satisfied) equilibrium equation
+                g_eval = g
                 g = np.where(free, (a_ * g_n - self._inertia(ev, sa, acc_n)) / (1.0 + a_), g)
                 self.accepted_corrected += 1
+                # the reactions' balance: the evaluated iterate's g plus its change over the
+                # correction, (c_v C_t + K) δ (M a is taken at the corrected accelerations)
+                corr = None
+                if need:
+                    parts, scales = sysm.effective_tangent(ev, 0.0, c_ / (b_ * dt), 1.0)
+                    corr = (parts, scales, delta)
+                s.balance = StepBalance(ev.mass, g_eval, corr)
                 return True, s, g, it, norms
             prev = norms
 

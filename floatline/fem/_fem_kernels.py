@@ -1,6 +1,8 @@
 """Compiled (numba) helpers of the assembly and of frame rotations; numpy paths are the reference.
 
 * :func:`scatter_add`: ``out[pos[i]] += w[i] * keep[i] * scale`` (one pass, no temporary);
+* :func:`add_scaled`: ``y += scale * x``, the parts of one group summed contiguously before
+  their one scatter;
 * :func:`rotate_to_global`: ``L^T A L`` per element with ``L = blockdiag(T, ..., T)``,
   done block by block (3x3), two 3x3 products per block instead of two d x d ones;
 * :func:`element_matvec`: ``y[dofs] += A_e x[dofs]`` for batched element matrices.
@@ -20,6 +22,13 @@ from numba import njit
 def scatter_add(pos: Any, w: Any, keep: Any, scale: float, out: Any) -> None:  # pragma: no cover
     for i in range(pos.shape[0]):
         out[pos[i]] += w[i] * keep[i] * scale
+
+
+@njit(cache=True)
+def add_scaled(y: Any, x: Any, scale: float) -> None:  # pragma: no cover - compiled
+    """``y += scale * x`` on flat arrays (the parts of one group summed before a scatter)."""
+    for i in range(y.size):
+        y[i] += scale * x[i]
 
 
 @njit(cache=True)

@@ -194,33 +194,48 @@ class Assembler:
         ``scales`` multiplies each part (e.g. ``1/(beta dt^2)`` for the mass).
         """
         out = np.zeros(self.size)
-        scatter = None
         if self.use_numba:
-            from floatline.fem._fem_kernels import scatter_add
+            from floatline.fem._fem_kernels import add_scaled, scatter_add
 
-            scatter = scatter_add
-        for i, (name, mats) in enumerate(parts):
-            if mats is None:
-                continue
-            scale = 1.0 if scales is None else float(scales[i])
-            pos = self._pos.get(name)
-            if pos is None:
-                raise ValueError(f"group {name!r}: expected one of {sorted(self._pos)}")
-            w = np.ascontiguousarray(mats, dtype=float).reshape(-1)
-            if w.size != pos.size:
-                raise ValueError(
-                    f"group {name!r} matrices have {w.size} entries: expected {pos.size}"
-                )
-            if scatter is not None:
-                scatter(pos, w, self._keep[name], scale, out)
-            else:
-                out += np.bincount(pos, weights=w * (self._keep[name] * scale), minlength=self.size)
+            # the parts of a group are summed (contiguous, vectorised) and then scattered
+            # once: one random-access pass per group instead of one per part (hose-200's
+            # effective tangent, 7 beam and 2 node parts: 138 against 67 µs)
+            sums: dict[str, FloatArray] = {}
+            for i, (name, mats) in enumerate(parts):
+                if mats is None:
+                    continue
+                w = self._flat(name, mats)
+                scale = 1.0 if scales is None else float(scales[i])
+                acc = sums.get(name)
+                if acc is None:
+                    sums[name] = acc = np.zeros(w.size)
+                add_scaled(acc, w, scale)
+            for name, acc in sums.items():
+                scatter_add(self._pos[name], acc, self._keep[name], 1.0, out)
+        else:
+            for i, (name, mats) in enumerate(parts):
+                if mats is None:
+                    continue
+                w = self._flat(name, mats)
+                scale = 1.0 if scales is None else float(scales[i])
+                out += np.bincount(self._pos[name], weights=w * (self._keep[name] * scale),
+                                   minlength=self.size)
         dpos = self._dpos_constrained
         if dpos.size:
             dfree = out[self._dpos_free]
             scale = float(np.mean(np.abs(dfree))) if dfree.size else 1.0
             out[dpos] = scale if scale > 0.0 else 1.0
         return out
+
+    def _flat(self, name: str, mats: FloatArray) -> FloatArray:
+        """The batched matrices of group ``name`` as one flat array, checked against it."""
+        pos = self._pos.get(name)
+        if pos is None:
+            raise ValueError(f"group {name!r}: expected one of {sorted(self._pos)}")
+        w = np.ascontiguousarray(mats, dtype=float).reshape(-1)
+        if w.size != pos.size:
+            raise ValueError(f"group {name!r} matrices have {w.size} entries: expected {pos.size}")
+        return w
 
     def factorize(self, storage: FloatArray) -> Factorization:
         """Factorise an assembled matrix; raises :class:`SingularMatrixError`."""

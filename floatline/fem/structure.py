@@ -8,6 +8,7 @@ automatically (:attr:`Structure.rotation_free`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -177,6 +178,34 @@ class Structure:
         return out
 
 
+@dataclass(frozen=True)
+class StepBalance:
+    """The terms of an accepted time step's equation of motion, kept for its reactions.
+
+    ``g = f_int - f_ext + C v`` and the mass matrices of the step's last evaluation. ``M a +
+    g`` is then the out-of-balance force at every DOF: zero (to the Newton tolerance) at the
+    free DOF, and at a held DOF the force that its support applies to the structure. When
+    the step was accepted on its last correction δ without evaluating the corrected state,
+    the evaluation is that of the iterate before (M a is taken at the corrected
+    accelerations), and the change of ``g`` over δ is added from the step's tangent:
+    ``(c_v C_t + K) δ`` with ``c_v = γ/(β Δt)`` (``correction``: those matrices, their
+    scales and δ), which leaves an error of order δ².
+    """
+
+    mass: list[tuple[str, FloatArray | None]]
+    g: FloatArray
+    correction: tuple[list[tuple[str, FloatArray | None]], list[float], FloatArray] | None = None
+
+    def forces(self, system: Any, acceleration: FloatArray) -> FloatArray:
+        """``M a + g`` (n_dof,) for the accelerations ``acceleration`` (n_node, 6)."""
+        out = np.asarray(system.matvec(self.mass, acceleration.reshape(-1)) + self.g)
+        if self.correction is not None:
+            parts, scales, delta = self.correction
+            for part, scale in zip(parts, scales, strict=True):
+                out += scale * system.matvec([part], delta)
+        return out
+
+
 @dataclass
 class State:
     """The structure's state as arrays (what every other layer reads).
@@ -198,6 +227,10 @@ class State:
         Co-rotated frames T (n_el, 3, 3), lengths and local rotations of the beams, as
         computed for the last internal-force evaluation of this state.
     bar : BarKinematics or None
+    balance : StepBalance or None
+        Set by the time stepping on the state it accepts: the terms of the step's
+        equilibrium equation, from which the support reactions follow without another
+        evaluation. Void (None) once the state is moved.
     """
 
     position: FloatArray
@@ -207,6 +240,7 @@ class State:
     time: float = 0.0
     beam: BeamKinematics | None = None
     bar: BarKinematics | None = None
+    balance: StepBalance | None = None
 
     @classmethod
     def initial(cls, structure: Structure) -> State:
@@ -229,6 +263,7 @@ class State:
             self.time,
             self.beam,
             self.bar,
+            self.balance,
         )
 
     def displacement(self, structure: Structure) -> FloatArray:

@@ -198,6 +198,7 @@ class FESystem:
 
     def apply_increment(self, state: State, du: FloatArray) -> None:
         """``x += du_t``, ``R <- exp(skew(du_r)) R`` for every node (in place)."""
+        state.balance = None  # it belonged to the state before the move
         d = du.reshape(-1, 6)
         state.position += d[:, :3]
         rot = d[:, 3:]
@@ -221,6 +222,8 @@ class FESystem:
         self, state: State, t: float, scale: float = 1.0, kinematics: bool = True
     ) -> None:
         """Put prescribed nodes at their position (and rotation) of time ``t`` times ``scale``."""
+        if self.supports.prescribed:
+            state.balance = None  # it belonged to the state before the move
         x0 = self.structure.nodes
         for p in self.supports.prescribed:
             d = scale * np.asarray(p.motion.displacement(t), dtype=float)

@@ -169,7 +169,10 @@ class SupportPoints:
         out = np.zeros((len(self.points), 6))
         held = [i for i, p in enumerate(self.points) if p.kind in ("support", "anchor",
                                                                       "forced_motion")]
-        if held:
+        if held and not static and getattr(state, "balance", None) is not None:
+            # the time step's own equation of motion: no evaluation of its own
+            r = state.balance.forces(system, state.acceleration)
+        elif held:
             st = state.copy()
             # forces, mass and damping only: the tangent is not needed for M a + C v + g
             ev = system.evaluate(st, t, 1.0, matrices=not static,
@@ -178,6 +181,7 @@ class SupportPoints:
             if not static:
                 r = r + system.matvec(ev.mass, state.acceleration.reshape(-1))
                 r = r + system.damping_force(ev, state.velocity.reshape(-1))
+        if held:
             r6 = np.where(system.constrained, r, 0.0).reshape(-1, 6)
             for i in held:
                 p = self.points[i]

@@ -19,7 +19,10 @@ arrays. The results agree with the reference to round-off (tested in
    pressure moment, the water-plane stiffness ρ g b_w/|t'|, coefficients from the table's
    cubic pieces) turned from the sub-element frame to the element frame, and the consistent
    sums of the element's displacement functions over the sub-elements:
-   S = Σ ∫ N^T f dx, M = Σ ∫ N^T A N dx, C = Σ ∫ N^T B N dx, D = Σ ∫ N^T ∂f^D/∂u_r N dx, and
+   S = Σ ∫ N^T f dx, M = Σ ∫ N^T A N dx, C = Σ ∫ N^T B N dx, the drag tangent
+   D = Σ ∫ N^T ∂f^D/∂u_r N_s dx (N_s the secant's linear functions of the nodal
+   translations, which give the velocity that the drag sees: D is the exact derivative of
+   the drag load S^D with respect to the nodal velocities, not symmetric), and
    the buoyancy-spring columns Σ ∫ N^T (T23 e_v + T33 e_w) k_Z N_lin dx, in the element
    frame and turned to global axes.
 
@@ -315,18 +318,26 @@ def loads_and_integrals(
         # a circle has no roll terms: added mass and damping live on the (v, w) rows only
         for a in range(d):
             ra = dof_row[a]
-            if ra < 0 or ra > 2:
+            if ra < 1 or ra > 2:
                 continue
-            vw_a = ra >= 1
             for b in range(d):
                 rb = dof_row[b]
-                if rb < 0 or rb > 2:
+                if rb < 1 or rb > 2:
                     continue
                 p = mat_basis[s, a, b]
-                if vw_a and rb >= 1:
-                    m_local[e, a, b] += m4[ra, rb] * p
-                    c_local[e, a, b] += b4[ra, rb] * p
-                d_local[e, a, b] += t4[ra, rb] * p
+                m_local[e, a, b] += m4[ra, rb] * p
+                c_local[e, a, b] += b4[ra, rb] * p
+        # the drag tangent: the load Σ ∫ N^T f^D dx on the secant velocity
+        # (1 − ξ) v_1 + ξ v_2 of the nodal translations (what the drag sees), differentiated
+        for a in range(d):
+            ra = dof_row[a]
+            if ra < 0 or ra > 2:
+                continue
+            va = vec_basis[s, a]
+            for q in range(3):
+                tq = t4[ra, q] * va
+                d_local[e, a, q] += tq * lin0
+                d_local[e, a, half + q] += tq * lin1
     # the buoyancy springs in global axes: T^T on every 3-block of rows of the two columns
     # of the nodal Z (the only non-zero columns)
     for e in range(n_el):

@@ -163,7 +163,9 @@ class ElementTerms:
     local_matrices : (k, n_el, d, d)
         In the element frames, named by ``names``: ``mass`` Σ ∫ N^T A N dx (added mass),
         ``damping`` Σ ∫ N^T B N dx (potential damping), ``drag_tangent``
-        Σ ∫ N^T ∂f^D/∂u_r N dx and ``roll_stiffness`` (the torsional water-plane stiffness).
+        Σ ∫ N^T ∂f^D/∂u_r N_s dx (N_s the secant's linear functions of the nodal
+        translations: the drag sees the secant velocity) and ``roll_stiffness`` (the
+        torsional water-plane stiffness).
     buoyancy_spring : (n_el, d, d)
         The water-plane (buoyancy-spring) load-correction stiffness, global axes.
     frame : (n_el, 3, 3)
@@ -371,7 +373,7 @@ class HydroCoupling:
         load[:, 0] += 0.5 * end_force
         load[:, load.shape[1] // 2] += 0.5 * end_force
         m_local, c_local = lay.integrate_matrix(coefficients[:2])
-        d_local = lay.integrate_matrix(coefficients[2], rows=(0, 1, 2))
+        d_local = lay.integrate_secant_tangent(coefficients[2])
         rot_t = _block_rotation(frame, load.shape[1] // 3).transpose(0, 2, 1)
         k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
         hydro = HydroState(z_rel=z_rel, area=area, compute=self._resultants(

@@ -224,6 +224,26 @@ class SubElementLayout:
         return out.reshape(*lead, -1, d, d)
 
 
+    def integrate_secant_tangent(self, t_local: FloatArray) -> FloatArray:
+        """Σ_i ∫ N^T t N_s dx per element: (n_sub, 4, 4) -> (n_el, d, d), on (u, v, w).
+
+        The derivative of the load Σ_i ∫ N^T f dx with respect to the nodal translations
+        (or their velocities) when f depends on them through the secant's value at the
+        sub-element, (1 − ξ_i) q_1 + ξ_i q_2 (N_s), with ``t_local`` = ∂f/∂q there: the drag
+        tangent, f being the drag on the secant velocity. Not symmetric.
+        """
+        t = np.asarray(t_local, dtype=float)[:, :3, :3]
+        d = self.shape.shape[2]
+        half = d // 2
+        secant = np.zeros((self.n_sub, 3, d))
+        for q in range(3):
+            secant[:, q, q] = 1.0 - self.xi
+            secant[:, q, half + q] = self.xi
+        per_sub = np.einsum("sra,srq,sqb->sab", self.vector_shape[:, :3, :], t, secant)
+        per_el = self.summation @ per_sub.reshape(self.n_sub, d * d)
+        return np.asarray(per_el).reshape(-1, d, d)
+
+
 def _shape(xi: FloatArray, length0: FloatArray, kind: str) -> FloatArray:
     """Interpolation matrices (n, 4, n_dof_el), rows (u, v, w, θx), at ``xi``."""
     if kind == "beam":

@@ -211,11 +211,22 @@ def exp_and_tangent(theta: FloatArray) -> tuple[FloatArray, FloatArray]:
         sin_a, cos_a = math.sin(a), math.cos(a)
         e1, e2 = sin_a / a, (1.0 - cos_a) / a2
         t2 = (a - sin_a) / (a2 * a)
-    s = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
-    s2 = s @ s
-    eye = np.eye(3)
-    # T_s's first coefficient (1 - cos a)/a^2 is exp's second
-    return eye + e1 * s + e2 * s2, eye + e2 * s + t2 * s2
+    # skew(θ)² = θ θ^T − a² I, so  exp = (1 − e2 a²) I + e1 skew(θ) + e2 θ θ^T  and
+    # T_s = (1 − t2 a²) I + e2 skew(θ) + t2 θ θ^T  (T_s's first coefficient (1 − cos a)/a²
+    # is exp's second), entry by entry: two array constructions instead of ten operations
+    d_r, d_t = 1.0 - e2 * a2, 1.0 - t2 * a2
+    xy, xz, yz = x * y, x * z, y * z
+    rot = np.array([
+        [d_r + e2 * x * x, e2 * xy - e1 * z, e2 * xz + e1 * y],
+        [e2 * xy + e1 * z, d_r + e2 * y * y, e2 * yz - e1 * x],
+        [e2 * xz - e1 * y, e2 * yz + e1 * x, d_r + e2 * z * z],
+    ])
+    tan = np.array([
+        [d_t + t2 * x * x, t2 * xy - e2 * z, t2 * xz + e2 * y],
+        [t2 * xy + e2 * z, d_t + t2 * y * y, t2 * yz - e2 * x],
+        [t2 * xz - e2 * y, t2 * yz + e2 * x, d_t + t2 * z * z],
+    ])
+    return rot, tan
 
 
 def cross3(a: FloatArray, b: FloatArray) -> FloatArray:

@@ -9,6 +9,7 @@ from the same definition, analytically.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -60,6 +61,19 @@ class Motion(Protocol):
     def acceleration(self, t: float) -> FloatArray: ...
 
 
+def motion_kinematics(motion: Motion, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Displacement, velocity and acceleration (6,) of ``motion`` at ``t``: from its
+    ``kinematics(t)`` where it has one (the three together, as the time stepping needs
+    them once a step), else from its three methods."""
+    both = getattr(motion, "kinematics", None)
+    if both is not None:
+        d, v, a = both(t)
+    else:
+        d, v, a = motion.displacement(t), motion.velocity(t), motion.acceleration(t)
+    return (np.asarray(d, dtype=float), np.asarray(v, dtype=float),
+            np.asarray(a, dtype=float))
+
+
 @dataclass(frozen=True)
 class HarmonicMotion:
     """``x_k(t) = offset_k + amplitude_k cos(omega_k t + phase_k)`` for the six DOF.
@@ -96,6 +110,12 @@ class HarmonicMotion:
 
     def acceleration(self, t: float) -> FloatArray:
         return -self.amplitude * self.omega**2 * np.cos(self.omega * t + self.phase)
+
+    def kinematics(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """:meth:`displacement`, :meth:`velocity`, :meth:`acceleration` together."""
+        arg = self.omega * t + self.phase
+        ac = self.amplitude * np.cos(arg)
+        return self.offset + ac, -self.amplitude * self.omega * np.sin(arg), -self.omega**2 * ac
 
 
 class TabulatedMotion:
@@ -137,6 +157,10 @@ class TabulatedMotion:
     def acceleration(self, t: float) -> FloatArray:
         return np.asarray(self._d2(self._check(t)), dtype=float)
 
+    def kinematics(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """:meth:`displacement`, :meth:`velocity`, :meth:`acceleration` together."""
+        return self.displacement(t), self.velocity(t), self.acceleration(t)
+
 
 @dataclass(frozen=True)
 class PrescribedMotion:
@@ -145,6 +169,11 @@ class PrescribedMotion:
     node: int
     motion: Motion
     mask: NDArray[np.bool_] = field(default_factory=lambda: np.ones(6, dtype=bool))
+
+    @cached_property
+    def rotates(self) -> bool:
+        """All three rotations are prescribed (the node's rotation follows the motion)."""
+        return bool(np.all(self.mask[3:]))
 
 
 @dataclass(frozen=True)

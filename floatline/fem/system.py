@@ -30,7 +30,7 @@ from floatline.fem.rotations import (
 from floatline.fem.seabed import FlatSeabed
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import State, Structure
-from floatline.fem.supports import Supports
+from floatline.fem.supports import Supports, motion_kinematics
 
 FloatArray = NDArray[np.float64]
 Parts = list[tuple[str, FloatArray | None]]
@@ -226,15 +226,17 @@ class FESystem:
             state.balance = None  # it belonged to the state before the move
         x0 = self.structure.nodes
         for p in self.supports.prescribed:
-            d = scale * np.asarray(p.motion.displacement(t), dtype=float)
+            if kinematics:
+                d, v, a = motion_kinematics(p.motion, t)
+                d, v, a = scale * d, scale * v, scale * a
+            else:
+                d = scale * np.asarray(p.motion.displacement(t), dtype=float)
             m = p.mask
             state.position[p.node, m[:3]] = x0[p.node, m[:3]] + d[:3][m[:3]]
-            rotates = bool(m[3:].all())
+            rotates = p.rotates
             if rotates:
                 state.rotation[p.node], ts = exp_and_tangent(d[3:])
             if kinematics:
-                v = scale * np.asarray(p.motion.velocity(t), dtype=float)
-                a = scale * np.asarray(p.motion.acceleration(t), dtype=float)
                 if rotates:
                     # spatial angular velocity of R = exp(skew(theta)): omega = T_s theta';
                     # alpha = T_s theta'' (the term dT_s/dt theta' is second order)

@@ -53,3 +53,14 @@ class RampedMotion:
         return (r * np.asarray(m.acceleration(t), dtype=float)
                 + 2.0 * r1 * np.asarray(m.velocity(t), dtype=float)
                 + r2 * np.asarray(m.displacement(t), dtype=float))
+
+    def kinematics(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """:meth:`displacement`, :meth:`velocity`, :meth:`acceleration` together, from
+        one evaluation of the motion's three."""
+        from floatline.fem.supports import motion_kinematics
+
+        r, r1, r2 = self._ramp(t)
+        x, v, a = motion_kinematics(self.motion, t)
+        if r1 == 0.0 and r2 == 0.0:  # before or after the ramp
+            return r * x, r * v, r * a
+        return r * x, r * v + r1 * x, r * a + 2.0 * r1 * v + r2 * x

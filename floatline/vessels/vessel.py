@@ -227,6 +227,11 @@ class VesselPointMotion:
     def acceleration(self, t: float) -> FloatArray:
         return self._all(t)[2].copy()
 
+    def kinematics(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """:meth:`displacement`, :meth:`velocity`, :meth:`acceleration` together."""
+        d, v, a = self._all(t)
+        return d.copy(), v.copy(), a.copy()
+
 
 class DriftedPointMotion:
     """A vessel point's first-order wave motion with a slow motion of the vessel added.

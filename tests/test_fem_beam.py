@@ -156,8 +156,12 @@ def test_local_to_global_matches_transformation_matrix():
     rng = np.random.default_rng(2)
     t = exp_so3(rng.normal(size=(4, 3)))
     a = rng.normal(size=(4, 12, 12))
+    a[:, 3:6, :] = 0.0  # all-zero 3x3 blocks (the compiled rotation skips them)
+    a[:, 6:9, 9:12] = 0.0
     lam = frame_transformation(t)
     assert np.allclose(local_to_global(a, t), lam.transpose(0, 2, 1) @ a @ lam)
+    stacked = np.stack([a, 2.0 * a])  # several matrices per element take its frame
+    assert np.allclose(local_to_global(stacked, t)[1], 2.0 * (lam.transpose(0, 2, 1) @ a @ lam))
 
 
 def test_rotation_maps_and_operators():

@@ -4,7 +4,9 @@
 * :func:`add_scaled`: ``y += scale * x``, the parts of one group summed contiguously before
   their one scatter;
 * :func:`rotate_to_global`: ``L^T A L`` per element with ``L = blockdiag(T, ..., T)``,
-  done block by block (3x3), two 3x3 products per block instead of two d x d ones;
+  done block by block (3x3), two 3x3 products per block instead of two d x d ones
+  (hose-200's three stacked hook matrices, 300 of 12 x 12: 94 -> 48 µs with T and each
+  block in scalars and zero blocks skipped);
 * :func:`element_matvec`: ``y[dofs] += A_e x[dofs]`` for batched element matrices.
 
 This module imports numba; callers import it only when numba is installed.
@@ -14,7 +16,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 from numba import njit
 
 
@@ -34,26 +35,51 @@ def add_scaled(y: Any, x: Any, scale: float) -> None:  # pragma: no cover - comp
 @njit(cache=True)
 def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - compiled
     """out_e = L_e^T a_e L_e, L_e = blockdiag(T_e, ...): per 3x3 block T^T (A_b T), in two
-    3x3 products (54 multiply-adds a block). ``a`` may hold several matrices per element,
-    stacked: matrix m has the frame m mod n_frames."""
+    3x3 products (54 multiply-adds a block) with T and the block held in scalars; an
+    all-zero block (the rotational rows of added mass, say) stays zero without them.
+    ``a`` may hold several matrices per element, stacked: matrix m has the frame
+    m mod n_frames."""
     n = a.shape[0]
     n_frames = t.shape[0]  # a may stack several matrices per element: a[k n_frames + e]
     nb = a.shape[1] // 3
-    w = np.empty((3, 3))
     for m in range(n):
         e = m % n_frames
+        t00, t01, t02 = t[e, 0, 0], t[e, 0, 1], t[e, 0, 2]
+        t10, t11, t12 = t[e, 1, 0], t[e, 1, 1], t[e, 1, 2]
+        t20, t21, t22 = t[e, 2, 0], t[e, 2, 1], t[e, 2, 2]
         for bi in range(nb):
+            r0 = 3 * bi
             for bj in range(nb):
-                r0 = 3 * bi
                 c0 = 3 * bj
-                for p in range(3):  # W = A_block T
-                    for j in range(3):
-                        w[p, j] = (a[m, r0 + p, c0] * t[e, 0, j] + a[m, r0 + p, c0 + 1] * t[e, 1, j]
-                                   + a[m, r0 + p, c0 + 2] * t[e, 2, j])
-                for i in range(3):  # T^T W
-                    for j in range(3):
-                        out[m, r0 + i, c0 + j] = (t[e, 0, i] * w[0, j] + t[e, 1, i] * w[1, j]
-                                                  + t[e, 2, i] * w[2, j])
+                a00, a01, a02 = a[m, r0, c0], a[m, r0, c0 + 1], a[m, r0, c0 + 2]
+                a10, a11, a12 = a[m, r0 + 1, c0], a[m, r0 + 1, c0 + 1], a[m, r0 + 1, c0 + 2]
+                a20, a21, a22 = a[m, r0 + 2, c0], a[m, r0 + 2, c0 + 1], a[m, r0 + 2, c0 + 2]
+                if (a00 == 0.0 and a01 == 0.0 and a02 == 0.0 and a10 == 0.0 and a11 == 0.0
+                        and a12 == 0.0 and a20 == 0.0 and a21 == 0.0 and a22 == 0.0):
+                    for i in range(3):
+                        for j in range(3):
+                            out[m, r0 + i, c0 + j] = 0.0
+                    continue
+                # W = A_b T
+                w00 = a00 * t00 + a01 * t10 + a02 * t20
+                w01 = a00 * t01 + a01 * t11 + a02 * t21
+                w02 = a00 * t02 + a01 * t12 + a02 * t22
+                w10 = a10 * t00 + a11 * t10 + a12 * t20
+                w11 = a10 * t01 + a11 * t11 + a12 * t21
+                w12 = a10 * t02 + a11 * t12 + a12 * t22
+                w20 = a20 * t00 + a21 * t10 + a22 * t20
+                w21 = a20 * t01 + a21 * t11 + a22 * t21
+                w22 = a20 * t02 + a21 * t12 + a22 * t22
+                # T^T W
+                out[m, r0, c0] = t00 * w00 + t10 * w10 + t20 * w20
+                out[m, r0, c0 + 1] = t00 * w01 + t10 * w11 + t20 * w21
+                out[m, r0, c0 + 2] = t00 * w02 + t10 * w12 + t20 * w22
+                out[m, r0 + 1, c0] = t01 * w00 + t11 * w10 + t21 * w20
+                out[m, r0 + 1, c0 + 1] = t01 * w01 + t11 * w11 + t21 * w21
+                out[m, r0 + 1, c0 + 2] = t01 * w02 + t11 * w12 + t21 * w22
+                out[m, r0 + 2, c0] = t02 * w00 + t12 * w10 + t22 * w20
+                out[m, r0 + 2, c0 + 1] = t02 * w01 + t12 * w11 + t22 * w21
+                out[m, r0 + 2, c0 + 2] = t02 * w02 + t12 * w12 + t22 * w22
 
 
 @njit(cache=True)

@@ -42,9 +42,13 @@ def _close(a, b) -> None:
     assert float(np.max(np.abs(a - b))) <= TOL * scale
 
 
-def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times) -> None:
+def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times,
+             one_call: bool | None = None) -> None:
     assert all(p is not None for p in compiled._plans.values())
     assert all(p is None for p in numpy_path._plans.values())
+    if one_call is not None:  # the path that the compiled coupling takes
+        assert all((p.one_call(compiled.sea) is not None) == one_call
+                   for p in compiled._plans.values())
     for t in times:
         ref, new = numpy_path.evaluate(state, t), compiled.evaluate(state, t)
         _close(new.force, ref.force)
@@ -61,8 +65,14 @@ def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times) -
                 _close(other.term_forces[term], value)
 
 
+@pytest.mark.parametrize("one_call", [True, False])
 @pytest.mark.parametrize("example", ["hose.yaml", "fish_farm_ring.yaml", "hose_calm_buoy.yaml"])
-def test_examples_agree_with_the_numpy_path(example: str, tmp_path, monkeypatch) -> None:
+def test_examples_agree_with_the_numpy_path(example: str, one_call: bool, tmp_path,
+                                            monkeypatch) -> None:
+    """The staged compiled path and the one-call path (:mod:`floatline.coupling.
+    _fused_kernel`) against the numpy path."""
+    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1" if one_call else "0")
+    monkeypatch.setattr("floatline.waves._kernel.THREADS", 1)
     model = floatline.load_model(ROOT / "examples" / example)
     monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "0")
     reference = model.build(cache_dir=tmp_path)
@@ -71,15 +81,21 @@ def test_examples_agree_with_the_numpy_path(example: str, tmp_path, monkeypatch)
     state = solve_static(built.start_system or built.system).state
     rng = np.random.default_rng(1)
     state.velocity[:] = rng.normal(0.0, 0.5, state.velocity.shape)
-    _compare(reference.coupling, built.coupling, state, (0.0, 7.3, 21.1))
+    _compare(reference.coupling, built.coupling, state, (0.0, 7.3, 21.1), one_call)
 
 
+@pytest.mark.parametrize("one_call", [True, False])
 @pytest.mark.parametrize("end_pressure", [True, False])
 @pytest.mark.parametrize("radiation", ["full", "simplified"])
-def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: bool, tmp_path,
+def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: bool,
+                                                 one_call: bool, tmp_path,
                                                  monkeypatch) -> None:
     """A pipe laid through the surface at 20° (dry, awash and submerged sub-elements, one
-    vertical element at the end), twisted and moving, in an irregular sea with current."""
+    vertical element at the end), twisted and moving, in an irregular sea with a sheared
+    current (a profile table: the one-call path interpolates it itself), during the
+    start-up ramp (t = 1, 4.4 s of 6 s) and after it."""
+    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1" if one_call else "0")
+    monkeypatch.setattr("floatline.waves._kernel.THREADS", 1)
     section = Circle(0.6)
     n_el = 12
     nodes = line_nodes([0.0, 0.0, 1.5], [20.0, 3.0, -5.8], n_el)
@@ -87,7 +103,8 @@ def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: b
     beam = BeamSection.from_stiffness(150.0, 1e8, 1e6, gj=1e5, inertia_x=10.0)
     structure = Structure.build(nodes, chain(n_el + 1), beam)
     supports = Supports(n_el + 1).fix(0)
-    sea = Sea.irregular(jonswap(2.0, 7.0), 30, seed=4, current=Current.uniform(0.6, 0.4))
+    current = Current.profile([-30.0, -4.0, 0.0], [0.2, 0.5, 0.6], [0.1, 0.3, 0.4])
+    sea = Sea.irregular(jonswap(2.0, 7.0), 30, seed=4, current=current, ramp_duration=6.0)
     if radiation == "full":
         table = ImmersionTable.build(section, 0.9, n_immersions=21, cache_dir=tmp_path)
         rad = FrankRadiation(table)
@@ -109,4 +126,48 @@ def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: b
                          [0.0, math.sin(0.4), math.cos(0.4)]])
     state.rotation[3:7] = rotation @ state.rotation[3:7]  # a twisted stretch
     state.beam = structure.beams.kinematics(state.position, state.rotation)
-    _compare(reference, compiled, state, (1.0, 4.4))
+    _compare(reference, compiled, state, (1.0, 4.4, 9.0), one_call)
+
+
+def test_the_one_call_path_reuses_wave_sums_point_by_point(monkeypatch) -> None:
+    """Within one time, a point keeps its wave sums while it has moved by at most the
+    tolerance, and only the points that moved further are summed again: after one node
+    moves sideways by ten tolerances, only points of its two elements are summed again;
+    the loads of the nodes away from them equal a fresh evaluation to round-off, and the
+    rest within the reuse's bound (a phase error of at most k_max times the tolerance,
+    2π/1000 rad: measured 4e-9 of the largest load here, asserted at 1e-6); a new time sums
+    all again."""
+    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1")
+    monkeypatch.setattr("floatline.waves._kernel.THREADS", 1)
+    n_el = 10
+    structure = Structure.build(line_nodes([0.0, 0.0, -0.05], [30.0, 0.0, -0.05], n_el),
+                                chain(n_el + 1),
+                                BeamSection.from_stiffness(100.0, 1e8, 1e6, gj=1e5))
+    sea = Sea.irregular(jonswap(2.0, 7.0), 40, seed=5, current=Current.uniform(0.3, 1.0))
+    props = HydroProperties(Circle(0.5), ConstantAddedMass(1.0, 1.0), cd_y=1.0, cd_z=1.0)
+    types = np.zeros(n_el, dtype=int)
+    kept = HydroCoupling(structure, sea, [props], beam_section_type=types, beam_n_sub=2)
+    fresh = HydroCoupling(structure, sea, [props], beam_section_type=types, beam_n_sub=2,
+                          reuse_kinematics=0.0)
+    plan = kept._plans["beam"]
+    assert plan.one_call(kept.sea) is not None
+    tol = kept.sea.tolerance
+    assert 0.0 < tol < 0.01
+    state = FESystem(structure).initial_state()
+    state.beam = structure.beams.kinematics(state.position, state.rotation)
+    kept.evaluate(state, 3.0)
+    first = plan.reuse.counts.copy()  # all summed
+    assert first[0] == 0 and first[2] == 0 and first[1] > 0 and first[3] > 0
+    state.position[4, 1] += 10.0 * tol  # one node sideways: its elements' points move
+    state.beam = structure.beams.kinematics(state.position, state.rotation)
+    new, ref = kept.evaluate(state, 3.0), fresh.evaluate(state, 3.0)
+    counts = plan.reuse.counts - first
+    assert 0 < counts[1] < first[1] and 0 < counts[3] < first[3]  # only some summed again
+    assert counts[0] > counts[1] and counts[2] > counts[3]  # most kept
+    away = np.r_[0:3, 7:n_el + 1]  # nodes of no element at node 4
+    _close(new.force.reshape(-1, 6)[away], ref.force.reshape(-1, 6)[away])
+    scale = np.abs(ref.force).max()
+    assert np.abs(new.force - ref.force).max() <= 1e-6 * scale
+    before = plan.reuse.counts.copy()
+    kept.evaluate(state, 3.1)  # a new time: everything summed again
+    assert plan.reuse.counts[0] == before[0] and plan.reuse.counts[2] == before[2]

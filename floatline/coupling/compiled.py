@@ -68,6 +68,8 @@ class CircleLinePlan:
     #: evaluated once per node
     end_nodes: IntArray
     surface_index: IntArray
+    #: the wave sums kept point by point within a time step by the one-call path
+    reuse: PointReuse
 
     @classmethod
     def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str
@@ -118,7 +120,27 @@ class CircleLinePlan:
         return cls(props, dof_row, np.ascontiguousarray(vec_basis),
                    np.ascontiguousarray(mat_basis), use_table, knots, cubics, rho_cm,
                    active_sub, active_el, end_nodes.astype(np.int64),
-                   np.concatenate([np.arange(lay.n_sub), lay.n_sub + end_index]))
+                   np.concatenate([np.arange(lay.n_sub), lay.n_sub + end_index]),
+                   PointReuse(lay.n_sub + end_nodes.size, lay.n_sub + 2 * es.n_el))
+
+    def one_call(self, sea: Any) -> Any:
+        """The arrays of the compiled wave sums when this plan can evaluate ``sea`` in one
+        compiled call (:mod:`floatline.coupling._fused_kernel`), else None: a
+        :class:`floatline.waves.Sea` evaluated by numba (behind the step cache), with
+        ``FLOATLINE_FUSED_HOOK`` not ``0``. Large seas with more than one wave thread take
+        the staged path, whose wave sums share the points among the threads."""
+        if os.environ.get("FLOATLINE_FUSED_HOOK", "1") == "0":
+            return None
+        inner = getattr(sea, "sea", None)
+        compiled_sums = getattr(inner, "compiled_sums", None)
+        if compiled_sums is None:
+            return None
+        from floatline.waves import _kernel
+
+        work = self.reuse.n_kinematics * int(getattr(inner, "n_components", 0))
+        if _kernel.THREADS > 1 and work >= _kernel.MIN_SHARED_WORK:
+            return None
+        return compiled_sums
 
     def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any, sea: Any,
               t: float, end_pressure: bool
@@ -128,6 +150,10 @@ class CircleLinePlan:
         and
         the per-sub-element arrays the results need (``stacked``: mass, drag tangent and
         damping as one (3, n_el, d, d) array, for one rotation to global axes)."""
+        sums_at = self.one_call(sea)
+        if sums_at is not None:
+            return self._terms_one_call(es, frame, twist, state, sea, sums_at(t), t,
+                                        end_pressure)
         from floatline.coupling import _circle_kernels as kern
 
         lay = es.layout
@@ -198,3 +224,73 @@ class CircleLinePlan:
                "froude_krylov": fk, "diffraction": diff, "drag": drag, "m4": m4, "b4": b4,
                "end_force": end_force}
         return s_local, m_local, c_local, d_local, kz_global, out
+
+    def _terms_one_call(self, es: Any, frame: FloatArray, twist: FloatArray | None,
+                        state: Any, sea: Any, sums: Any, t: float, end_pressure: bool
+                        ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
+                                   dict[str, FloatArray]]:
+        """:meth:`terms` in one compiled call (:func:`~floatline.coupling._fused_kernel.
+        circle_line_terms`), the same stages and arithmetic."""
+        from floatline.coupling._fused_kernel import circle_line_terms
+
+        lay = es.layout
+        props = self.props
+        section = props.section
+        n_sub, n_el = lay.n_sub, es.n_el
+        d = self.dof_row.size
+        n = n_sub + 2 * n_el
+        z_rel, area = np.empty(n), np.empty(n)
+        sub_frame = np.empty((n_sub, 3, 3))
+        s_local = np.empty((n_el, d))
+        stacked = np.empty((3, n_el, d, d))
+        kz_columns = np.empty((n_el, d, 2))
+        kz_global = np.empty((n_el, d, d))
+        end_force = np.empty(n_el)
+        fk, diff, drag = (np.empty((n_sub, 3)) for _ in range(3))
+        m4, b4 = np.empty((n_sub, 4, 4)), np.empty((n_sub, 4, 4))
+        tw = twist if twist is not None else np.zeros((n_el, 2))
+        rb = self.reuse
+        tolerance = float(getattr(sea, "tolerance", 0.0))
+        circle_line_terms(
+            state.position, state.velocity, frame, np.ascontiguousarray(tw),
+            twist is not None, es.connectivity, lay.element, lay.xi, self.end_nodes,
+            self.surface_index, self.vec_basis, self.mat_basis, self.dof_row, float(t),
+            tolerance, sums.kx, sums.ky, sums.base, sums.k, sums.a, sums.akx, sums.aky,
+            sums.q, sums.weights, sums.depth, sums.deep, sums.mode, sums.ramp,
+            sums.ramp_rate, sums.current_levels, sums.current_speed,
+            sums.current_direction, float(section.breadth) / 2.0, props.rho, props.gravity,
+            section.area, section.breadth, section.height, props.cd_x, props.cd_y,
+            props.cd_z, self.use_table, self.knots, self.cubics, self.rho_cm[0],
+            self.rho_cm[1], end_pressure, self.active_sub, self.active_el, rb.surface_time,
+            rb.surface_points, rb.surface_values, rb.surface_valid, rb.kinematics_time,
+            rb.kinematics_points, rb.kinematics_values, rb.kinematics_valid, rb.counts,
+            z_rel, area, sub_frame, s_local, stacked[0], stacked[2], stacked[1],
+            kz_columns, kz_global, end_force, fk, diff, drag, m4, b4,
+        )
+        if not self.active_sub.all():  # as the reference path: no immersion without a section
+            z_rel[:n_sub][~self.active_sub] = np.nan
+            area[:n_sub][~self.active_sub] = 0.0
+        out = {"z_rel": z_rel[:n_sub], "area": area[:n_sub], "sub_frame": sub_frame,
+               "stacked": stacked, "froude_krylov": fk, "diffraction": diff, "drag": drag,
+               "m4": m4, "b4": b4, "end_force": end_force}
+        return s_local, stacked[0], stacked[2], stacked[1], kz_global, out
+
+
+class PointReuse:
+    """The one-call path's wave sums kept per point within one time step: for the surface
+    (sub-element centres, then the line's nodes) and the kinematics (buoyancy centres of the
+    sub-elements, element starts and ends), the time, the points they were summed at, the
+    values and which are valid; ``counts`` = surface reused, summed, kinematics reused,
+    summed."""
+
+    def __init__(self, n_surface: int, n_kinematics: int) -> None:
+        self.n_kinematics = n_kinematics
+        self.surface_time = np.full(1, np.nan)
+        self.surface_points = np.zeros((n_surface, 2))
+        self.surface_values = np.zeros((n_surface, 3))
+        self.surface_valid = np.zeros(n_surface, dtype=bool)
+        self.kinematics_time = np.full(1, np.nan)
+        self.kinematics_points = np.zeros((n_kinematics, 3))
+        self.kinematics_values = np.zeros((n_kinematics, 7))
+        self.kinematics_valid = np.zeros(n_kinematics, dtype=bool)
+        self.counts = np.zeros(4, dtype=np.int64)

@@ -76,29 +76,32 @@ class StepCachedSea:
                 return value
         return None
 
-    def _store(self, kind: str, points: FloatArray, value: Any) -> Any:
+    def _store(self, kind: str, points: FloatArray, value: Any, own: bool = False) -> Any:
+        """Keep ``value`` for ``points`` (a copy of them, unless ``own``: made here)."""
         self.misses += 1
         entries = self._entries.setdefault((kind, points.shape[0]), [])
-        entries.append((points.copy(), value))
+        entries.append((points if own else points.copy(), value))
         del entries[:-_MAX_ENTRIES]
         return value
 
-    def _cached(self, kind: str, t: float, points: FloatArray, compute: Any) -> Any:
-        """The stored result of ``kind`` near ``points`` at ``t``, or ``compute()`` stored."""
+    def _cached(self, kind: str, t: float, points: FloatArray, compute: Any,
+                own: bool = False) -> Any:
+        """The stored result of ``kind`` near ``points`` at ``t``, or ``compute()`` stored
+        (``own``: ``points`` were made for this call, no copy is kept)."""
         hit = self._lookup(kind, t, points)
-        return hit if hit is not None else self._store(kind, points, compute())
+        return hit if hit is not None else self._store(kind, points, compute(), own)
 
     def elevation(self, x: FloatArray, y: FloatArray, t: float) -> FloatArray:
         """η(X, Y, t) [m], reused within the tolerance."""
         points = np.column_stack([np.ravel(x), np.ravel(y)])
-        return self._cached("elevation", t, points, lambda: self.sea.elevation(x, y, t))  # type: ignore[no-any-return]
+        return self._cached("elevation", t, points, lambda: self.sea.elevation(x, y, t), own=True)  # type: ignore[no-any-return]
 
     def elevation_slope(
         self, x: FloatArray, y: FloatArray, t: float
     ) -> tuple[FloatArray, FloatArray, FloatArray]:
         """η(X, Y, t) and its slopes ∂η/∂X, ∂η/∂Y, reused within the tolerance."""
         points = np.column_stack([np.ravel(x), np.ravel(y)])
-        return self._cached("slope", t, points, lambda: surface_slope(self.sea, x, y, t))  # type: ignore[no-any-return]
+        return self._cached("slope", t, points, lambda: surface_slope(self.sea, x, y, t), own=True)  # type: ignore[no-any-return]
 
     def kinematics(self, points: FloatArray, t: float) -> Kinematics:
         """Wave kinematics at ``points`` (n, 3), reused within the tolerance."""

@@ -297,14 +297,15 @@ def _wetted_kinematics(
     the sea gives zero velocity, acceleration and pressure and the elevation is the η already
     found at the centre; the wave sum is skipped for it.
     """
-    if np.all(wet):
-        return sea.kinematics(buoyancy_centre, t)
     n = buoyancy_centre.shape[0]
+    n_wet = int(np.count_nonzero(wet))
+    if n_wet == n:
+        return sea.kinematics(buoyancy_centre, t)
     velocity = np.zeros((n, 3))
     acceleration = np.zeros((n, 3))
     pressure = np.zeros(n)
     elevation = eta.copy()
-    if np.any(wet):
+    if n_wet:
         kin = sea.kinematics(buoyancy_centre[wet], t)
         elevation[wet] = kin.elevation
         velocity[wet] = kin.velocity

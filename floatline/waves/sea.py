@@ -24,6 +24,7 @@ import math
 import numbers
 from dataclasses import dataclass
 from enum import StrEnum
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -63,6 +64,32 @@ class WaveZone(StrEnum):
     VERTICAL = "vertical"
     EXTRAPOLATED = "extrapolated"
     AIRY = "airy"
+
+
+class WaveSums(NamedTuple):
+    """What the compiled wave sums of a :class:`Sea` take at one time (see
+    :mod:`floatline.waves._wave_numba`): wave-number components, phases ω t + φ mod 2π,
+    wave numbers, amplitudes, a k_x and a k_y, e^{−2kh}, the kinematics' weights, depth,
+    deep water, the wave-zone code, the ramp factor and its rate, and the current's table
+    (levels Z, speeds, directions; empty without current)."""
+
+    kx: NDArray[np.float64]
+    ky: NDArray[np.float64]
+    base: NDArray[np.float64]
+    k: NDArray[np.float64]
+    a: NDArray[np.float64]
+    akx: NDArray[np.float64]
+    aky: NDArray[np.float64]
+    q: NDArray[np.float64]
+    weights: NDArray[np.float64]
+    depth: float
+    deep: bool
+    mode: int
+    ramp: float
+    ramp_rate: float
+    current_levels: NDArray[np.float64]
+    current_speed: NDArray[np.float64]
+    current_direction: NDArray[np.float64]
 
 
 _KERNEL_MODE = {
@@ -191,6 +218,8 @@ class Sea:
         self._a = np.ascontiguousarray(a)
         self._omega = np.ascontiguousarray(w)
         self._phase = np.ascontiguousarray(phi)
+        # (t, ω t + φ mod 2π) of the last time asked, one tuple (see _base_phase)
+        self._base_cache: tuple[float, NDArray[np.float64]] = (math.nan, np.zeros(0))
         self._k = k
         self._kx, self._ky = k * np.cos(beta), k * np.sin(beta)
         self._neg_kx, self._neg_ky = -self._kx, -self._ky
@@ -284,11 +313,45 @@ class Sea:
         self, x: NDArray[np.float64], y: NDArray[np.float64], t: float
     ) -> NDArray[np.float64]:
         """θ (n, m) = ω t + φ − k_x X − k_y Y, with ω t + φ reduced modulo 2π first."""
-        base = np.remainder(self._omega * t + self._phase, _TWO_PI)
+        base = self._base_phase(t)
         theta = np.multiply.outer(x, -self._kx)
         theta -= np.multiply.outer(y, self._ky)
         theta += base
         return theta
+
+    def _base_phase(self, t: float) -> NDArray[np.float64]:
+        """ω_j t + φ_j reduced modulo 2π (kept for the last time asked: the calls of one
+        evaluation, and the iterations of a time step, share it). Read-only; kept as one
+        tuple, so that threads evaluating at different times never pair a time with
+        another time's phases."""
+        cached_t, base = self._base_cache
+        if cached_t != t:
+            base = np.remainder(self._omega * t + self._phase, _TWO_PI)
+            base.flags.writeable = False
+            self._base_cache = (t, base)
+        return base
+
+    def compiled_sums(self, t: float) -> WaveSums | None:
+        """The arrays of the compiled wave sums at time ``t`` (for a compiled consumer that
+        evaluates them itself, :mod:`floatline.coupling._fused_kernel`), or None where this
+        sea is evaluated by numpy."""
+        if self.engine != "numba":
+            return None
+        r, rdot = self.ramp(float(t))
+        cur = self.current
+        if cur is None:
+            levels = speed = direction = np.zeros(0)
+        elif not isinstance(cur, Current):  # a current of its own kind: its own method
+            return None
+        else:
+            levels = np.ascontiguousarray(cur.z, dtype=float)
+            speed = np.ascontiguousarray(cur.speed, dtype=float)
+            direction = np.ascontiguousarray(np.broadcast_to(cur.direction, levels.shape),
+                                             dtype=float)
+        return WaveSums(self._kx, self._ky, self._base_phase(float(t)), self._k, self._a,
+                        self._akx, self._aky, self._q, self._kw, float(self.depth),
+                        bool(self.deep), int(_KERNEL_MODE[self.wave_zone]), r, rdot, levels,
+                        speed, direction)
 
     def _flat_points(
         self, x: ArrayLike, y: ArrayLike, t: float
@@ -296,7 +359,8 @@ class Sea:
         """(shape, X, Y flattened and contiguous, t, ramp factor r(t)) of a call at points."""
         xa = np.atleast_1d(np.asarray(x, dtype=float))
         ya = np.atleast_1d(np.asarray(y, dtype=float))
-        xa, ya = np.broadcast_arrays(xa, ya)
+        if xa.shape != ya.shape:
+            xa, ya = np.broadcast_arrays(xa, ya)
         t = float(t)
         r, _ = self.ramp(t)
         return (xa.shape, np.ascontiguousarray(xa.ravel()), np.ascontiguousarray(ya.ravel()),
@@ -307,7 +371,7 @@ class Sea:
         shape, x1, y1, t, r = self._flat_points(x, y, t)
         eta = np.empty(x1.size)
         if self.engine == "numba" and self.n_components > 0:
-            base = np.remainder(self._omega * t + self._phase, _TWO_PI)
+            base = self._base_phase(t)
             _kernel.elevation_kernel(x1, y1, self._kx, self._ky, base, self._a, r, eta)
         else:
             rows = max(1, _BLOCK_ELEMENTS // max(1, self.n_components))
@@ -334,7 +398,7 @@ class Sea:
         if self.n_components == 0:
             pass
         elif self.engine == "numba":
-            base = np.remainder(self._omega * t + self._phase, _TWO_PI)
+            base = self._base_phase(t)
             _kernel.elevation_slope_kernel(x1, y1, self._kx, self._ky, base, self._a, self._akx,
                                            self._aky, r, eta, gx, gy)
         else:
@@ -372,22 +436,22 @@ class Sea:
             raise ValueError(f"t = {t!r}: expected a finite time [s]")
         n = p.shape[0]
         r, rdot = self.ramp(t)
-        phase_rows = np.empty((3, self.n_components))
-        phase_rows[0] = self._neg_kx
-        phase_rows[1] = self._neg_ky
-        np.remainder(self._omega * t + self._phase, _TWO_PI, out=phase_rows[2])
         eta = np.empty(n)
         vel = np.empty((n, 3))
         acc = np.empty((n, 3))
         pdyn = np.empty(n)
         if self.engine == "numba" and self.n_components > 0:
+            xyz = np.ascontiguousarray(p.T)
             _kernel.kinematics_kernel(
-                np.ascontiguousarray(p[:, 0]), np.ascontiguousarray(p[:, 1]),
-                np.ascontiguousarray(p[:, 2]), self._kx, self._ky, phase_rows[2], self._k,
+                xyz[0], xyz[1], xyz[2], self._kx, self._ky, self._base_phase(t), self._k,
                 self._a, self._q, self._kw, self.depth, self.deep,
                 _KERNEL_MODE[self.wave_zone], r, eta, vel, acc, pdyn,
             )
         else:
+            phase_rows = np.empty((3, self.n_components))
+            phase_rows[0] = self._neg_kx
+            phase_rows[1] = self._neg_ky
+            phase_rows[2] = self._base_phase(t)
             rows = max(1, _BLOCK_ELEMENTS // max(1, self.n_components))
             for i0 in range(0, n, rows):
                 sl = slice(i0, min(n, i0 + rows))
@@ -403,7 +467,7 @@ class Sea:
             pdyn *= r
         submerged = p[:, 2] <= eta
         dry = ~submerged
-        if np.any(dry):
+        if not submerged.all():
             vel[dry] = 0.0
             acc[dry] = 0.0
             pdyn[dry] = 0.0

@@ -1,0 +1,288 @@
+"""One compiled call for the hook's stages on a line of circular sections.
+
+:func:`circle_line_terms` runs, in a single numba function, what
+:meth:`floatline.coupling.compiled.CircleLinePlan.terms` otherwise runs as compiled stages
+with numpy and the sea's Python methods between them:
+
+1. poses of the sub-elements on the deformed secants (:func:`~._circle_kernels.poses`);
+2. the wave surface η, ∂η/∂X, ∂η/∂Y at the sub-element centres and at the line's nodes
+   (the sums of :func:`floatline.waves._wave_numba.elevation_slope`);
+3. the immersion of the sub-elements and of the element ends below the local surface
+   (:func:`~._circle_kernels.circle_immersion`);
+4. the wave kinematics at the wet buoyancy centres (the sums of
+   :func:`floatline.waves._wave_numba.kinematics`, with the start-up ramp and a zero field
+   above the surface as :meth:`floatline.waves.Sea.kinematics` applies them), the current
+   (linear in Z between the levels of its table, as :class:`floatline.waves.Current`) and
+   the end pressures;
+5. the strip loads and their integration (:func:`~._circle_kernels.loads_and_integrals`).
+
+The wave sums are reused point by point within a time step: a point whose position has
+moved by at most ``tolerance`` (in each coordinate) since its value was computed at the
+same time keeps that value, the bound of :mod:`floatline.coupling.sea_cache` applied to
+each point rather than to all of them at once. The arithmetic of every stage is that of the
+staged path, so the two agree to round-off (``tests/test_coupling_compiled.py``).
+
+This module imports numba; :mod:`floatline.coupling.compiled` imports it on first use only.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numba import njit
+
+from floatline.coupling._circle_kernels import circle_immersion, loads_and_integrals, poses
+from floatline.waves._wave_numba import elevation_slope, kinematics
+
+
+@njit(cache=True, nogil=True)
+def _moved(old: Any, new: Any, i: int, dims: int, tol: float) -> bool:
+    for k in range(dims):
+        if abs(new[i, k] - old[i, k]) > tol:
+            return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _surface(x: Any, y: Any, t: float, tol: float, kx: Any, ky: Any, base: Any, a: Any,
+             akx: Any, aky: Any, r: float, cache_t: Any, cache_xy: Any, cache_val: Any,
+             cache_ok: Any, stats: Any, eta: Any, gx: Any, gy: Any) -> None:
+    """η, ∂η/∂X, ∂η/∂Y at (x, y): kept values where a point has not moved, else summed."""
+    n = x.size
+    if cache_t[0] != t:
+        cache_ok[:] = False
+        cache_t[0] = t
+    xy = np.empty((n, 2))
+    for i in range(n):
+        xy[i, 0] = x[i]
+        xy[i, 1] = y[i]
+    todo = np.empty(n, dtype=np.int64)
+    m = 0
+    for i in range(n):
+        if not cache_ok[i] or _moved(cache_xy, xy, i, 2, tol):
+            todo[m] = i
+            m += 1
+    if m > 0:
+        xs = np.empty(m)
+        ys = np.empty(m)
+        for j in range(m):
+            xs[j] = x[todo[j]]
+            ys[j] = y[todo[j]]
+        e = np.empty(m)
+        sx = np.empty(m)
+        sy = np.empty(m)
+        elevation_slope(xs, ys, kx, ky, base, a, akx, aky, r, e, sx, sy)
+        for j in range(m):
+            i = todo[j]
+            cache_xy[i, 0] = xs[j]
+            cache_xy[i, 1] = ys[j]
+            cache_val[i, 0] = e[j]
+            cache_val[i, 1] = sx[j]
+            cache_val[i, 2] = sy[j]
+            cache_ok[i] = True
+    stats[0] += n - m
+    stats[1] += m
+    for i in range(n):
+        eta[i] = cache_val[i, 0]
+        gx[i] = cache_val[i, 1]
+        gy[i] = cache_val[i, 2]
+
+
+@njit(cache=True, nogil=True)
+def _wet_kinematics(points: Any, wet: Any, eta_centre: Any, t: float, tol: float, kx: Any,
+                    ky: Any, base: Any, k: Any, a: Any, q: Any, w: Any, depth: float,
+                    deep: bool, mode: int, r: float, rdot: float, cache_t: Any,
+                    cache_p: Any, cache_val: Any, cache_ok: Any, stats: Any, vel: Any,
+                    acc: Any, pdyn: Any) -> None:
+    """u, ∂u/∂t, p_dyn at the wet points (zero at the dry ones, whose buoyancy centre is
+    their centre above the surface), as :func:`floatline.loads.strip._wetted_kinematics`
+    with :meth:`floatline.waves.Sea.kinematics`; values kept point by point."""
+    n = points.shape[0]
+    if cache_t[0] != t:
+        cache_ok[:] = False
+        cache_t[0] = t
+    todo = np.empty(n, dtype=np.int64)
+    m = 0
+    hits = 0
+    for i in range(n):
+        if not wet[i]:
+            continue
+        if not cache_ok[i] or _moved(cache_p, points, i, 3, tol):
+            todo[m] = i
+            m += 1
+        else:
+            hits += 1
+    if m > 0:
+        xs = np.empty(m)
+        ys = np.empty(m)
+        zs = np.empty(m)
+        for j in range(m):
+            xs[j] = points[todo[j], 0]
+            ys[j] = points[todo[j], 1]
+            zs[j] = points[todo[j], 2]
+        e = np.empty(m)
+        v = np.empty((m, 3))
+        ac = np.empty((m, 3))
+        pd = np.empty(m)
+        kinematics(xs, ys, zs, kx, ky, base, k, a, q, w, depth, deep, mode, r, e, v, ac, pd)
+        for j in range(m):
+            i = todo[j]
+            # the ramp as Sea.kinematics: a_r = r a + ṙ u, u_r = r u, p_r = r p (the sums
+            # come unramped); and no field above the surface
+            above = zs[j] > e[j]
+            for c in range(3):
+                uj = v[j, c]
+                aj = ac[j, c]
+                cache_val[i, c] = 0.0 if above else r * uj
+                cache_val[i, 3 + c] = 0.0 if above else r * aj + rdot * uj
+            cache_val[i, 6] = 0.0 if above else r * pd[j]
+            for c in range(3):
+                cache_p[i, c] = points[i, c]
+            cache_ok[i] = True
+    stats[2] += hits
+    stats[3] += m
+    for i in range(n):
+        if wet[i]:
+            for c in range(3):
+                vel[i, c] = cache_val[i, c]
+                acc[i, c] = cache_val[i, 3 + c]
+            pdyn[i] = cache_val[i, 6]
+        else:
+            for c in range(3):
+                vel[i, c] = 0.0
+                acc[i, c] = 0.0
+            pdyn[i] = 0.0
+
+
+@njit(cache=True, nogil=True)
+def _current(z: Any, levels: Any, speed: Any, direction: Any, out: Any) -> None:
+    """The current at heights ``z``: speed and direction linear in Z between the table's
+    levels, constant beyond them, Z clipped at the mean surface (:class:`~floatline.waves.
+    Current`); no levels: no current."""
+    n_lev = levels.size
+    for i in range(z.size):
+        out[i, 2] = 0.0
+        if n_lev == 0:
+            out[i, 0] = 0.0
+            out[i, 1] = 0.0
+            continue
+        if n_lev == 1:
+            u, d = speed[0], direction[0]
+        else:
+            zq = min(z[i], 0.0)
+            u = np.interp(zq, levels, speed)
+            d = np.interp(zq, levels, direction)
+        out[i, 0] = u * np.cos(d)
+        out[i, 1] = u * np.sin(d)
+
+
+@njit(cache=True, nogil=True)
+def circle_line_terms(
+    # the state and the element frames
+    position: Any, velocity: Any, frame: Any, twist: Any, level: bool,
+    # the layout
+    conn: Any, element: Any, xi: Any, end_nodes: Any, surface_index: Any,
+    vec_basis: Any, mat_basis: Any, dof_row: Any,
+    # the sea: wave sums, ramp, reuse tolerance and the current's table
+    t: float, tol: float, kx: Any, ky: Any, base: Any, k: Any, a: Any, akx: Any, aky: Any,
+    q: Any, w: Any, depth: float, deep: bool, mode: int, r: float, rdot: float,
+    current_levels: Any, current_speed: Any, current_direction: Any,
+    # the section and the model's constants
+    radius: float, rho: float, g: float, section_area: float, breadth: float,
+    height: float, cd_x: float, cd_y: float, cd_z: float, use_table: bool, knots: Any,
+    cubics: Any, rho_cm_y: float, rho_cm_z: float, with_end_pressure: bool, active: Any,
+    active_el: Any,
+    # the reuse buffers: surface (time, points, values, valid), kinematics (the same), counts
+    surf_t: Any, surf_xy: Any, surf_val: Any, surf_ok: Any, kin_t: Any, kin_p: Any,
+    kin_val: Any, kin_ok: Any, stats: Any,
+    # outputs per sub-element and element end (centres first, then starts, then ends)
+    z_rel: Any, area: Any, sub_frame: Any,
+    # outputs per element
+    s_local: Any, m_local: Any, c_local: Any, d_local: Any, kz_columns: Any,
+    kz_global: Any, end_force: Any,
+    # outputs per sub-element (sub-element frame, for the results)
+    fk_out: Any, diff_out: Any, drag_out: Any, m4_out: Any, b4_out: Any,
+) -> None:  # pragma: no cover - compiled
+    """The stages 1–5 of the module notes, for one element set of one circular section."""
+    n_sub = element.size
+    n_el = conn.shape[0]
+    n_end = end_nodes.size
+    n = n_sub + 2 * n_el
+    # 1. poses
+    centre = np.empty((n_sub, 3))
+    sub_velocity = np.empty((n_sub, 3))
+    angle = np.empty(n_sub)
+    poses(position, velocity, frame, twist, conn, element, xi, level, centre, sub_velocity,
+          sub_frame, angle)
+    # 2. the surface at the centres and at each node once
+    sx = np.empty(n_sub + n_end)
+    sy = np.empty(n_sub + n_end)
+    for i in range(n_sub):
+        sx[i] = centre[i, 0]
+        sy[i] = centre[i, 1]
+    for j in range(n_end):
+        sx[n_sub + j] = position[end_nodes[j], 0]
+        sy[n_sub + j] = position[end_nodes[j], 1]
+    eta_at = np.empty(n_sub + n_end)
+    gx_at = np.empty(n_sub + n_end)
+    gy_at = np.empty(n_sub + n_end)
+    _surface(sx, sy, t, tol, kx, ky, base, a, akx, aky, r, surf_t, surf_xy, surf_val, surf_ok,
+             stats, eta_at, gx_at, gy_at)
+    # 3. immersion of the sub-elements and of the element starts and ends
+    points = np.empty((n, 3))
+    frames = np.empty((n, 3, 3))
+    eta = np.empty(n)
+    gx = np.empty(n)
+    gy = np.empty(n)
+    for i in range(n):
+        if i < n_sub:
+            for c in range(3):
+                points[i, c] = centre[i, c]
+                for d in range(3):
+                    frames[i, c, d] = sub_frame[i, c, d]
+        else:
+            e = (i - n_sub) % n_el
+            node = conn[e, 0] if i < n_sub + n_el else conn[e, 1]
+            for c in range(3):
+                points[i, c] = position[node, c]
+                for d in range(3):
+                    frames[i, c, d] = frame[e, c, d]
+        p = surface_index[i]
+        eta[i] = eta_at[p]
+        gx[i] = gx_at[p]
+        gy[i] = gy_at[p]
+    up = np.empty((n, 2))
+    wetted = np.empty(n)
+    y_b = np.empty(n)
+    z_b = np.empty(n)
+    waterline = np.empty(n)
+    darea = np.empty(n)
+    bc = np.empty((n, 3))
+    circle_immersion(points, frames, eta, gx, gy, radius, z_rel, up, area, wetted, y_b, z_b,
+                     waterline, darea, bc)
+    # 4. kinematics at the wet buoyancy centres, the current, the end pressures
+    wet = np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        wet[i] = area[i] > 0.0
+    vel = np.empty((n, 3))
+    acc = np.empty((n, 3))
+    pdyn = np.empty(n)
+    _wet_kinematics(bc, wet, eta, t, tol, kx, ky, base, k, a, q, w, depth, deep, mode, r,
+                    rdot, kin_t, kin_p, kin_val, kin_ok, stats, vel, acc, pdyn)
+    current = np.empty((n_sub, 3))
+    _current(bc[:n_sub, 2], current_levels, current_speed, current_direction, current)
+    end_area = area[n_sub:].copy()
+    pressure = np.empty(2 * n_el)
+    for j in range(2 * n_el):
+        pressure[j] = pdyn[n_sub + j] - rho * g * bc[n_sub + j, 2] if end_area[j] > 0.0 else 0.0
+    # 5. strip loads and their integration
+    loads_and_integrals(
+        sub_frame, angle, element, xi, sub_velocity, z_rel[:n_sub], up[:n_sub], area[:n_sub],
+        wetted[:n_sub], y_b[:n_sub], z_b[:n_sub], darea[:n_sub], vel[:n_sub], acc[:n_sub],
+        current, vec_basis, mat_basis, dof_row, frame, end_area, pressure, rho, g,
+        section_area, breadth, height, cd_x, cd_y, cd_z, use_table, knots, cubics, rho_cm_y,
+        rho_cm_z, not with_end_pressure, with_end_pressure, active, active_el, s_local,
+        m_local, c_local, d_local, kz_columns, kz_global, end_force, fk_out, diff_out,
+        drag_out, m4_out, b4_out,
+    )

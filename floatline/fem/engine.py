@@ -24,6 +24,7 @@ CACHED_KERNEL_MODULES = (
     "floatline.fem._beam_kernel",
     "floatline.fem._fem_kernels",
     "floatline.coupling._circle_kernels",
+    "floatline.coupling._fused_kernel",
 )
 
 

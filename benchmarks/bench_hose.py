@@ -45,28 +45,41 @@ def _hose() -> object:
     solve_dynamic(case.system, 5 * DT, DT, state=start, scheme=TimeScheme.hht(-0.05))
     bucket: dict[str, float] = {}
     _timed(case.coupling, "evaluate", bucket)
+    # the staged path's wave sums (the one-call path sums them inside its compiled call and
+    # counts the points instead)
     _timed(case.coupling.sea.sea, "kinematics", bucket)
-    _timed(case.coupling.sea.sea, "elevation", bucket)
     _timed(case.coupling.sea.sea, "elevation_slope", bucket)
+    plan = case.coupling._plans.get("beam")
 
     def run() -> dict[str, float]:
         bucket.clear()
+        counts0 = plan.reuse.counts.copy() if plan is not None else np.zeros(4)
         t0 = time.perf_counter()
+        c0 = time.process_time()
         # HHT-α as the model files default to: plain Newmark lets unresolved torsion modes
         # of the 3D beams grow (this case diverged at t = 350 s with it).
         history = solve_dynamic(case.system, DURATION, DT, state=start, output_every=50,
                                 scheme=TimeScheme.hht(-0.05))
+        cpu = time.process_time() - c0
         wall = time.perf_counter() - t0
-        waves = sum(bucket.get(k, 0.0) for k in ("kinematics", "elevation", "elevation_slope"))
+        steps = DURATION / DT
+        waves = sum(bucket.get(k, 0.0) for k in ("kinematics", "elevation_slope"))
         hook = bucket.get("evaluate", 0.0)
-        return {
+        counts = (plan.reuse.counts - counts0) if plan is not None else np.zeros(4)
+        out = {
             "real_time_factor": DURATION / wall,
+            "real_time_factor_cpu": DURATION / cpu,
             "wall_s": wall,
             "newton_iterations_per_step": float(np.mean(history.iterations)),
             "step_halvings": float(len(history.events)),
-            "share_wave_kinematics": waves / wall,
-            "share_hydro_hook_without_waves": (hook - waves) / wall,
+            "share_hydro_hook": hook / wall,
             "share_structure_and_solver": (wall - hook) / wall,
         }
+        if waves > 0.0:  # the staged path
+            out["share_wave_sums_staged"] = waves / wall
+        if counts.any():  # the one-call path: kinematics points summed and reused per step
+            out["kinematics_points_summed_per_step"] = float(counts[3] / steps)
+            out["kinematics_points_reused_per_step"] = float(counts[2] / steps)
+        return out
 
     return run

@@ -124,23 +124,19 @@ class CircleLinePlan:
                    PointReuse(lay.n_sub + end_nodes.size, lay.n_sub + 2 * es.n_el))
 
     def one_call(self, sea: Any) -> Any:
-        """The arrays of the compiled wave sums when this plan can evaluate ``sea`` in one
-        compiled call (:mod:`floatline.coupling._fused_kernel`), else None: a
-        :class:`floatline.waves.Sea` evaluated by numba (behind the step cache), with
-        ``FLOATLINE_FUSED_HOOK`` not ``0``. Large seas with more than one wave thread take
-        the staged path, whose wave sums share the points among the threads."""
+        """The method giving the arrays of the compiled wave sums when this plan can
+        evaluate ``sea`` in one compiled call (:mod:`floatline.coupling._fused_kernel`),
+        else None: a :class:`floatline.waves.Sea` evaluated by numba (behind the step
+        cache), with ``FLOATLINE_FUSED_HOOK`` not ``0``.
+
+        The one call sums the waves on one thread, where the staged path shares large seas
+        among ``FLOATLINE_THREADS`` threads. Measured on hose-200 (600 points, 200
+        components, 60 s, 2 cores shared with other work): one call 2.80–3.15 s wall; the
+        staged path with two wave threads 3.41–3.73 s wall (3.86–4.25 s CPU).
+        """
         if os.environ.get("FLOATLINE_FUSED_HOOK", "1") == "0":
             return None
-        inner = getattr(sea, "sea", None)
-        compiled_sums = getattr(inner, "compiled_sums", None)
-        if compiled_sums is None:
-            return None
-        from floatline.waves import _kernel
-
-        work = self.reuse.n_kinematics * int(getattr(inner, "n_components", 0))
-        if _kernel.THREADS > 1 and work >= _kernel.MIN_SHARED_WORK:
-            return None
-        return compiled_sums
+        return getattr(getattr(sea, "sea", None), "compiled_sums", None)
 
     def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any, sea: Any,
               t: float, end_pressure: bool
@@ -284,7 +280,6 @@ class PointReuse:
     summed."""
 
     def __init__(self, n_surface: int, n_kinematics: int) -> None:
-        self.n_kinematics = n_kinematics
         self.surface_time = np.full(1, np.nan)
         self.surface_points = np.zeros((n_surface, 2))
         self.surface_values = np.zeros((n_surface, 3))

@@ -220,6 +220,7 @@ class Sea:
         self._phase = np.ascontiguousarray(phi)
         # (t, ω t + φ mod 2π) of the last time asked, one tuple (see _base_phase)
         self._base_cache: tuple[float, NDArray[np.float64]] = (math.nan, np.zeros(0))
+        self._sums_cache: tuple[float, WaveSums] | None = None  # (t, compiled_sums(t))
         self._k = k
         self._kx, self._ky = k * np.cos(beta), k * np.sin(beta)
         self._neg_kx, self._neg_ky = -self._kx, -self._ky
@@ -337,7 +338,10 @@ class Sea:
         sea is evaluated by numpy."""
         if self.engine != "numba":
             return None
-        r, rdot = self.ramp(float(t))
+        t = float(t)
+        kept = self._sums_cache
+        if kept is not None and kept[0] == t:
+            return kept[1]
         cur = self.current
         if cur is None:
             levels = speed = direction = np.zeros(0)
@@ -348,10 +352,12 @@ class Sea:
             speed = np.ascontiguousarray(cur.speed, dtype=float)
             direction = np.ascontiguousarray(np.broadcast_to(cur.direction, levels.shape),
                                              dtype=float)
-        return WaveSums(self._kx, self._ky, self._base_phase(float(t)), self._k, self._a,
-                        self._akx, self._aky, self._q, self._kw, float(self.depth),
-                        bool(self.deep), int(_KERNEL_MODE[self.wave_zone]), r, rdot, levels,
-                        speed, direction)
+        r, rdot = self.ramp(t)
+        sums = WaveSums(self._kx, self._ky, self._base_phase(t), self._k, self._a, self._akx,
+                        self._aky, self._q, self._kw, float(self.depth), bool(self.deep),
+                        int(_KERNEL_MODE[self.wave_zone]), r, rdot, levels, speed, direction)
+        self._sums_cache = (t, sums)  # one tuple: see _base_phase
+        return sums
 
     def _flat_points(
         self, x: ArrayLike, y: ArrayLike, t: float

@@ -171,3 +171,22 @@ def test_the_one_call_path_reuses_wave_sums_point_by_point(monkeypatch) -> None:
     before = plan.reuse.counts.copy()
     kept.evaluate(state, 3.1)  # a new time: everything summed again
     assert plan.reuse.counts[0] == before[0] and plan.reuse.counts[2] == before[2]
+
+
+def test_compiled_chord_frames_equal_the_numpy_ones() -> None:
+    """The bars' frames of the compiled path (:func:`~floatline.coupling._circle_kernels.
+    vertical_frames`) against :func:`floatline.coupling.hydro._vertical_frames`, vertical
+    elements (up and down) included."""
+    from floatline.coupling._circle_kernels import vertical_frames
+    from floatline.coupling.hydro import _vertical_frames
+
+    rng = np.random.default_rng(7)
+    position = rng.normal(size=(12, 3))
+    position[10] = position[9] + [0.0, 0.0, 2.0]  # vertical, upward
+    position[11] = position[10] - [0.0, 0.0, 3.0]  # vertical, downward
+    conn = np.stack([np.arange(11), np.arange(1, 12)], axis=1)
+    d = position[conn[:, 1]] - position[conn[:, 0]]
+    ref = _vertical_frames(d / np.linalg.norm(d, axis=1)[:, None])
+    out = np.empty((11, 3, 3))
+    vertical_frames(position, conn, out)
+    np.testing.assert_allclose(out, ref, rtol=0.0, atol=1e-14)

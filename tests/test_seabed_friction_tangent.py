@@ -115,3 +115,41 @@ def test_no_contact_is_reported_and_adds_nothing() -> None:
     for arr in (resp.force, resp.stiffness, resp.damping):
         assert not np.any(arr)
     assert seabed.response(pos - [0.0, 0.0, 0.6], np.ones((2, 3)), np.ones(2)).touching
+
+
+@pytest.mark.parametrize("case", ["dynamic secant", "dynamic exact", "static", "no friction"])
+def test_compiled_seabed_response_equals_the_numpy_one(case: str, monkeypatch) -> None:
+    """The compiled loop over the nodes (FlatSeabed._compiled_response) against the numpy
+    reference path of FlatSeabed.response: nodes above, on and in the bed, a per-node offset,
+    sliding in every direction and at rest; the same to round-off."""
+    import floatline.fem.seabed as seabed_module
+    from floatline.fem.seabed import FlatSeabed
+
+    rng = np.random.default_rng(11)
+    n = 40
+    position = rng.normal(size=(n, 3))
+    position[:, 2] = -50.0 + rng.uniform(-0.2, 0.3, n)
+    position[3, 2] = -50.0 + 0.05  # exactly touching with the offset below
+    velocity = rng.normal(size=(n, 3))
+    velocity[5] = 0.0  # at rest on the bed
+    reference = position + rng.normal(scale=0.3, size=(n, 3))
+    tributary = rng.uniform(1.0, 5.0, n)
+    offset = np.full(n, 0.05)
+    bed = FlatSeabed(50.0, 2e4, friction=0.0 if case == "no friction" else 0.6,
+                     slip_velocity=0.02, offset=offset)
+    kwargs = {"secant": case != "dynamic exact"}
+    if case == "static":
+        args = (position, None, tributary)
+        kwargs["reference"] = reference
+    else:
+        args = (position, velocity, tributary)
+    monkeypatch.setattr(seabed_module, "NUMBA_AVAILABLE", True)
+    new = bed.response(*args, **kwargs)
+    monkeypatch.setattr(seabed_module, "NUMBA_AVAILABLE", False)
+    ref = bed.response(*args, **kwargs)
+    assert new.touching == ref.touching
+    for name in ("force", "stiffness", "damping"):
+        a, b = getattr(new, name), getattr(ref, name)
+        scale = max(float(np.abs(b).max()), 1e-300)
+        assert np.abs(a - b).max() <= 1e-13 * scale, name
+    assert np.abs(ref.force).max() > 0.0

@@ -73,6 +73,34 @@ def poses(position: Any, velocity: Any, frame_el: Any, twist: Any, conn: Any, el
 
 
 @njit(cache=True, nogil=True)
+def vertical_frames(position: Any, conn: Any, frame: Any) -> None:
+    """Frames (rows i1, i2, i3) of straight elements: i1 along the chord, i3 the part of +Z
+    normal to it (of +X for a vertical element), i2 = i3 × i1 (as
+    :func:`floatline.coupling.hydro._vertical_frames`)."""
+    for e in range(conn.shape[0]):
+        a = conn[e, 0]
+        b = conn[e, 1]
+        dx = position[b, 0] - position[a, 0]
+        dy = position[b, 1] - position[a, 1]
+        dz = position[b, 2] - position[a, 2]
+        ln = math.sqrt(dx * dx + dy * dy + dz * dz)
+        e1x, e1y, e1z = dx / ln, dy / ln, dz / ln
+        if abs(e1z) > 1.0 - 1e-10:
+            ux, uy, uz = 1.0, 0.0, 0.0
+        else:
+            ux, uy, uz = 0.0, 0.0, 1.0
+        dot = ux * e1x + uy * e1y + uz * e1z
+        e3x, e3y, e3z = ux - dot * e1x, uy - dot * e1y, uz - dot * e1z
+        n3 = math.sqrt(e3x * e3x + e3y * e3y + e3z * e3z)
+        e3x, e3y, e3z = e3x / n3, e3y / n3, e3z / n3
+        frame[e, 0, 0], frame[e, 0, 1], frame[e, 0, 2] = e1x, e1y, e1z
+        frame[e, 1, 0] = e3y * e1z - e3z * e1y
+        frame[e, 1, 1] = e3z * e1x - e3x * e1z
+        frame[e, 1, 2] = e3x * e1y - e3y * e1x
+        frame[e, 2, 0], frame[e, 2, 1], frame[e, 2, 2] = e3x, e3y, e3z
+
+
+@njit(cache=True, nogil=True)
 def circle_immersion(centre: Any, frame: Any, eta: Any, gx: Any, gy: Any, radius: float,
                      z_rel: Any, up: Any, area: Any, wetted: Any, y_b: Any, z_b: Any,
                      waterline: Any, darea: Any, buoyancy_centre: Any) -> None:

@@ -487,8 +487,11 @@ class HydroCoupling:
             kin = state.beam_kinematics
             frame = kin.frame
             twist: FloatArray | None = kin.local_rotation[:, :, 0]
-        else:
-            frame, _ = self._frames(es, state)
+        else:  # bars: the frames of their chords (compiled, as _vertical_frames)
+            from floatline.coupling._circle_kernels import vertical_frames
+
+            frame = np.empty((es.n_el, 3, 3))
+            vertical_frames(state.position, es.connectivity, frame)
             twist = None
         load, _, _, _, k_z_global, out = plan.terms(
             es, np.ascontiguousarray(frame), twist, state, self.sea, t, self.end_pressure)

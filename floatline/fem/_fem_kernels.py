@@ -14,6 +14,7 @@ This module imports numba; callers import it only when numba is installed.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from numba import njit
@@ -203,3 +204,54 @@ def add_gravity_moments(i1: Any, q: Any, c: Any, dofs: Any, out: Any) -> None:
         out[dofs[e, 9]] -= mx
         out[dofs[e, 10]] -= my
         out[dofs[e, 11]] -= mz
+
+
+@njit(cache=True, nogil=True)
+def seabed_contact(position: Any, tangential: Any, tributary: Any, offset: Any,
+                   depth: float, normal_stiffness: float, friction: float, regularisation: float,
+                   with_friction: bool, dynamic: bool, secant: bool, force: Any, stiffness: Any,
+                   damping: Any) -> bool:  # pragma: no cover - compiled
+    """The flat seabed's penalty contact and regularised Coulomb friction per node, the
+    arithmetic of :meth:`floatline.fem.seabed.FlatSeabed.response` (see its module notes)
+    written into ``force`` (n, 3), ``stiffness`` and ``damping`` (n, 3, 3), zero for a node
+    off the bed. ``tangential`` (n, 2): the sliding velocity (``dynamic``) or the static
+    slip displacement; ``regularisation``: v_s or d_s. Returns whether a node touches."""
+    touching = False
+    for i in range(position.shape[0]):
+        for a in range(3):
+            force[i, a] = 0.0
+            for b in range(3):
+                stiffness[i, a, b] = 0.0
+                damping[i, a, b] = 0.0
+        pen = -depth + offset[i] - position[i, 2]
+        if not pen >= 0.0:
+            continue
+        touching = True
+        kn = normal_stiffness * tributary[i]
+        fn = kn * pen
+        force[i, 2] = fn
+        stiffness[i, 2, 2] = kn
+        if not with_friction:
+            continue
+        v0 = tangential[i, 0]
+        v1 = tangential[i, 1]
+        s = math.sqrt(v0 * v0 + v1 * v1 + regularisation * regularisation)
+        c = friction * fn / s
+        force[i, 0] = -c * v0
+        force[i, 1] = -c * v1
+        s2 = s * s
+        if dynamic and secant:
+            d00, d01, d11 = c, 0.0, c
+        else:
+            d00 = c * (1.0 - v0 * v0 / s2)
+            d01 = c * (0.0 - v0 * v1 / s2)
+            d11 = c * (1.0 - v1 * v1 / s2)
+        target = damping if dynamic else stiffness
+        target[i, 0, 0] = d00
+        target[i, 0, 1] = d01
+        target[i, 1, 0] = d01
+        target[i, 1, 1] = d11
+        ck = friction * kn / s
+        stiffness[i, 0, 2] = -ck * v0
+        stiffness[i, 1, 2] = -ck * v1
+    return touching

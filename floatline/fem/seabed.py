@@ -30,6 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from floatline.fem.engine import NUMBA_AVAILABLE
+
 FloatArray = NDArray[np.float64]
 
 
@@ -131,6 +133,9 @@ class FlatSeabed:
         offset = np.asarray(self.offset, dtype=float)
         if offset.ndim == 1 and offset.shape[0] != n:
             raise ValueError(f"offset has {offset.shape[0]} values for {n} nodes")
+        if NUMBA_AVAILABLE:
+            return self._compiled_response(position, velocity, tributary_length, reference,
+                                           secant, offset)
         pen = -self.depth + offset - position[:, 2]
         contact = pen >= 0.0  # touching counts: the normal stiffness is there from the start
 
@@ -174,3 +179,35 @@ class FlatSeabed:
             # d(F_t)/dZ = mu kn v_t / s   (F_n falls as Z rises) -> stiffness -dF/dZ
             stiff[:, :2, 2] = -(mu * kn / s)[:, None] * vt
         return SeabedResponse(force, stiff, damp)
+
+    def _compiled_response(
+        self, position: FloatArray, velocity: FloatArray | None, tributary_length: FloatArray,
+        reference: FloatArray | None, secant: bool | None, offset: FloatArray,
+    ) -> SeabedResponse:
+        """:meth:`response` by the compiled loop over the nodes (the same arithmetic)."""
+        from floatline.fem._fem_kernels import seabed_contact
+
+        n = position.shape[0]
+        static = velocity is None and reference is not None and self.static_slip_distance > 0.0
+        with_friction = self.friction > 0.0 and (velocity is not None or static)
+        if velocity is not None:
+            tangential = np.ascontiguousarray(velocity[:, :2], dtype=float)
+            reg = self.slip_velocity
+        elif static:
+            assert reference is not None
+            tangential = np.ascontiguousarray(position[:, :2] - reference[:, :2], dtype=float)
+            reg = self.static_slip_distance
+        else:
+            tangential = np.zeros((n, 2))
+            reg = 0.0
+        force = np.empty((n, 3))
+        stiff = np.empty((n, 3, 3))
+        damp = np.empty((n, 3, 3))
+        use_secant = bool(self.secant_friction_tangent if secant is None else secant)
+        touching = seabed_contact(
+            np.ascontiguousarray(position, dtype=float), tangential,
+            np.ascontiguousarray(np.broadcast_to(tributary_length, (n,)), dtype=float),
+            np.ascontiguousarray(np.broadcast_to(offset, (n,)), dtype=float),
+            float(self.depth), float(self.normal_stiffness), float(self.friction), float(reg),
+            with_friction, velocity is not None, use_secant, force, stiff, damp)
+        return SeabedResponse(force, stiff, damp, touching=bool(touching))

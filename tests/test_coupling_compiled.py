@@ -55,8 +55,11 @@ def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times,
         for name in ("stiffness", "mass", "damping", "damping_tangent"):
             for kind in ("beam", "bar"):
                 a = getattr(getattr(ref, name), kind, None)
-                if a is not None:
-                    _close(getattr(getattr(new, name), kind), a)
+                b = getattr(getattr(new, name), kind, None)
+                if a is not None and b is None:  # left out where it is zero
+                    assert name == "damping" and np.all(a == 0.0)
+                elif a is not None:
+                    _close(b, a)
         for kind, hydro in numpy_path.last.items():
             other = compiled.last[kind]
             _close(other.z_rel, hydro.z_rel)

@@ -136,7 +136,10 @@ def test_splitting_a_line_into_section_types_changes_nothing() -> None:
     two = evaluate(np.array([0, 1, 1, 0, 0, 1, 0, 1]))
     np.testing.assert_allclose(two.force, one.force, rtol=1e-13, atol=1e-9)
     for name in ("stiffness", "mass", "damping", "damping_tangent"):
-        np.testing.assert_allclose(getattr(two, name).beam, getattr(one, name).beam,
+        # no potential damping (the simplified model) may come as none at all
+        a, b = getattr(two, name).beam, getattr(one, name).beam
+        np.testing.assert_allclose(np.zeros_like(one.mass.beam) if a is None else a,
+                                   np.zeros_like(one.mass.beam) if b is None else b,
                                    rtol=1e-13, atol=1e-9)
     dry = evaluate(np.array([0, 0, 0, -1, 0, 0, 0, 0]))
     assert np.all(dry.mass.beam[3] == 0.0) and np.all(dry.stiffness.beam[3] == 0.0)

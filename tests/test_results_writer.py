@@ -305,3 +305,46 @@ def test_recover_command_reports_the_steps_and_refuses_what_is_not_there(tmp_pat
     junk = runner.invoke(app, ["recover", str(tmp_path / "junk.nc")])
     assert junk.exit_code == 2
     assert "not a readable results file" in junk.output
+
+
+_HOLDER = r"""
+import sys, time
+import h5py
+h5 = h5py.File(sys.argv[1], "r")  # a plain reader: HDF5 locks the file against writers
+print("open", flush=True)
+time.sleep(float(sys.argv[2]))
+h5.close()
+"""
+
+
+def test_attributes_after_the_run_wait_for_a_reader_holding_the_file(tmp_path: Path) -> None:
+    """A process that has the finished file open (a plot, a script) when the run adds its
+    quality attributes makes HDF5 refuse the reopening for writing ("unable to lock file");
+    the run waits for it instead of stopping on an internal error, and names the file if it
+    waits too long."""
+    from floatline.results import writer as writer_module
+
+    path = tmp_path / "held.nc"
+    with _writer(path) as w:
+        w.append(0.0, _step(0))
+    holder = subprocess.Popen([sys.executable, "-c", _HOLDER, str(path), "1.0"],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout is not None and holder.stdout.readline().strip() == "open"
+        t0 = time.monotonic()
+        writer_module.update_attributes(path, {"quality_halvings": 0})
+        assert time.monotonic() - t0 > 0.2  # it did wait for the reader
+    finally:
+        holder.wait(timeout=30)
+        holder.stdout.close()
+    with open_results(path) as ds:
+        assert int(ds.attrs["quality_halvings"]) == 0
+    holder = subprocess.Popen([sys.executable, "-c", _HOLDER, str(path), "3.0"],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout is not None and holder.stdout.readline().strip() == "open"
+        with pytest.raises(OSError, match="held open by another process"):
+            writer_module._reopened(lambda: __import__("h5py").File(path, "r+"), path, wait=0.3)
+    finally:
+        holder.wait(timeout=30)
+        holder.stdout.close()

@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 from floatline.coupling.compiled import CircleLinePlan
 from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
+from floatline.fem.engine import NUMBA_AVAILABLE
 from floatline.fem.extra_terms import Contribution, ElementMatrices
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import NDOF, State, Structure
@@ -446,9 +447,17 @@ class HydroCoupling:
             frame, n_el = terms.frame, es.n_el
             d = terms.load.shape[1]
             # S in global axes: T^T on every 3-block of the element vector
-            s_global = np.matmul(terms.load.reshape(n_el, d // 3, 3), frame).reshape(n_el, d)
-            force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
-                                 minlength=force.size)
+            if NUMBA_AVAILABLE:
+                from floatline.fem._fem_kernels import scatter_element_loads
+
+                scatter_element_loads(np.ascontiguousarray(terms.load),
+                                      np.ascontiguousarray(frame), dofs, float(load_factor),
+                                      force)
+            else:
+                s_global = np.matmul(terms.load.reshape(n_el, d // 3, 3),
+                                     frame).reshape(n_el, d)
+                force += np.bincount(dofs.ravel(), weights=(load_factor * s_global).ravel(),
+                                     minlength=force.size)
             local = terms.local_matrices
             names = terms.names
             if not tangent:  # the residual's matrices only
@@ -461,8 +470,10 @@ class HydroCoupling:
                         local[k] *= load_factor
             rotated = dict(zip(names, local_to_global(local, frame), strict=True))
             mats["mass"][es.kind] = rotated["mass"]
-            # no potential damping (the simplified model): zeros, not rotated
-            mats["damping"][es.kind] = rotated.get("damping", np.zeros_like(rotated["mass"]))
+            # no potential damping (the simplified model): none, rather than zeros to be
+            # assembled and multiplied
+            if "damping" in rotated:
+                mats["damping"][es.kind] = rotated["damping"]
             if not tangent:
                 continue
             k_global = load_factor * terms.buoyancy_spring

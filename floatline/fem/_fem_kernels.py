@@ -7,7 +7,8 @@
   done block by block (3x3), two 3x3 products per block instead of two d x d ones
   (hose-200's three stacked hook matrices, 300 of 12 x 12: 94 -> 48 µs with T and each
   block in scalars and zero blocks skipped);
-* :func:`element_matvec`: ``y[dofs] += A_e x[dofs]`` for batched element matrices.
+* :func:`element_matvec`: ``y[dofs] += A_e x[dofs]`` for batched element matrices;
+* :func:`scatter_element_loads`: element load vectors turned to global axes and summed.
 
 This module imports numba; callers import it only when numba is installed.
 """
@@ -81,6 +82,22 @@ def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - co
                 out[m, r0 + 2, c0] = t02 * w00 + t12 * w10 + t22 * w20
                 out[m, r0 + 2, c0 + 1] = t02 * w01 + t12 * w11 + t22 * w21
                 out[m, r0 + 2, c0 + 2] = t02 * w02 + t12 * w12 + t22 * w22
+
+
+@njit(cache=True)
+def scatter_element_loads(load: Any, frame: Any, dofs: Any, scale: float,
+                          out: Any) -> None:  # pragma: no cover - compiled
+    """``out[dofs_e] += scale T_e^T s_e``: element load vectors ``load`` (n, d) in the
+    element frames ``frame`` (n, 3, 3), turned to global axes 3-block by 3-block and summed
+    into the global vector."""
+    for e in range(load.shape[0]):
+        for blk in range(load.shape[1] // 3):
+            s0 = load[e, 3 * blk]
+            s1 = load[e, 3 * blk + 1]
+            s2 = load[e, 3 * blk + 2]
+            for i in range(3):
+                out[dofs[e, 3 * blk + i]] += scale * (
+                    s0 * frame[e, 0, i] + s1 * frame[e, 1, i] + s2 * frame[e, 2, i])
 
 
 @njit(cache=True)

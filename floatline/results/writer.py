@@ -708,9 +708,36 @@ def update_attributes(path: str | os.PathLike[str], attrs: Mapping[str, Any]) ->
     """
     import h5py
 
-    with h5py.File(path, "r+") as h5:
+    with _reopened(lambda: h5py.File(path, "r+"), path) as h5:
         for key, val in attrs.items():
             h5.attrs[_check_name("attribute", key)] = _attr_value(key, val)
+
+
+#: How long a closed file's reopening for writing waits for readers that hold it [s].
+REOPEN_WAIT = 30.0
+
+
+def _reopened(open_file: Any, path: str | os.PathLike[str], wait: float = REOPEN_WAIT) -> Any:
+    """``open_file()`` (a reopening of a closed results file for writing), tried again while
+    HDF5 refuses it because another process holds the file open for reading (errno 11,
+    "unable to lock file": a plot or a script looking at the results as the run ends);
+    after ``wait`` seconds the refusal is raised, naming the file."""
+    deadline = _time.monotonic() + wait
+    pause = 0.02
+    while True:
+        try:
+            return open_file()
+        except OSError as exc:  # BlockingIOError among them
+            locked = isinstance(exc, BlockingIOError) or "unable to lock file" in str(exc)
+            if not locked:
+                raise
+            if _time.monotonic() >= deadline:
+                raise OSError(
+                    f"results file {path}: held open by another process for more than "
+                    f"{wait:g} s after the run; the run's quality attributes could not be "
+                    "added (its steps are all written)") from exc
+            _time.sleep(pause)
+            pause = min(2.0 * pause, 0.5)
 
 
 def write_modes(path: str | os.PathLike[str], modes: Any) -> None:
@@ -721,7 +748,7 @@ def write_modes(path: str | os.PathLike[str], modes: Any) -> None:
 
     period = np.asarray(modes.period, dtype=float)
     shapes = np.asarray(modes.shapes, dtype=float)
-    with h5netcdf.File(path, "a") as nc:
+    with _reopened(lambda: h5netcdf.File(path, "a"), path) as nc:
         nc.dimensions["mode"] = period.size
         if "dof" not in nc.dimensions:
             nc.dimensions["dof"] = shapes.shape[2]

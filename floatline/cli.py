@@ -394,7 +394,7 @@ def _overview(model: Any, out: Console, err: Console, cache_dir: Path | None) ->
 
     t0 = time.perf_counter()
     if not kernels_cached():
-        out.print("compiling the numerical kernels (first run only, about 20 s; numba caches "
+        out.print("compiling the numerical kernels (first run only, about 35 s; numba caches "
                   "them for later runs) ...", highlight=False)
     built = _build(model, cache_dir, err)
     for note in built.notes:
@@ -511,7 +511,7 @@ def run(
     from floatline.fem.engine import kernels_cached
 
     if not kernels_cached():
-        say("compiling the numerical kernels (first run only, about 20 s; numba caches them "
+        say("compiling the numerical kernels (first run only, about 35 s; numba caches them "
             "for later runs) ...")
     built = _build(model, cache_dir, err)
     if verbose:

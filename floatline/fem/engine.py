@@ -30,8 +30,9 @@ CACHED_KERNEL_MODULES = (
 
 def kernels_cached() -> bool:
     """True when numba's on-disk cache holds every module of :data:`CACHED_KERNEL_MODULES`
-    (an index file ``<module>.<function>-<line>.pyXY.nbi`` next to the module, or anywhere
-    under ``NUMBA_CACHE_DIR``); False means the first run compiles them (about 20 s)."""
+    (an index file ``<module>.<function>-<line>.pyXY.nbi`` anywhere under
+    ``NUMBA_CACHE_DIR`` when it is set, where numba then looks alone, else next to the
+    module); False means the first run compiles them (about 35 s)."""
     if not NUMBA_AVAILABLE:
         return True
     from pathlib import Path
@@ -43,10 +44,12 @@ def kernels_cached() -> bool:
             continue
         origin = Path(spec.origin)
         pattern = f"{origin.stem}.*.nbi"
+        if root:
+            if Path(root).is_dir() and any(Path(root).rglob(pattern)):
+                continue
+            return False
         here = origin.parent / "__pycache__"
         if here.is_dir() and any(here.glob(pattern)):
-            continue
-        if root and any(Path(root).rglob(pattern)):
             continue
         return False
     return True

@@ -193,3 +193,28 @@ def test_compiled_chord_frames_equal_the_numpy_ones() -> None:
     out = np.empty((11, 3, 3))
     vertical_frames(position, conn, out)
     np.testing.assert_allclose(out, ref, rtol=0.0, atol=1e-14)
+
+
+def test_a_sea_summed_by_numpy_takes_the_staged_compiled_path(monkeypatch) -> None:
+    """A sea with ``engine="numpy"`` has no compiled sums: the compiled hook runs its
+    staged path (the sums by numpy between the compiled stages), equal to the numpy path."""
+    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1")
+    n_el = 6
+    structure = Structure.build(line_nodes([0.0, 0.0, -0.05], [20.0, 0.0, -0.05], n_el),
+                                chain(n_el + 1),
+                                BeamSection.from_stiffness(100.0, 1e8, 1e6, gj=1e5))
+    sea = Sea.irregular(jonswap(2.0, 7.0), 12, seed=5, engine="numpy",
+                        current=Current.uniform(0.3, 1.0))
+    props = HydroProperties(Circle(0.5), ConstantAddedMass(1.0, 1.0), cd_y=1.0, cd_z=1.0)
+    types = np.zeros(n_el, dtype=int)
+    monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "0")
+    reference = HydroCoupling(structure, sea, [props], beam_section_type=types,
+                              reuse_kinematics=0.0)
+    monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "1")
+    compiled = HydroCoupling(structure, sea, [props], beam_section_type=types,
+                             reuse_kinematics=0.0)
+    assert compiled.sea.sea.compiled_sums(1.0) is None
+    state = FESystem(structure).initial_state()
+    state.velocity[:, :3] = 0.3
+    state.beam = structure.beams.kinematics(state.position, state.rotation)
+    _compare(reference, compiled, state, (1.0, 4.4))

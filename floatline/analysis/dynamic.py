@@ -462,6 +462,7 @@ def solve_dynamic(
     scheme = scheme or TimeScheme()
     opts = options or NewtonOptions()
     st = state.copy() if state is not None else system.initial_state()
+    st.balance = None  # the initial state's own balance, if any, is not this run's
     system.apply_prescribed(st, t_start)
     if solve_initial_acceleration:
         initial_acceleration(system, st, t_start)

@@ -189,6 +189,7 @@ def _copy_into(dst: State, src: State) -> None:
     dst.beam = src.beam
     dst.bar = src.bar
     dst.time = src.time
+    dst.balance = src.balance
 
 
 def solve_static(
@@ -223,6 +224,7 @@ def solve_static(
     st = state.copy() if state is not None else system.initial_state()
     st.velocity[...] = 0.0
     st.acceleration[...] = 0.0
+    st.balance = None  # a dynamic step's balance does not belong to the static state
     result = StaticResult(state=st)
     lam = 0.0
     dlam = 1.0 / n_steps

@@ -38,8 +38,9 @@ from floatline.waves._wave_numba import elevation_slope, kinematics
 
 @njit(cache=True, nogil=True)
 def _moved(old: Any, new: Any, i: int, dims: int, tol: float) -> bool:
+    """Point i has moved by more than ``tol`` in a coordinate (or to NaN)."""
     for k in range(dims):
-        if abs(new[i, k] - old[i, k]) > tol:
+        if not abs(new[i, k] - old[i, k]) <= tol:
             return True
     return False
 

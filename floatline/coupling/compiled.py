@@ -124,10 +124,11 @@ class CircleLinePlan:
                    PointReuse(lay.n_sub + end_nodes.size, lay.n_sub + 2 * es.n_el))
 
     def one_call(self, sea: Any) -> Any:
-        """The method giving the arrays of the compiled wave sums when this plan can
-        evaluate ``sea`` in one compiled call (:mod:`floatline.coupling._fused_kernel`),
-        else None: a :class:`floatline.waves.Sea` evaluated by numba (behind the step
-        cache), with ``FLOATLINE_FUSED_HOOK`` not ``0``.
+        """The method giving the arrays of the compiled wave sums (``compiled_sums(t)``,
+        which is None for a sea summed by numpy) when this plan may evaluate ``sea`` in one
+        compiled call (:mod:`floatline.coupling._fused_kernel`), else None: a
+        :class:`floatline.waves.Sea` behind the step cache, with ``FLOATLINE_FUSED_HOOK``
+        not ``0``.
 
         The one call sums the waves on one thread, where the staged path shares large seas
         among ``FLOATLINE_THREADS`` threads. Measured on hose-200 (600 points, 200
@@ -147,9 +148,9 @@ class CircleLinePlan:
         the per-sub-element arrays the results need (``stacked``: mass, drag tangent and
         damping as one (3, n_el, d, d) array, for one rotation to global axes)."""
         sums_at = self.one_call(sea)
-        if sums_at is not None:
-            return self._terms_one_call(es, frame, twist, state, sea, sums_at(t), t,
-                                        end_pressure)
+        sums = sums_at(t) if sums_at is not None else None  # None: a sea summed by numpy
+        if sums is not None:
+            return self._terms_one_call(es, frame, twist, state, sea, sums, t, end_pressure)
         from floatline.coupling import _circle_kernels as kern
 
         lay = es.layout

@@ -189,7 +189,9 @@ class StepBalance:
     the evaluation is that of the iterate before (M a is taken at the corrected
     accelerations), and the change of ``g`` over δ is added from the step's tangent:
     ``(c_v C_t + K) δ`` with ``c_v = γ/(β Δt)`` (``correction``: those matrices, their
-    scales and δ), which leaves an error of order δ².
+    scales and δ). What is left is δ times what the tangent leaves out (the change of the
+    mass and damping matrices with the position, the hydrodynamic loads' dependence on it
+    beyond the water-plane springs): first order in δ, with a small factor.
     """
 
     mass: list[tuple[str, FloatArray | None]]

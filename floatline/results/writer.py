@@ -728,7 +728,9 @@ def _reopened(open_file: Any, path: str | os.PathLike[str], wait: float = REOPEN
         try:
             return open_file()
         except OSError as exc:  # BlockingIOError among them
-            locked = isinstance(exc, BlockingIOError) or "unable to lock file" in str(exc)
+            text = str(exc)
+            locked = isinstance(exc, BlockingIOError) or (
+                "unable to lock file" in text and "errno = 11" in text)
             if not locked:
                 raise
             if _time.monotonic() >= deadline:

@@ -220,7 +220,9 @@ class Sea:
         self._phase = np.ascontiguousarray(phi)
         # (t, ω t + φ mod 2π) of the last time asked, one tuple (see _base_phase)
         self._base_cache: tuple[float, NDArray[np.float64]] = (math.nan, np.zeros(0))
-        self._sums_cache: tuple[float, WaveSums] | None = None  # (t, compiled_sums(t))
+        # (key, the current, the sums) of the last compiled_sums call
+        self._sums_cache: tuple[tuple[float, float, WaveZone, float], Current | None,
+                                WaveSums] | None = None
         self._k = k
         self._kx, self._ky = k * np.cos(beta), k * np.sin(beta)
         self._neg_kx, self._neg_ky = -self._kx, -self._ky
@@ -339,9 +341,12 @@ class Sea:
         if self.engine != "numba":
             return None
         t = float(t)
+        # the time and what the sums take from the sea's public attributes (the current
+        # compared by identity)
+        key = (t, self.ramp_duration, self.wave_zone, self.depth)
         kept = self._sums_cache
-        if kept is not None and kept[0] == t:
-            return kept[1]
+        if kept is not None and kept[0] == key and kept[1] is self.current:
+            return kept[2]
         cur = self.current
         if cur is None:
             levels = speed = direction = np.zeros(0)
@@ -356,7 +361,7 @@ class Sea:
         sums = WaveSums(self._kx, self._ky, self._base_phase(t), self._k, self._a, self._akx,
                         self._aky, self._q, self._kw, float(self.depth), bool(self.deep),
                         int(_KERNEL_MODE[self.wave_zone]), r, rdot, levels, speed, direction)
-        self._sums_cache = (t, sums)  # one tuple: see _base_phase
+        self._sums_cache = (key, cur, sums)  # one tuple: see _base_phase
         return sums
 
     def _flat_points(

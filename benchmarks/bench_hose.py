@@ -45,10 +45,7 @@ def _hose() -> object:
     solve_dynamic(case.system, 5 * DT, DT, state=start, scheme=TimeScheme.hht(-0.05))
     bucket: dict[str, float] = {}
     _timed(case.coupling, "evaluate", bucket)
-    # the staged path's wave sums (the one-call path sums them inside its compiled call and
-    # counts the points instead)
-    _timed(case.coupling.sea.sea, "kinematics", bucket)
-    _timed(case.coupling.sea.sea, "elevation_slope", bucket)
+    # the hook's compiled call sums the waves itself and counts the points it sums
     plan = case.coupling._plans.get("beam")
 
     def run() -> dict[str, float]:
@@ -63,7 +60,6 @@ def _hose() -> object:
         cpu = time.process_time() - c0
         wall = time.perf_counter() - t0
         steps = DURATION / DT
-        waves = sum(bucket.get(k, 0.0) for k in ("kinematics", "elevation_slope"))
         hook = bucket.get("evaluate", 0.0)
         counts = (plan.reuse.counts - counts0) if plan is not None else np.zeros(4)
         out = {
@@ -75,9 +71,7 @@ def _hose() -> object:
             "share_hydro_hook": hook / wall,
             "share_structure_and_solver": (wall - hook) / wall,
         }
-        if waves > 0.0:  # the staged path
-            out["share_wave_sums_staged"] = waves / wall
-        if counts.any():  # the one-call path: kinematics points summed and reused per step
+        if counts.any():  # kinematics points summed and reused per step
             out["kinematics_points_summed_per_step"] = float(counts[3] / steps)
             out["kinematics_points_reused_per_step"] = float(counts[2] / steps)
         return out

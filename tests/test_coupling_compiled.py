@@ -42,13 +42,9 @@ def _close(a, b) -> None:
     assert float(np.max(np.abs(a - b))) <= TOL * scale
 
 
-def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times,
-             one_call: bool | None = None) -> None:
+def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times) -> None:
     assert all(p is not None for p in compiled._plans.values())
     assert all(p is None for p in numpy_path._plans.values())
-    if one_call is not None:  # the path that the compiled coupling takes
-        assert all((p.one_call(compiled.sea) is not None) == one_call
-                   for p in compiled._plans.values())
     for t in times:
         ref, new = numpy_path.evaluate(state, t), compiled.evaluate(state, t)
         _close(new.force, ref.force)
@@ -68,14 +64,8 @@ def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times,
                 _close(other.term_forces[term], value)
 
 
-@pytest.mark.parametrize("one_call", [True, False])
 @pytest.mark.parametrize("example", ["hose.yaml", "fish_farm_ring.yaml", "hose_calm_buoy.yaml"])
-def test_examples_agree_with_the_numpy_path(example: str, one_call: bool, tmp_path,
-                                            monkeypatch) -> None:
-    """The staged compiled path and the one-call path (:mod:`floatline.coupling.
-    _fused_kernel`) against the numpy path."""
-    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1" if one_call else "0")
-    monkeypatch.setattr("floatline.waves._kernel.THREADS", 1)
+def test_examples_agree_with_the_numpy_path(example: str, tmp_path, monkeypatch) -> None:
     model = floatline.load_model(ROOT / "examples" / example)
     monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "0")
     reference = model.build(cache_dir=tmp_path)
@@ -84,21 +74,17 @@ def test_examples_agree_with_the_numpy_path(example: str, one_call: bool, tmp_pa
     state = solve_static(built.start_system or built.system).state
     rng = np.random.default_rng(1)
     state.velocity[:] = rng.normal(0.0, 0.5, state.velocity.shape)
-    _compare(reference.coupling, built.coupling, state, (0.0, 7.3, 21.1), one_call)
+    _compare(reference.coupling, built.coupling, state, (0.0, 7.3, 21.1))
 
 
-@pytest.mark.parametrize("one_call", [True, False])
 @pytest.mark.parametrize("end_pressure", [True, False])
 @pytest.mark.parametrize("radiation", ["full", "simplified"])
-def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: bool,
-                                                 one_call: bool, tmp_path,
+def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: bool, tmp_path,
                                                  monkeypatch) -> None:
     """A pipe laid through the surface at 20° (dry, awash and submerged sub-elements, one
     vertical element at the end), twisted and moving, in an irregular sea with a sheared
-    current (a profile table: the one-call path interpolates it itself), during the
+    current (a profile table: the compiled call interpolates it itself), during the
     start-up ramp (t = 1, 4.4 s of 6 s) and after it."""
-    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1" if one_call else "0")
-    monkeypatch.setattr("floatline.waves._kernel.THREADS", 1)
     section = Circle(0.6)
     n_el = 12
     nodes = line_nodes([0.0, 0.0, 1.5], [20.0, 3.0, -5.8], n_el)
@@ -129,10 +115,10 @@ def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: b
                          [0.0, math.sin(0.4), math.cos(0.4)]])
     state.rotation[3:7] = rotation @ state.rotation[3:7]  # a twisted stretch
     state.beam = structure.beams.kinematics(state.position, state.rotation)
-    _compare(reference, compiled, state, (1.0, 4.4, 9.0), one_call)
+    _compare(reference, compiled, state, (1.0, 4.4, 9.0))
 
 
-def test_the_one_call_path_reuses_wave_sums_point_by_point(monkeypatch) -> None:
+def test_the_compiled_call_reuses_wave_sums_point_by_point() -> None:
     """Within one time, a point keeps its wave sums while it has moved by at most the
     tolerance, and only the points that moved further are summed again: after one node
     moves sideways by ten tolerances, only points of its two elements are summed again;
@@ -140,8 +126,6 @@ def test_the_one_call_path_reuses_wave_sums_point_by_point(monkeypatch) -> None:
     rest within the reuse's bound (a phase error of at most k_max times the tolerance,
     2π/1000 rad: measured 4e-9 of the largest load here, asserted at 1e-6); a new time sums
     all again."""
-    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1")
-    monkeypatch.setattr("floatline.waves._kernel.THREADS", 1)
     n_el = 10
     structure = Structure.build(line_nodes([0.0, 0.0, -0.05], [30.0, 0.0, -0.05], n_el),
                                 chain(n_el + 1),
@@ -153,7 +137,7 @@ def test_the_one_call_path_reuses_wave_sums_point_by_point(monkeypatch) -> None:
     fresh = HydroCoupling(structure, sea, [props], beam_section_type=types, beam_n_sub=2,
                           reuse_kinematics=0.0)
     plan = kept._plans["beam"]
-    assert plan.one_call(kept.sea) is not None
+    assert plan is not None
     tol = kept.sea.tolerance
     assert 0.0 < tol < 0.01
     state = FESystem(structure).initial_state()
@@ -191,14 +175,13 @@ def test_compiled_chord_frames_equal_the_numpy_ones() -> None:
     d = position[conn[:, 1]] - position[conn[:, 0]]
     ref = _vertical_frames(d / np.linalg.norm(d, axis=1)[:, None])
     out = np.empty((11, 3, 3))
-    vertical_frames(position, conn, out)
+    vertical_frames(d / np.linalg.norm(d, axis=1)[:, None], out)
     np.testing.assert_allclose(out, ref, rtol=0.0, atol=1e-14)
 
 
-def test_a_sea_summed_by_numpy_takes_the_staged_compiled_path(monkeypatch) -> None:
-    """A sea with ``engine="numpy"`` has no compiled sums: the compiled hook runs its
-    staged path (the sums by numpy between the compiled stages), equal to the numpy path."""
-    monkeypatch.setenv("FLOATLINE_FUSED_HOOK", "1")
+def test_a_sea_summed_by_numpy_takes_the_numpy_path() -> None:
+    """A sea with ``engine="numpy"`` has no compiled sums: the hook of its circular line
+    takes the numpy path and still runs."""
     n_el = 6
     structure = Structure.build(line_nodes([0.0, 0.0, -0.05], [20.0, 0.0, -0.05], n_el),
                                 chain(n_el + 1),
@@ -206,15 +189,8 @@ def test_a_sea_summed_by_numpy_takes_the_staged_compiled_path(monkeypatch) -> No
     sea = Sea.irregular(jonswap(2.0, 7.0), 12, seed=5, engine="numpy",
                         current=Current.uniform(0.3, 1.0))
     props = HydroProperties(Circle(0.5), ConstantAddedMass(1.0, 1.0), cd_y=1.0, cd_z=1.0)
-    types = np.zeros(n_el, dtype=int)
-    monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "0")
-    reference = HydroCoupling(structure, sea, [props], beam_section_type=types,
-                              reuse_kinematics=0.0)
-    monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "1")
-    compiled = HydroCoupling(structure, sea, [props], beam_section_type=types,
-                             reuse_kinematics=0.0)
-    assert compiled.sea.sea.compiled_sums(1.0) is None
+    coupling = HydroCoupling(structure, sea, [props], beam_section_type=np.zeros(n_el, int))
+    assert coupling._plans["beam"] is None
     state = FESystem(structure).initial_state()
-    state.velocity[:, :3] = 0.3
     state.beam = structure.beams.kinematics(state.position, state.rotation)
-    _compare(reference, compiled, state, (1.0, 4.4))
+    assert np.all(np.isfinite(coupling.evaluate(state, 1.0).force))

@@ -73,18 +73,12 @@ def poses(position: Any, velocity: Any, frame_el: Any, twist: Any, conn: Any, el
 
 
 @njit(cache=True, nogil=True)
-def vertical_frames(position: Any, conn: Any, frame: Any) -> None:
-    """Frames (rows i1, i2, i3) of straight elements: i1 along the chord, i3 the part of +Z
-    normal to it (of +X for a vertical element), i2 = i3 × i1 (as
+def vertical_frames(direction: Any, frame: Any) -> None:
+    """Frames (rows i1, i2, i3) of straight elements along the unit vectors ``direction``:
+    i3 the part of +Z normal to i1 (of +X for a vertical element), i2 = i3 × i1 (as
     :func:`floatline.coupling.hydro._vertical_frames`)."""
-    for e in range(conn.shape[0]):
-        a = conn[e, 0]
-        b = conn[e, 1]
-        dx = position[b, 0] - position[a, 0]
-        dy = position[b, 1] - position[a, 1]
-        dz = position[b, 2] - position[a, 2]
-        ln = math.sqrt(dx * dx + dy * dy + dz * dz)
-        e1x, e1y, e1z = dx / ln, dy / ln, dz / ln
+    for e in range(direction.shape[0]):
+        e1x, e1y, e1z = direction[e, 0], direction[e, 1], direction[e, 2]
         if abs(e1z) > 1.0 - 1e-10:
             ux, uy, uz = 1.0, 0.0, 0.0
         else:

@@ -1,8 +1,9 @@
 """One compiled call for the hook's stages on a line of circular sections.
 
-:func:`circle_line_terms` runs, in a single numba function, what
-:meth:`floatline.coupling.compiled.CircleLinePlan.terms` otherwise runs as compiled stages
-with numpy and the sea's Python methods between them:
+:func:`circle_line_terms` runs, in a single numba function, the stages of the hook that the
+numpy path (:meth:`floatline.coupling.HydroCoupling._numpy_terms` with
+:meth:`floatline.waves.Sea.kinematics` and :meth:`~floatline.waves.Sea.elevation_slope`)
+runs one after the other:
 
 1. poses of the sub-elements on the deformed secants (:func:`~._circle_kernels.poses`);
 2. the wave surface η, ∂η/∂X, ∂η/∂Y at the sub-element centres and at the line's nodes
@@ -19,8 +20,8 @@ with numpy and the sea's Python methods between them:
 The wave sums are reused point by point within a time step: a point whose position has
 moved by at most ``tolerance`` (in each coordinate) since its value was computed at the
 same time keeps that value, the bound of :mod:`floatline.coupling.sea_cache` applied to
-each point rather than to all of them at once. The arithmetic of every stage is that of the
-staged path, so the two agree to round-off (``tests/test_coupling_compiled.py``).
+each point rather than to all of them at once. The results agree with the numpy path to
+round-off (``tests/test_coupling_compiled.py``).
 
 This module imports numba; :mod:`floatline.coupling.compiled` imports it on first use only.
 """

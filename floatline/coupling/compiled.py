@@ -1,13 +1,15 @@
 """The compiled evaluation of the hook for lines of one circular section type.
 
-:class:`CircleLinePlan` runs the stages of :mod:`floatline.coupling._circle_kernels` with
-the sea's compiled wave sums between them: poses → surface η, ∇η → immersion → wave
-kinematics at the wet buoyancy centres → strip loads and their integration. It replaces
-the numpy path of :meth:`floatline.coupling.HydroCoupling._numpy_terms` (which stays the
-reference, and the path of every other case) for an element set whose elements all carry
-the same :class:`~floatline.sections.Circle`, with a single-frequency Frank table or the
-simplified model, the pressure moment and the consistent water-plane stiffness.
-``FLOATLINE_COMPILED_HOOK=0`` turns it off.
+:class:`CircleLinePlan` holds the constants of one element set and runs its hook in one
+compiled call (:func:`floatline.coupling._fused_kernel.circle_line_terms`): poses → surface
+η, ∇η → immersion → wave kinematics at the wet buoyancy centres → strip loads and their
+integration, with the sea's wave sums inside the call. It replaces the numpy path of
+:meth:`floatline.coupling.HydroCoupling._numpy_terms` (which stays the reference, and the
+path of every other case) for an element set whose elements all carry the same
+:class:`~floatline.sections.Circle`, with a single-frequency Frank table or the simplified
+model, the pressure moment and the consistent water-plane stiffness, in a
+:class:`floatline.waves.Sea` whose sums are compiled. ``FLOATLINE_COMPILED_HOOK=0`` turns it
+off.
 """
 
 from __future__ import annotations
@@ -21,7 +23,6 @@ from numpy.typing import NDArray
 
 from floatline.fem.engine import NUMBA_AVAILABLE
 from floatline.loads import ConstantAddedMass, FrankRadiation, HydroProperties
-from floatline.loads.strip import _wetted_kinematics, surface_slope
 from floatline.sections import Circle
 
 FloatArray = NDArray[np.float64]
@@ -68,14 +69,18 @@ class CircleLinePlan:
     #: evaluated once per node
     end_nodes: IntArray
     surface_index: IntArray
-    #: the wave sums kept point by point within a time step by the one-call path
+    #: the wave sums kept point by point within a time step
     reuse: PointReuse
 
     @classmethod
-    def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str
-                ) -> CircleLinePlan | None:
-        """A plan for element set ``es``, or None where the numpy path must run."""
+    def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str,
+                sea: Any) -> CircleLinePlan | None:
+        """A plan for element set ``es`` in ``sea`` (behind the step cache), or None where the
+        numpy path must run."""
         if not compiled_hook_enabled() or water_plane != "consistent" or len(es.groups) != 1:
+            return None
+        compiled_sums = getattr(getattr(sea, "sea", None), "compiled_sums", None)
+        if compiled_sums is None or compiled_sums(0.0) is None:  # sums by numpy
             return None
         type_index, sub_mask, el_mask = es.groups[0]
         lay = es.layout
@@ -123,112 +128,21 @@ class CircleLinePlan:
                    np.concatenate([np.arange(lay.n_sub), lay.n_sub + end_index]),
                    PointReuse(lay.n_sub + end_nodes.size, lay.n_sub + 2 * es.n_el))
 
-    def one_call(self, sea: Any) -> Any:
-        """The method giving the arrays of the compiled wave sums (``compiled_sums(t)``,
-        which is None for a sea summed by numpy) when this plan may evaluate ``sea`` in one
-        compiled call (:mod:`floatline.coupling._fused_kernel`), else None: a
-        :class:`floatline.waves.Sea` behind the step cache, with ``FLOATLINE_FUSED_HOOK``
-        not ``0``.
-
-        The one call sums the waves on one thread, where the staged path shares large seas
-        among ``FLOATLINE_THREADS`` threads. Measured on hose-200 (600 points, 200
-        components, 60 s, 2 cores shared with other work): one call 2.80–3.15 s wall; the
-        staged path with two wave threads 3.41–3.73 s wall (3.86–4.25 s CPU).
-        """
-        if os.environ.get("FLOATLINE_FUSED_HOOK", "1") == "0":
-            return None
-        return getattr(getattr(sea, "sea", None), "compiled_sums", None)
-
-    def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any, sea: Any,
-              t: float, end_pressure: bool
+    def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any,
+              sea: Any, t: float, end_pressure: bool
               ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
-                         dict[str, FloatArray]]:
-        """Local element vectors and matrices, the buoyancy springs in global axes (n_el, d, d),
-        and
-        the per-sub-element arrays the results need (``stacked``: mass, drag tangent and
-        damping as one (3, n_el, d, d) array, for one rotation to global axes)."""
-        sums_at = self.one_call(sea)
-        sums = sums_at(t) if sums_at is not None else None  # None: a sea summed by numpy
-        if sums is not None:
-            return self._terms_one_call(es, frame, twist, state, sea, sums, t, end_pressure)
-        from floatline.coupling import _circle_kernels as kern
-
-        lay = es.layout
-        props = self.props
-        n_sub, n_el = lay.n_sub, es.n_el
-        d = self.dof_row.size
-        centre = np.empty((n_sub, 3))
-        velocity = np.empty((n_sub, 3))
-        sub_frame = np.empty((n_sub, 3, 3))
-        angle = np.empty(n_sub)
-        tw = twist if twist is not None else np.zeros((n_el, 2))
-        kern.poses(state.position, state.velocity, frame, np.ascontiguousarray(tw),
-                   es.connectivity, lay.element, lay.xi, twist is not None, centre, velocity,
-                   sub_frame, angle)
-        ends = state.position[es.connectivity]
-        points = np.concatenate([centre, ends[:, 0], ends[:, 1]])
-        frames = np.concatenate([sub_frame, frame, frame])
-        # the surface at the sub-element centres and at each node once (element ends that
-        # share a node share its elevation and slope)
-        at = np.concatenate([centre[:, :2], state.position[self.end_nodes, :2]])
-        eta_at, gx_at, gy_at = surface_slope(sea, at[:, 0], at[:, 1], t)
-        pick = self.surface_index  # sub-elements, then each element end's node
-        eta, gx, gy = eta_at[pick], gx_at[pick], gy_at[pick]
-        n = points.shape[0]
-        z_rel, area, wetted, y_b, z_b, waterline, darea = (np.empty(n) for _ in range(7))
-        up = np.empty((n, 2))
-        bc = np.empty((n, 3))
-        radius = float(props.section.breadth) / 2.0  # a Circle: breadth is its diameter
-        kern.circle_immersion(points, frames, np.ascontiguousarray(eta, dtype=float),
-                              np.ascontiguousarray(gx, dtype=float),
-                              np.ascontiguousarray(gy, dtype=float), radius,
-                              z_rel, up, area, wetted, y_b, z_b, waterline, darea, bc)
-        kin = _wetted_kinematics(sea, bc, eta, area > 0.0, t)
-        current = np.asarray(sea.current_velocity(bc[:n_sub, 2]), dtype=float)
-        rho, g = props.rho, props.gravity
-        p_dyn = np.asarray(kin.dynamic_pressure, dtype=float)[n_sub:]
-        end_area = area[n_sub:]
-        pressure = np.where(end_area > 0.0, p_dyn - rho * g * bc[n_sub:, 2], 0.0)
-        s_local = np.empty((n_el, d))
-        # mass, drag tangent, damping: rotated together (the first two alone when the
-        # simplified model has no potential damping)
-        stacked = np.empty((3, n_el, d, d))
-        m_local, d_local, c_local = stacked[0], stacked[1], stacked[2]
-        kz_columns = np.empty((n_el, d, 2))
-        kz_global = np.empty((n_el, d, d))
-        end_force = np.empty(n_el)
-        fk, diff, drag = (np.empty((n_sub, 3)) for _ in range(3))
-        m4, b4 = np.empty((n_sub, 4, 4)), np.empty((n_sub, 4, 4))
-        section = props.section
-        kern.loads_and_integrals(
-            sub_frame, angle, lay.element, lay.xi, velocity, z_rel[:n_sub], up[:n_sub],
-            area[:n_sub], wetted[:n_sub], y_b[:n_sub], z_b[:n_sub], darea[:n_sub],
-            np.ascontiguousarray(np.asarray(kin.velocity, dtype=float)[:n_sub]),
-            np.ascontiguousarray(np.asarray(kin.acceleration, dtype=float)[:n_sub]),
-            np.ascontiguousarray(current), self.vec_basis, self.mat_basis, self.dof_row,
-            frame, end_area, pressure,
-            rho, g, section.area, section.breadth, section.height, props.cd_x, props.cd_y,
-            props.cd_z, self.use_table, self.knots, self.cubics, self.rho_cm[0],
-            self.rho_cm[1], not end_pressure, end_pressure, self.active_sub, self.active_el,
-            s_local, m_local, c_local, d_local, kz_columns, kz_global, end_force, fk, diff, drag,
-            m4, b4,
-        )
-        if not self.active_sub.all():  # as the reference path: no immersion without a section
-            z_rel[:n_sub][~self.active_sub] = np.nan
-            area[:n_sub][~self.active_sub] = 0.0
-        out = {"z_rel": z_rel[:n_sub], "area": area[:n_sub], "sub_frame": sub_frame,
-               "stacked": stacked,
-               "froude_krylov": fk, "diffraction": diff, "drag": drag, "m4": m4, "b4": b4,
-               "end_force": end_force}
-        return s_local, m_local, c_local, d_local, kz_global, out
-
-    def _terms_one_call(self, es: Any, frame: FloatArray, twist: FloatArray | None,
-                        state: Any, sea: Any, sums: Any, t: float, end_pressure: bool
-                        ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
-                                   dict[str, FloatArray]]:
-        """:meth:`terms` in one compiled call (:func:`~floatline.coupling._fused_kernel.
-        circle_line_terms`), the same stages and arithmetic."""
+                         dict[str, FloatArray]] | None:
+        """Local element vectors and matrices, the buoyancy springs in global axes
+        (n_el, d, d), and the per-sub-element arrays the results need (``stacked``: mass,
+        drag tangent and damping as one (3, n_el, d, d) array, for one rotation to global
+        axes), from one compiled call (:func:`~floatline.coupling._fused_kernel.
+        circle_line_terms`); None if the sea no longer gives compiled sums (the caller then
+        takes the numpy path)."""
         from floatline.coupling._fused_kernel import circle_line_terms
+
+        sums = sea.sea.compiled_sums(t)
+        if sums is None:
+            return None
 
         lay = es.layout
         props = self.props
@@ -274,7 +188,7 @@ class CircleLinePlan:
 
 
 class PointReuse:
-    """The one-call path's wave sums kept per point within one time step: for the surface
+    """The compiled call's wave sums kept per point within one time step: for the surface
     (sub-element centres, then the line's nodes) and the kinematics (buoyancy centres of the
     sub-elements, element starts and ends), the time, the points they were summed at, the
     values and which are valid; ``counts`` = surface reused, summed, kinematics reused,

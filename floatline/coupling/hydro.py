@@ -251,7 +251,8 @@ class HydroCoupling:
         # the structure's twist (a rolled circle keeps its sway and heave axes).
         self._round = {es.kind: self._round_mask(es) for es in self.sets}
         # the compiled evaluation where it applies (lines of one circular section type)
-        self._plans = {es.kind: CircleLinePlan.for_set(es, self.properties, water_plane)
+        self._plans = {es.kind: CircleLinePlan.for_set(es, self.properties, water_plane,
+                                                       self.sea)
                        for es in self.sets}
         self.last: dict[str, HydroState] = {}
 
@@ -492,20 +493,24 @@ class HydroCoupling:
     def _compiled_terms(
         self, plan: CircleLinePlan, es: _ElementSet, state: State, t: float
     ) -> ElementTerms:
-        """:meth:`_numpy_terms` by the compiled stages (:mod:`floatline.coupling.compiled`):
+        """:meth:`_numpy_terms` by the compiled call (:mod:`floatline.coupling.compiled`):
         the same quantities, to round-off; a circle has no torsional water-plane stiffness."""
         if es.kind == "beam":
             kin = state.beam_kinematics
             frame = kin.frame
             twist: FloatArray | None = kin.local_rotation[:, :, 0]
-        else:  # bars: the frames of their chords (compiled, as _vertical_frames)
+        else:  # bars: the frames of their chords (compiled, as _vertical_frames), from the
+            # directions of the state's bar kinematics
             from floatline.coupling._circle_kernels import vertical_frames
 
             frame = np.empty((es.n_el, 3, 3))
-            vertical_frames(state.position, es.connectivity, frame)
+            vertical_frames(np.ascontiguousarray(state.bar_kinematics.direction), frame)
             twist = None
-        load, _, _, _, k_z_global, out = plan.terms(
-            es, np.ascontiguousarray(frame), twist, state, self.sea, t, self.end_pressure)
+        computed = plan.terms(es, np.ascontiguousarray(frame), twist, state, self.sea, t,
+                              self.end_pressure)
+        if computed is None:  # the sea gives no compiled sums any more
+            return self._numpy_terms(es, state, t)
+        load, _, _, _, k_z_global, out = computed
         terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
         hydro = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
             es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]))

@@ -157,10 +157,6 @@ class TabulatedMotion:
     def acceleration(self, t: float) -> FloatArray:
         return np.asarray(self._d2(self._check(t)), dtype=float)
 
-    def kinematics(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """:meth:`displacement`, :meth:`velocity`, :meth:`acceleration` together."""
-        return self.displacement(t), self.velocity(t), self.acceleration(t)
-
 
 @dataclass(frozen=True)
 class PrescribedMotion:

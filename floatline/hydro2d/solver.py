@@ -399,3 +399,58 @@ def frank_coefficients(
         }
     assert not sols or len(sols) == n
     return Coefficients(**values)
+
+
+def _solve_infinite(geo: _Geometry, rho: float) -> Coefficients:
+    """Added mass at ω → ∞ from the Rankine parts of one discretisation (no lid).
+
+    As K = ω²/g → ∞ the free-surface condition ∂φ/∂z = Kφ becomes φ = 0 on z = 0, and the
+    Green function (1) of :mod:`floatline.hydro2d.green` tends to its Rankine parts
+    ln r − ln r' (the wave part vanishes like 1/(K|s|)): the source with its image of
+    opposite sign. The potential is then real, so there is no damping.
+    """
+    disc = geo.disc
+    nh = disc.n_hull
+    if disc.n_lid:
+        raise ValueError("the infinite-frequency problem takes a discretisation without lid")
+    normals = disc.mode_normals()
+    sigma_phi = np.empty((3, nh))
+    for eps, modes in ((-1.0, [0, 2]), (1.0, [1])):
+        sol = np.linalg.solve(geo.gn_d + eps * geo.gn_m, normals[modes].T)
+        sigma_phi[modes] = ((geo.pot_d + eps * geo.pot_m) @ sol).T
+    a = -rho * 2.0 * (normals * disc.lengths) @ sigma_phi.T
+    zero = np.zeros(())
+    return Coefficients(
+        a22=np.asarray(a[0, 0]), a33=np.asarray(a[1, 1]), a44=np.asarray(a[2, 2]),
+        a24=np.asarray(a[0, 2]), b22=zero, b33=zero, b44=zero, b24=zero,
+        a42=np.asarray(a[2, 0]), b42=zero,
+    )
+
+
+def infinite_frequency_coefficients(
+    section_or_outline: object,
+    z_rel: float,
+    rho: float = DEFAULTS.water_density,
+    n_segments: int = 40,
+) -> Coefficients:
+    """The added mass A_ij(ω → ∞) of a section at one immersion (Frank close-fit with the
+    free surface a node of the potential, φ = 0 on z = 0); the damping fields are zero.
+
+    A∞ is the instantaneous part of the radiation force in Cummins' (1962) equation, and the
+    added mass whose rate of change gives the water-entry (slamming) force of momentum
+    theory (von Kármán 1929). For a half-immersed circle A33∞ = ρπR²/2 exactly (the image
+    makes it half a circle translating in unbounded fluid).
+    """
+    outline = _outline_of(section_or_outline)
+    if int(n_segments) != n_segments or n_segments < MIN_SEGMENTS:
+        raise ValueError(
+            f"n_segments = {n_segments!r}: expected an integer >= {MIN_SEGMENTS}"
+        )
+    rho = _check_positive("rho", rho, "kg/m^3")
+    if not np.isfinite(z_rel):
+        raise ValueError(f"z_rel = {z_rel!r} m: expected a finite number")
+    contour = wet_contour(outline, float(z_rel))
+    if contour.wetting is Wetting.DRY:
+        return Coefficients(**{name: np.zeros(()) for name in (*COEFFICIENT_NAMES, "a42", "b42")})
+    geo = _rankine(discretise_contour(contour, int(n_segments), remove_irregular=False))
+    return _solve_infinite(geo, rho)

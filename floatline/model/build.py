@@ -60,7 +60,9 @@ from floatline.model.build_sections import (
     beam_section,
     default_cache_dir,
     frank_table,
+    still_water_omega,
 )
+from floatline.model.checks import mass_per_length
 from floatline.model.errors import ModelFileError
 from floatline.model.motion import RampedMotion
 from floatline.model.schema import ModelFile
@@ -274,7 +276,9 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
             continue
         shape = _shape(h.shape)
         if h.approach == "full":
-            omega = h.frank.omega or w_sea or math.sqrt(2.0 * env.gravity / shape.breadth)
+            omega = h.frank.omega or w_sea or still_water_omega(shape, mass_per_length(st),
+                                                                 env.water_density, env.gravity,
+                                                                 h.frank.n_segments)
             omega_used[name] = omega
             table = frank_table(shape, omega, env.water_density, env.gravity, h.frank.n_segments,
                                 h.frank.n_immersions,

@@ -4,6 +4,7 @@ disk)."""
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 from typing import Any
@@ -56,6 +57,22 @@ def _shape(spec: Any) -> Any:
     if spec.type == "rectangle":
         return Rectangle(spec.breadth, spec.height)
     return SymmetricPolygon(np.asarray(spec.half_offsets, dtype=float))
+
+
+def still_water_omega(shape: Any, mass_per_length: float, rho: float, gravity: float,
+                      n_segments: int) -> float:
+    """The frequency of a section's Frank table in still water [rad/s]: the section's own
+    heave natural frequency, floating freely at its draft, with the added mass at that
+    frequency (:func:`floatline.hydro2d.natural.heave_natural_frequency`). A section that
+    does not float by itself has no heave resonance; it gets √(2 g / b), the estimate of a
+    half-immersed section without added mass (its table matters only where it nears the
+    surface)."""
+    from floatline.hydro2d.natural import heave_natural_frequency
+
+    res = heave_natural_frequency(shape, mass_per_length, rho, gravity, n_segments)
+    if res is None:
+        return math.sqrt(2.0 * gravity / shape.breadth)
+    return res.omega
 
 
 def default_cache_dir() -> Path:

@@ -126,8 +126,10 @@ class FrankSettings(Strict):
     omega: Positive | None = Field(
         None,
         description="Angular frequency [rad/s] of the table. Default: the peak frequency of "
-        "the irregular sea, or the regular wave's frequency; in still water the heave "
-        "frequency sqrt(2 g / breadth) of a half-immersed section.",
+        "the irregular sea, or the regular wave's frequency; in still water the section's "
+        "own heave natural frequency floating freely, w^2 (m + A33(w)) = rho g b_w, with the "
+        "added mass at that frequency (sqrt(2 g / breadth) for a section that does not "
+        "float by itself).",
     )
     n_segments: Annotated[Integer, Field(ge=8, le=400)] = Field(
         40, description="Segments on the wetted contour [-]."

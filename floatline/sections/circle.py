@@ -98,15 +98,20 @@ class Circle:
     def __repr__(self) -> str:
         return f"Circle(diameter={self.diameter!r})"
 
-    def half_outline(self, n: int = 65) -> FloatArray:
+    def half_outline(self, n: int = 1025) -> FloatArray:
         """(n, 2) points (y >= 0, z) [m] on the circle from the keel to the top.
 
         Parameters
         ----------
         n : int
             Number of points, >= 3; they are equally spaced in angle, so the inscribed
-            polygon (mirrored) has 2n − 2 vertices. The default 65 gives 128 vertices, whose
-            area is short of the circle's by 1 − sin(2π/128)/(2π/128) ≈ 4·10⁻⁴.
+            polygon (mirrored) has 2n − 2 vertices. The default 1025 gives 2048 vertices,
+            whose area is short of the circle's by 1 − sin(2π/2048)/(2π/2048) ≈ 1.6·10⁻⁶.
+            The Frank tables are computed on this polygon, so it must not be what limits
+            their accuracy: against Ursell's solution for the half-immersed circle at
+            ω²R/g = 3 to 5, the heave damping on a 128-gon stayed 0.5 to 1.3 % off however
+            many segments, while on the 2048-gon it is within 0.005 % at 160 segments and
+            0.06 to 0.19 % at the default 40.
         """
         if n < 3:
             raise ValueError(f"n = {n!r}: expected at least 3 points on the half outline")

@@ -61,9 +61,11 @@ G = 9.80665
 
 
 def _frequency_domain(section, kind: str, mass: float, inertia_x: float, omega: float,
-                      beta: float, amplitude: float) -> tuple[np.ndarray, np.ndarray]:
+                      beta: float, amplitude: float, sway_stiffness: float = 0.0
+                      ) -> tuple[np.ndarray, np.ndarray]:
     """Complex (sway, heave, roll) amplitudes per the module docstring, and the free modes'
-    eigenvalues λ (e^{λt}) of the same system."""
+    eigenvalues λ (e^{λt}) of the same system; ``sway_stiffness`` [N/m per m] a spring on
+    the sway of every section."""
     k = omega**2 / G
     if kind == "circle":
         radius = section.breadth / 2
@@ -77,7 +79,7 @@ def _frequency_domain(section, kind: str, mass: float, inertia_x: float, omega: 
     added = np.array([[c.a22, 0, c.a24], [0, c.a33, 0], [c.a24, 0, c.a44]], dtype=float)
     damping = np.array([[c.b22, 0, c.b24], [0, c.b33, 0], [c.b24, 0, c.b44]], dtype=float)
     structural = np.diag([mass, mass, inertia_x])
-    stiffness = np.diag([0.0, RHO * G * b_w, c44])
+    stiffness = np.diag([sway_stiffness, RHO * G * b_w, c44])
     u_y = amplitude * omega * math.exp(k * z_b) * math.sin(beta)
     u_z = 1j * amplitude * omega * math.exp(k * z_b)
     f_y = (RHO * area_s + c.a22) * 1j * omega * u_y + c.b22 * u_y

@@ -424,6 +424,7 @@ def solve_dynamic(
     callback: Callable[[State], None] | None = None,
     predictor: str = "velocity",
     events: list[StepEvent] | None = None,
+    new_history: bool = True,
 ) -> TimeHistory:
     """Integrate from ``t_start`` to ``t_end`` with steps ``dt`` [s].
 
@@ -452,6 +453,10 @@ def solve_dynamic(
     events : list or None
         A list the step halvings are appended to as they happen (so that the caller has
         them even when a step finally fails); default a new one, in the returned history.
+    new_history : bool
+        The motion starts at ``t_start`` with no past (the radiation memory begins empty);
+        False continues the history of the last run, which ended at ``t_start`` (a run
+        computed in pieces).
     """
     if not (np.isfinite(dt) and dt > 0.0):
         raise ValueError(f"dt = {dt!r}: expected a positive time step [s]")
@@ -464,6 +469,8 @@ def solve_dynamic(
     st = state.copy() if state is not None else system.initial_state()
     st.balance = None  # the initial state's own balance, if any, is not this run's
     system.apply_prescribed(st, t_start)
+    if new_history:
+        system.start_dynamic(st, t_start)
     if solve_initial_acceleration:
         initial_acceleration(system, st, t_start)
     stepper = _Stepper(system, scheme, opts, predictor)
@@ -485,6 +492,7 @@ def solve_dynamic(
         ok, s1, g1, its, norms = stepper.step(s, g_n, t, h)
         if ok:
             hist_its.append(its)
+            system.accept_step(s1, t + h)
             return s1, g1
         if depth >= max_halvings:
             raise ConvergenceError(

@@ -222,6 +222,7 @@ def solve_static(
         raise ValueError(f"n_steps = {n_steps!r}: expected at least 1")
     opts = options or NewtonOptions()
     st = state.copy() if state is not None else system.initial_state()
+    system.stop_dynamic()  # an equilibrium has no motion history (no radiation memory)
     st.velocity[...] = 0.0
     st.acceleration[...] = 0.0
     st.balance = None  # a dynamic step's balance does not belong to the static state

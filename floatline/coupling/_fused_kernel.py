@@ -28,6 +28,7 @@ This module imports numba; :mod:`floatline.coupling.compiled` imports it on firs
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -205,6 +206,9 @@ def circle_line_terms(
     kz_global: Any, end_force: Any,
     # outputs per sub-element (sub-element frame, for the results)
     fk_out: Any, diff_out: Any, drag_out: Any, m4_out: Any, b4_out: Any,
+    # the immersion the table is read at (Z_rel / |t'|) and the wave's velocity at the
+    # buoyancy centre (global axes), per sub-element: what the radiation memory needs
+    table_z_out: Any, wave_vel_out: Any,
 ) -> None:  # pragma: no cover - compiled
     """The stages 1–5 of the module notes, for one element set of one circular section."""
     n_sub = element.size
@@ -278,6 +282,11 @@ def circle_line_terms(
     pressure = np.empty(2 * n_el)
     for j in range(2 * n_el):
         pressure[j] = pdyn[n_sub + j] - rho * g * bc[n_sub + j, 2] if end_area[j] > 0.0 else 0.0
+    for i in range(n_sub):
+        norm = math.hypot(up[i, 0], up[i, 1])
+        table_z_out[i] = z_rel[i] / norm if norm > 0.0 else z_rel[i]
+        for c in range(3):
+            wave_vel_out[i, c] = vel[i, c]
     # 5. strip loads and their integration
     loads_and_integrals(
         sub_frame, angle, element, xi, sub_velocity, z_rel[:n_sub], up[:n_sub], area[:n_sub],

@@ -159,6 +159,7 @@ class CircleLinePlan:
         end_force = np.empty(n_el)
         fk, diff, drag = (np.empty((n_sub, 3)) for _ in range(3))
         m4, b4 = np.empty((n_sub, 4, 4)), np.empty((n_sub, 4, 4))
+        table_z, wave_velocity = np.empty(n_sub), np.empty((n_sub, 3))
         tw = twist if twist is not None else np.zeros((n_el, 2))
         rb = self.reuse
         tolerance = float(getattr(sea, "tolerance", 0.0))
@@ -176,14 +177,15 @@ class CircleLinePlan:
             rb.surface_points, rb.surface_values, rb.surface_valid, rb.kinematics_time,
             rb.kinematics_points, rb.kinematics_values, rb.kinematics_valid, rb.counts,
             z_rel, area, sub_frame, s_local, stacked[0], stacked[2], stacked[1],
-            kz_columns, kz_global, end_force, fk, diff, drag, m4, b4,
+            kz_columns, kz_global, end_force, fk, diff, drag, m4, b4, table_z, wave_velocity,
         )
         if not self.active_sub.all():  # as the reference path: no immersion without a section
             z_rel[:n_sub][~self.active_sub] = np.nan
             area[:n_sub][~self.active_sub] = 0.0
         out = {"z_rel": z_rel[:n_sub], "area": area[:n_sub], "sub_frame": sub_frame,
                "stacked": stacked, "froude_krylov": fk, "diffraction": diff, "drag": drag,
-               "m4": m4, "b4": b4, "end_force": end_force}
+               "m4": m4, "b4": b4, "end_force": end_force, "table_z": table_z,
+               "wave_velocity": wave_velocity}
         return s_local, stacked[0], stacked[2], stacked[1], kz_global, out
 
 

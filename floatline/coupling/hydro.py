@@ -33,13 +33,20 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from floatline.coupling.compiled import CircleLinePlan
+from floatline.coupling.memory import MemoryStates
 from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
 from floatline.fem.engine import NUMBA_AVAILABLE
 from floatline.fem.extra_terms import Contribution, ElementMatrices
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import NDOF, State, Structure
-from floatline.loads import HydroProperties, SubElementLoads, ValidityMonitor, sub_element_loads
+from floatline.loads import (
+    HydroProperties,
+    MemoryRadiation,
+    SubElementLoads,
+    ValidityMonitor,
+    sub_element_loads,
+)
 from floatline.loads.end_pressure import element_axial_end_force
 from floatline.loads.strip import SeaState, immersed_points
 
@@ -142,10 +149,20 @@ class HydroState:
     """
 
     def __init__(self, z_rel: FloatArray, area: FloatArray,
-                 compute: Callable[[], dict[str, FloatArray]]) -> None:
+                 compute: Callable[[], dict[str, FloatArray]],
+                 sub_frame: FloatArray | None = None, table_z: FloatArray | None = None,
+                 wave_velocity: FloatArray | None = None) -> None:
         self.z_rel = z_rel
         self.area = area
         self._compute = compute
+        #: what the radiation memory reads: sub-element frames, the immersion of the
+        #: table look-up and the wave's velocity at the buoyancy centres (local axes)
+        self.sub_frame = sub_frame
+        self.table_z = table_z
+        self.wave_velocity = wave_velocity
+        #: the radiation memory's force per sub-element (global axes, per unit length), or
+        #: None without memory
+        self.memory_force: FloatArray | None = None
 
     @cached_property
     def term_forces(self) -> dict[str, FloatArray]:
@@ -255,6 +272,94 @@ class HydroCoupling:
                                                        self.sea)
                        for es in self.sets}
         self.last: dict[str, HydroState] = {}
+        #: the radiation memory of the sets whose sections have it (one per section type)
+        self._memory = {es.kind: self._memory_states(es) for es in self.sets}
+
+    def _memory_states(self, es: _ElementSet) -> list[MemoryStates]:
+        out = []
+        for type_index, sub_mask, _ in es.groups:
+            props = self.properties[type_index]
+            if isinstance(props.radiation, MemoryRadiation):
+                out.append(MemoryStates(
+                    props.radiation.memory, sub_mask, es.layout.n_sub,
+                    bool(getattr(props.section, "axisymmetric", False))))
+        return out
+
+    # ------------------------------------------------------------------ radiation memory
+    def start_dynamic(self, state: State, t: float) -> None:
+        """A dynamic run starts at ``t``: the radiation memory begins with no history."""
+        for states in self._memory.values():
+            for m in states:
+                m.start(t)
+
+    def stop_dynamic(self) -> None:
+        """The dynamic run ended: later evaluations see no radiation memory."""
+        for states in self._memory.values():
+            for m in states:
+                m.time = None
+
+    def accept_step(self, state: State, t: float) -> None:
+        """The time integration accepted ``state`` at ``t``: advance the radiation memory
+        with its velocities (the frames and wave velocities of the last evaluation, which
+        belong to it or to the iterate one correction before it)."""
+        for es in self.sets:
+            states = self._memory.get(es.kind)
+            if not states or es.kind not in self.last:
+                continue
+            w_all = self._memory_velocity(es, state, self.last[es.kind])
+            for m in states:
+                m.commit(w_all[m.index], t)
+
+    def _memory_velocity(self, es: _ElementSet, state: State, hydro: HydroState) -> FloatArray:
+        """w = (v_y − u_y, v_z − u_z, θ̇_x) per sub-element, in its frame: the secant's
+        velocity and the linear roll rate, less the wave's velocity."""
+        assert hydro.sub_frame is not None and hydro.wave_velocity is not None
+        lay = es.layout
+        n1 = es.connectivity[lay.element, 0]
+        n2 = es.connectivity[lay.element, 1]
+        xi = lay.xi[:, None]
+        v = (1.0 - xi) * state.velocity[n1] + xi * state.velocity[n2]  # (n_sub, 6)
+        frame = hydro.sub_frame
+        w = np.empty((lay.n_sub, 3))
+        w[:, 0] = np.einsum("sj,sj->s", frame[:, 1], v[:, :3]) - hydro.wave_velocity[:, 1]
+        w[:, 1] = np.einsum("sj,sj->s", frame[:, 2], v[:, :3]) - hydro.wave_velocity[:, 2]
+        w[:, 2] = np.einsum("sj,sj->s", frame[:, 0], v[:, 3:]) if es.kind == "beam" else 0.0
+        return w
+
+    def _memory_terms(self, es: _ElementSet, state: State, t: float, terms: ElementTerms,
+                      tangent: bool) -> FloatArray | None:
+        """Add the memory's load to ``terms.load``; its damping tangent in the element frames
+        (n_el, d, d), or None (no memory, or no tangent asked for)."""
+        states = self._memory.get(es.kind)
+        if not states:
+            return None
+        hydro = terms.hydro
+        lay = es.layout
+        w_all = self._memory_velocity(es, state, hydro)
+        f_sub = np.zeros((lay.n_sub, 3))
+        d_sub = np.zeros((lay.n_sub, 3, 3))
+        assert hydro.table_z is not None and hydro.sub_frame is not None
+        for m in states:
+            z = hydro.table_z[m.index]
+            f, d = m.force(z, w_all[m.index], t)
+            f_sub[m.index] = f
+            d_sub[m.index] = d
+        # from the sub-element frames to the element frame: Q = T_el T_sub^T turns (y, z) by
+        # the twist about i1 and leaves θx alone
+        q = np.einsum("sij,skj->sik", terms.frame[lay.element], hydro.sub_frame)[:, 1:, 1:]
+        f4 = np.zeros((lay.n_sub, 4))
+        f4[:, 1:3] = np.einsum("sij,sj->si", q, f_sub[:, :2])
+        f4[:, 3] = f_sub[:, 2]
+        terms.load[:] += lay.integrate_vector(f4)
+        hydro.memory_force = np.einsum("sji,sj->si", hydro.sub_frame[:, 1:], f_sub[:, :2])
+        if not tangent:
+            return None
+        d4 = np.zeros((lay.n_sub, 4, 4))
+        d4[:, 1:3, 1:3] = q @ d_sub[:, :2, :2] @ q.transpose(0, 2, 1)
+        d4[:, 1:3, 3] = np.einsum("sij,sj->si", q, d_sub[:, :2, 2])
+        d4[:, 3, 1:3] = np.einsum("sij,sj->si", q, d_sub[:, 2, :2])
+        d4[:, 3, 3] = d_sub[:, 2, 2]
+        return lay.integrate_linear_tangent(d4)
 
     # ------------------------------------------------------------------ geometry
     def _round_mask(self, es: _ElementSet) -> NDArray[np.bool_] | None:
@@ -325,6 +430,8 @@ class HydroCoupling:
         k_roll = np.zeros(n_sub)
         z_rel = np.full(n_sub, np.nan)
         area = np.zeros(n_sub)
+        table_z = np.full(n_sub, np.nan)
+        wave_velocity = np.zeros((n_sub, 3))
         terms = {name: np.zeros((n_sub, 3)) for name in ("froude_krylov", "diffraction", "drag")}
         end_force = np.zeros(es.n_el)
         for type_index, sub_mask, el_mask in es.groups:
@@ -354,6 +461,8 @@ class HydroCoupling:
             k_roll[sub_mask] = loads.roll_stiffness
             z_rel[sub_mask] = loads.z_rel
             area[sub_mask] = loads.immersion.area
+            table_z[sub_mask] = loads.table_immersion
+            wave_velocity[sub_mask] = loads.wave_velocity
             terms["froude_krylov"][sub_mask] = loads.froude_krylov
             terms["diffraction"][sub_mask] = loads.diffraction
             terms["drag"][sub_mask] = loads.drag
@@ -379,7 +488,8 @@ class HydroCoupling:
         rot_t = _block_rotation(frame, load.shape[1] // 3).transpose(0, 2, 1)
         k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
         hydro = HydroState(z_rel=z_rel, area=area, compute=self._resultants(
-            es, state, frame, sub_frame, terms, end_force, added_mass, potential_damping))
+            es, state, frame, sub_frame, terms, end_force, added_mass, potential_damping),
+            sub_frame=sub_frame, table_z=table_z, wave_velocity=wave_velocity)
         return ElementTerms(load, np.stack([m_local, c_local, d_local, k_roll_local]),
                             k_z_global, frame, hydro)
 
@@ -401,6 +511,10 @@ class HydroCoupling:
             out["end_pressure"] = end_force[:, None] * frame[:, 0]
             out["radiation"] = self._radiation_resultant(es, state, sub_frame, added_mass,
                                                          potential_damping)
+            memory = self.last[es.kind].memory_force if es.kind in self.last else None
+            if memory is not None:
+                out["radiation"] = out["radiation"] + np.asarray(
+                    lay.summation @ (memory * dx0))
             return out
 
         return resultants
@@ -445,6 +559,7 @@ class HydroCoupling:
             terms = (self._compiled_terms(plan, es, state, t) if plan is not None
                      else self._numpy_terms(es, state, t))
             self.last[es.kind] = terms.hydro
+            memory_tangent = self._memory_terms(es, state, t, terms, tangent)
             frame, n_el = terms.frame, es.n_el
             d = terms.load.shape[1]
             # S in global axes: T^T on every 3-block of the element vector
@@ -480,7 +595,11 @@ class HydroCoupling:
             k_global = load_factor * terms.buoyancy_spring
             if "roll_stiffness" in rotated:
                 k_global = k_global + rotated["roll_stiffness"]
-            mats["damping_tangent"][es.kind] = rotated["drag_tangent"]
+            damping_tangent = rotated["drag_tangent"]
+            if memory_tangent is not None:
+                damping_tangent = damping_tangent + local_to_global(memory_tangent[None],
+                                                                    frame)[0]
+            mats["damping_tangent"][es.kind] = damping_tangent
             mats["stiffness"][es.kind] = k_global
         return Contribution(
             force=force,
@@ -512,8 +631,11 @@ class HydroCoupling:
             return self._numpy_terms(es, state, t)
         load, _, _, _, k_z_global, out = computed
         terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
+        sub_frame = out["sub_frame"]
         hydro = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
-            es, state, frame, out["sub_frame"], terms, out["end_force"], out["m4"], out["b4"]))
+            es, state, frame, sub_frame, terms, out["end_force"], out["m4"], out["b4"]),
+            sub_frame=sub_frame, table_z=out["table_z"],
+            wave_velocity=np.einsum("sij,sj->si", sub_frame, out["wave_velocity"]))
         if plan.use_table:
             return ElementTerms(load, out["stacked"], k_z_global, frame, hydro,
                                 ("mass", "drag_tangent", "damping"))

@@ -244,6 +244,29 @@ class SubElementLayout:
         return np.asarray(per_el).reshape(-1, d, d)
 
 
+    def integrate_linear_tangent(self, t_local: FloatArray) -> FloatArray:
+        """Σ_i ∫ N^T t N_l dx per element: (n_sub, 4, 4) over (u, v, w, θx) -> (n_el, d, d).
+
+        As :meth:`integrate_secant_tangent`, with the roll rate too: the derivative of the
+        load Σ_i ∫ N^T f dx with respect to the nodal velocities when f depends on the
+        secant's translational velocity and the linearly interpolated roll rate at the
+        sub-element, (1 − ξ_i) q̇_1 + ξ_i q̇_2 (N_l), with ``t_local`` = ∂f/∂q̇ there (the
+        radiation memory's tangent). Not symmetric.
+        """
+        t = np.asarray(t_local, dtype=float)
+        d = self.shape.shape[2]
+        half = d // 2
+        rows = 4 if d == 12 else 3
+        linear = np.zeros((self.n_sub, rows, d))
+        for q in range(rows):
+            linear[:, q, q] = 1.0 - self.xi
+            linear[:, q, half + q] = self.xi
+        per_sub = np.einsum("sra,srq,sqb->sab", self.vector_shape[:, :rows, :],
+                            t[:, :rows, :rows], linear)
+        per_el = self.summation @ per_sub.reshape(self.n_sub, d * d)
+        return np.asarray(per_el).reshape(-1, d, d)
+
+
 def _shape(xi: FloatArray, length0: FloatArray, kind: str) -> FloatArray:
     """Interpolation matrices (n, 4, n_dof_el), rows (u, v, w, θx), at ``xi``."""
     if kind == "beam":

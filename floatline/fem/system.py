@@ -245,6 +245,29 @@ class FESystem:
                 state.velocity[p.node, m] = v[m]
                 state.acceleration[p.node, m] = a[m]
 
+    # ------------------------------------------------------------------ time stepping
+    def start_dynamic(self, state: State, t: float) -> None:
+        """A dynamic run starts at ``t`` (hooks with a history, the radiation memory, reset)."""
+        for hook in self.extras:
+            start = getattr(hook, "start_dynamic", None)
+            if start is not None:
+                start(state, t)
+
+    def accept_step(self, state: State, t: float) -> None:
+        """The time integration accepted ``state`` at ``t`` (hooks with a history advance)."""
+        for hook in self.extras:
+            accept = getattr(hook, "accept_step", None)
+            if accept is not None:
+                accept(state, t)
+
+    def stop_dynamic(self) -> None:
+        """The dynamic run ended: hooks with a history forget it (later evaluations, static
+        ones say, see none)."""
+        for hook in self.extras:
+            stop = getattr(hook, "stop_dynamic", None)
+            if stop is not None:
+                stop()
+
     # ------------------------------------------------------------------ evaluation
     def evaluate(
         self,

@@ -420,10 +420,12 @@ def _solve_infinite(geo: _Geometry, rho: float) -> Coefficients:
         sigma_phi[modes] = ((geo.pot_d + eps * geo.pot_m) @ sol).T
     a = -rho * 2.0 * (normals * disc.lengths) @ sigma_phi.T
     zero = np.zeros(())
+    # A24 = A42 by Green's theorem; the discrete pair differs by the discretisation error
+    # (most where the coupling itself vanishes), so both get their mean, as in the tables
+    a24 = np.asarray(0.5 * (a[0, 2] + a[2, 0]))
     return Coefficients(
         a22=np.asarray(a[0, 0]), a33=np.asarray(a[1, 1]), a44=np.asarray(a[2, 2]),
-        a24=np.asarray(a[0, 2]), b22=zero, b33=zero, b44=zero, b24=zero,
-        a42=np.asarray(a[2, 0]), b42=zero,
+        a24=a24, b22=zero, b33=zero, b44=zero, b24=zero, a42=a24, b42=zero,
     )
 
 

@@ -16,6 +16,7 @@ from floatline.loads.properties import (
     ConstantAddedMass,
     FrankRadiation,
     HydroProperties,
+    MemoryRadiation,
     RadiationCoefficients,
     RadiationModel,
 )
@@ -26,6 +27,7 @@ __all__ = [
     "EndPressure",
     "FrankRadiation",
     "HydroProperties",
+    "MemoryRadiation",
     "RadiationCoefficients",
     "RadiationModel",
     "SubElementLoads",

@@ -5,6 +5,8 @@ of two ways of giving the 2D added mass and potential damping per unit length:
 
 * :class:`FrankRadiation` — the full model: A_ij(Z_rel), B_ij(Z_rel) from a
   Frank close-fit :class:`~floatline.hydro2d.ImmersionTable` at the wave frequency;
+* :class:`MemoryRadiation` — the full model with radiation memory: A∞(Z_rel) and the
+  retardation functions of Cummins' equation from Frank solutions over frequency;
 * :class:`ConstantAddedMass` — the simplified approach: A_22 = ρ A_S C_my,
   A_33 = ρ A_S C_mz, no roll terms and no potential damping.
 
@@ -15,7 +17,7 @@ a fully submerged element is simply the limit A_S = A of the same formulas.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -112,6 +114,29 @@ class FrankRadiation:
         return RadiationCoefficients(
             *(np.asarray(getattr(c, name), dtype=float) for name in names)
         )
+
+
+class MemoryRadiation(FrankRadiation):
+    """The full model with radiation memory (Cummins 1962): A∞(Z_rel) as the added mass and
+    the retardation functions K(τ, Z_rel) for the rest of the radiation force.
+
+    :meth:`coefficients` gives A∞ and no potential damping, so that the strip loads take
+    A∞ u̇ as the long-wave diffraction's inertia part and A∞ as the added mass; the memory
+    −∫K(τ)(v̇ − u)(t − τ)dτ on the section's velocity relative to the wave's, which is
+    B(ω)u − B(ω)v̇ + (A(ω) − A∞)(u̇ − v̈) in the steady state of any frequency, is added by
+    the coupling (:mod:`floatline.coupling.memory`).
+
+    Parameters
+    ----------
+    memory : floatline.hydro2d.memory.RadiationMemory
+        A∞ and the fitted K(τ) per immersion.
+    """
+
+    def __init__(self, memory: Any) -> None:
+        object.__setattr__(self, "table", memory.infinite_table())
+        object.__setattr__(self, "memory", memory)
+
+    memory: Any = None
 
 
 @dataclass(frozen=True)

@@ -123,6 +123,11 @@ class SubElementLoads:
     froude_krylov_moment, diffraction_moment, drag_moment : ndarray (n,)
         The parts of ``moment`` [N m/m]: incident-wave pressure (:func:`froude_krylov_moment`),
         A42 u̇_y + B42 u_y, and the drag through the buoyancy centre (zero on a circle).
+    table_immersion : ndarray (n,)
+        Z_rel / |t'|, the immersion at which the 2D coefficients were read [m].
+    wave_velocity : ndarray (n, 3)
+        The wave's velocity (no current) at the buoyancy centre, local frame [m/s]: the u
+        of the long-wave diffraction.
     """
 
     z_rel: FloatArray
@@ -141,6 +146,8 @@ class SubElementLoads:
     froude_krylov_moment: FloatArray | None = None
     diffraction_moment: FloatArray | None = None
     drag_moment: FloatArray | None = None
+    table_immersion: FloatArray | None = None
+    wave_velocity: FloatArray | None = None
 
     @property
     def excitation(self) -> FloatArray:
@@ -419,6 +426,8 @@ def sub_element_loads(
         froude_krylov_moment=fk_moment,
         diffraction_moment=diffraction_moment,
         drag_moment=drag_moment,
+        table_immersion=points.table_immersion,
+        wave_velocity=u_w,
     )
 
 

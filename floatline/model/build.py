@@ -60,6 +60,7 @@ from floatline.model.build_sections import (
     beam_section,
     default_cache_dir,
     frank_table,
+    memory_radiation,
     still_water_omega,
 )
 from floatline.model.checks import mass_per_length
@@ -275,15 +276,18 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         if name not in used:
             continue
         shape = _shape(h.shape)
-        if h.approach == "full":
+        cache = cache_dir if cache_dir is not None else default_cache_dir()
+        if h.approach == "full" and h.frank.radiation == "memory":
+            radiation: Any = memory_radiation(shape, env.water_density, env.gravity,
+                                              h.frank.n_segments, h.frank.n_immersions, cache)
+        elif h.approach == "full":
             omega = h.frank.omega or w_sea or still_water_omega(shape, mass_per_length(st),
                                                                  env.water_density, env.gravity,
                                                                  h.frank.n_segments)
             omega_used[name] = omega
             table = frank_table(shape, omega, env.water_density, env.gravity, h.frank.n_segments,
-                                h.frank.n_immersions,
-                                cache_dir if cache_dir is not None else default_cache_dir())
-            radiation: Any = FrankRadiation(table)
+                                h.frank.n_immersions, cache)
+            radiation = FrankRadiation(table)
         else:
             radiation = ConstantAddedMass(h.cm_y, h.cm_z, env.water_density)
         type_index[name] = len(props)

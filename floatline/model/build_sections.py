@@ -59,6 +59,18 @@ def _shape(spec: Any) -> Any:
     return SymmetricPolygon(np.asarray(spec.half_offsets, dtype=float))
 
 
+def memory_radiation(section: Any, rho: float, gravity: float, n_segments: int,
+                     n_immersions: int, cache_dir: Path | None) -> Any:
+    """:class:`floatline.loads.MemoryRadiation` of a section: its Frank tables over frequency
+    (cached on disk by hydro2d), A∞ and the fitted retardation functions."""
+    from floatline.hydro2d.memory import RadiationMemory
+    from floatline.loads import MemoryRadiation
+
+    memory = RadiationMemory.build(section, rho=rho, g=gravity, n_segments=n_segments,
+                                   n_immersions=n_immersions, cache_dir=cache_dir)
+    return MemoryRadiation(memory)
+
+
 def still_water_omega(shape: Any, mass_per_length: float, rho: float, gravity: float,
                       n_segments: int) -> float:
     """The frequency of a section's Frank table in still water [rad/s]: the section's own

@@ -711,7 +711,7 @@ def run_built(
                         built.system, k1 * dt, dt, state=state, t_start=k_done * dt,
                         scheme=scheme, options=dopts, output_every=1,
                         solve_initial_acceleration=(k_done == 0), callback=callback,
-                        events=events,
+                        events=events, new_history=(k_done == 0),
                     )
                 except StopRequested:
                     stopped = True

@@ -137,6 +137,16 @@ class FrankSettings(Strict):
     n_immersions: Annotated[Integer, Field(ge=8, le=401)] = Field(
         41, description="Immersion levels in the table, from just touching to just submerged [-]."
     )
+    radiation: Literal["one_frequency", "memory"] = Field(
+        "one_frequency",
+        description="`one_frequency`: added mass and potential damping of the table at `omega` "
+        "(Ormberg 1991). `memory`: radiation with memory (Cummins 1962): the infinite-"
+        "frequency added mass and the retardation functions of every immersion, fitted to "
+        "Frank solutions over frequency (w^2 a/g from 0.002 to 12, a the larger half-"
+        "dimension), so that the steady state at any frequency has that frequency's added "
+        "mass and damping; `omega` is then not used. The first build of a section's "
+        "tables takes a few seconds (cached).",
+    )
 
 
 class Hydrodynamics(Strict):

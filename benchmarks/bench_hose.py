@@ -39,7 +39,17 @@ def _timed(obj: object, name: str, bucket: dict[str, float]) -> None:
 @benchmark("hose-200", repeat=1, items=DURATION, unit="simulated s", warmup=False,
            note="target >= 100x real time on one core")
 def _hose() -> object:
-    case = hose_case()
+    return _hose_run(memory=False)
+
+
+@benchmark("hose-200-memory", repeat=1, items=DURATION, unit="simulated s", warmup=False,
+           note="radiation with memory; compare with hose-200 (target: at most 30 % slower)")
+def _hose_memory() -> object:
+    return _hose_run(memory=True)
+
+
+def _hose_run(memory: bool) -> object:
+    case = hose_case(memory=memory)
     start = solve_static(case.calm).state
     # Warm the compiled kernels and caches with a few steps before timing.
     solve_dynamic(case.system, 5 * DT, DT, state=start, scheme=TimeScheme.hht(-0.05))

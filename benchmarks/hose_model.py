@@ -20,7 +20,8 @@ from floatline.fem.structure import Structure, chain, line_nodes
 from floatline.fem.supports import Supports
 from floatline.fem.system import FESystem
 from floatline.hydro2d import ImmersionTable
-from floatline.loads import FrankRadiation, HydroProperties
+from floatline.hydro2d.memory import RadiationMemory
+from floatline.loads import FrankRadiation, HydroProperties, MemoryRadiation
 from floatline.sections import Circle
 from floatline.waves import Sea, jonswap
 
@@ -36,7 +37,9 @@ class HoseCase:
 
 
 def hose_case(n_el: int = 100, length: float = 200.0, n_components: int = 200,
-              cache_dir: str | None = ".floatline-cache") -> HoseCase:
+              cache_dir: str | None = ".floatline-cache", memory: bool = False) -> HoseCase:
+    """The case; ``memory``: radiation with memory (Cummins 1962) instead of the table at
+    the spectral peak."""
     diameter = 0.5
     section = Circle(diameter)
     mass = 0.55 * RHO * math.pi * diameter**2 / 4  # floats a little over half immersed
@@ -46,8 +49,14 @@ def hose_case(n_el: int = 100, length: float = 200.0, n_components: int = 200,
     mooring = [2e3, 2e3, 0.0, 1e3, 0.0, 1e3]
     supports = Supports(n_el + 1).spring(0, mooring).spring(n_el, mooring)
     tp = 8.0
-    table = ImmersionTable.build(section, 2 * math.pi / tp, rho=RHO, g=G, cache_dir=cache_dir)
-    props = HydroProperties(section, FrankRadiation(table), cd_y=1.0, cd_z=1.0, cd_x=0.02,
+    if memory:
+        radiation: object = MemoryRadiation(RadiationMemory.build(section, rho=RHO, g=G,
+                                                                  cache_dir=cache_dir))
+    else:
+        table = ImmersionTable.build(section, 2 * math.pi / tp, rho=RHO, g=G,
+                                     cache_dir=cache_dir)
+        radiation = FrankRadiation(table)
+    props = HydroProperties(section, radiation, cd_y=1.0, cd_z=1.0, cd_x=0.02,  # type: ignore[arg-type]
                             rho=RHO, gravity=G)
     types = np.zeros(n_el, dtype=int)
     still = Sea.still_water()

@@ -163,6 +163,8 @@ class HydroState:
         #: the radiation memory's force per sub-element (global axes, per unit length), or
         #: None without memory
         self.memory_force: FloatArray | None = None
+        #: the water-entry force per sub-element (global axes, per unit length), or None
+        self.entry_force: FloatArray | None = None
 
     @cached_property
     def term_forces(self) -> dict[str, FloatArray]:
@@ -274,6 +276,9 @@ class HydroCoupling:
         self.last: dict[str, HydroState] = {}
         #: the radiation memory of the sets whose sections have it (one per section type)
         self._memory = {es.kind: self._memory_states(es) for es in self.sets}
+        #: per set, (sub-element mask, added-mass table) of the groups with a water-entry force
+        self._entry = {es.kind: self._entry_tables(es) for es in self.sets}
+        self._contiguous_shapes: dict[str, FloatArray] = {}
 
     def _memory_states(self, es: _ElementSet) -> list[MemoryStates]:
         out = []
@@ -284,6 +289,73 @@ class HydroCoupling:
                     props.radiation.memory, sub_mask, es.layout.n_sub,
                     bool(getattr(props.section, "axisymmetric", False))))
         return out
+
+    def _entry_tables(self, es: _ElementSet) -> list[tuple[NDArray[np.bool_] | slice, object]]:
+        from floatline.hydro2d.entry import entry_added_mass
+
+        out: list[tuple[NDArray[np.bool_] | slice, object]] = []
+        for type_index, sub_mask, _ in es.groups:
+            props = self.properties[type_index]
+            if props.water_entry == "off":
+                continue
+            radiation = props.radiation
+            if props.water_entry == "momentum" and isinstance(radiation, MemoryRadiation):
+                table = radiation.table  # A∞ already
+            else:
+                table = entry_added_mass(props.section, props.water_entry, props.rho)
+            out.append((sub_mask, table))
+        return out
+
+    def _entry_terms(self, es: _ElementSet, state: State, terms: ElementTerms,
+                     tangent: bool) -> FloatArray | None:
+        """Add the water-entry force −(dA/dZ) Ż w (where dA33/dt > 0) to ``terms.load``;
+        its damping tangent in the element frames, or None.
+
+        Per sub-element in its frame, w = (w_y, w_z, θ̇_x) the velocity relative to the
+        wave and Ż = w_z the rate of immersion change of an upright section: f_i =
+        −Σ_j A'_ij w_z w_j with A' = dA/dZ at the table's immersion, while A'_33 w_z > 0
+        (the added mass grows); −∂f_i/∂w_j = A'_ij w_z + δ_j3 Σ_k A'_ik w_k.
+        """
+        entries = self._entry.get(es.kind)
+        if not entries:
+            return None
+        hydro = terms.hydro
+        lay = es.layout
+        assert hydro.table_z is not None and hydro.sub_frame is not None
+        w = self._memory_velocity(es, state, hydro)
+        f_sub = np.zeros((lay.n_sub, 3))
+        d_sub = np.zeros((lay.n_sub, 3, 3))
+        for sub_mask, table in entries:
+            z = np.nan_to_num(hydro.table_z[sub_mask], nan=np.inf)
+            c = table.derivative(np.where(np.isfinite(z), z, table.z_rel[-1] + 1.0))  # type: ignore[attr-defined]
+            slope = np.zeros((z.size, 3, 3))
+            slope[:, 0, 0] = c.a22
+            slope[:, 1, 1] = c.a33
+            slope[:, 2, 2] = c.a44
+            slope[:, 0, 2] = slope[:, 2, 0] = c.a24
+            ww = w[sub_mask]
+            rate = ww[:, 1]
+            entering = (slope[:, 1, 1] * rate > 0.0) & np.isfinite(z)  # dA33/dt > 0
+            slope[~entering] = 0.0
+            f = -np.einsum("sij,sj->si", slope, ww) * rate[:, None]
+            d = slope * rate[:, None, None]
+            d[:, :, 1] += np.einsum("sij,sj->si", slope, ww)
+            f_sub[sub_mask] = f
+            d_sub[sub_mask] = d
+        q = np.einsum("sij,skj->sik", terms.frame[lay.element], hydro.sub_frame)[:, 1:, 1:]
+        f4 = np.zeros((lay.n_sub, 4))
+        f4[:, 1:3] = np.einsum("sij,sj->si", q, f_sub[:, :2])
+        f4[:, 3] = f_sub[:, 2] if es.kind == "beam" else 0.0
+        terms.load[:] += lay.integrate_vector(f4)
+        hydro.entry_force = np.einsum("sji,sj->si", hydro.sub_frame[:, 1:], f_sub[:, :2])
+        if not tangent:
+            return None
+        d4 = np.zeros((lay.n_sub, 4, 4))
+        d4[:, 1:3, 1:3] = q @ d_sub[:, :2, :2] @ q.transpose(0, 2, 1)
+        d4[:, 1:3, 3] = np.einsum("sij,sj->si", q, d_sub[:, :2, 2])
+        d4[:, 3, 1:3] = np.einsum("sij,sj->si", q, d_sub[:, 2, :2])
+        d4[:, 3, 3] = d_sub[:, 2, 2]
+        return lay.integrate_linear_tangent(d4)
 
     # ------------------------------------------------------------------ radiation memory
     def start_dynamic(self, state: State, t: float) -> None:
@@ -306,7 +378,18 @@ class HydroCoupling:
             states = self._memory.get(es.kind)
             if not states or es.kind not in self.last:
                 continue
-            w_all = self._memory_velocity(es, state, self.last[es.kind])
+            hydro = self.last[es.kind]
+            if all(m.compiled for m in states):
+                from floatline.coupling._memory_kernel import relative_velocity
+
+                for m in states:
+                    w = np.empty((m.n, 3))
+                    relative_velocity(state.velocity, es.connectivity, es.layout.element,
+                                      es.layout.xi, m.rows, hydro.sub_frame,
+                                      hydro.wave_velocity, es.kind == "beam", w)
+                    m.commit(w, t)
+                continue
+            w_all = self._memory_velocity(es, state, hydro)
             for m in states:
                 m.commit(w_all[m.index], t)
 
@@ -333,6 +416,8 @@ class HydroCoupling:
         states = self._memory.get(es.kind)
         if not states:
             return None
+        if all(m.compiled for m in states):
+            return self._compiled_memory_terms(es, state, t, terms, tangent, states)
         hydro = terms.hydro
         lay = es.layout
         w_all = self._memory_velocity(es, state, hydro)
@@ -360,6 +445,41 @@ class HydroCoupling:
         d4[:, 3, 1:3] = np.einsum("sij,sj->si", q, d_sub[:, 2, :2])
         d4[:, 3, 3] = d_sub[:, 2, 2]
         return lay.integrate_linear_tangent(d4)
+
+    def _compiled_memory_terms(self, es: _ElementSet, state: State, t: float,
+                               terms: ElementTerms, tangent: bool,
+                               states: list[MemoryStates]) -> FloatArray | None:
+        """:meth:`_memory_terms` by the compiled kernels of
+        :mod:`floatline.coupling._memory_kernel` (the numpy lines stay the reference)."""
+        from floatline.coupling._memory_kernel import integrate_memory, relative_velocity
+
+        hydro = terms.hydro
+        lay = es.layout
+        assert hydro.table_z is not None
+        sub_frame = np.ascontiguousarray(hydro.sub_frame)
+        wave = np.ascontiguousarray(hydro.wave_velocity)
+        frame = np.ascontiguousarray(terms.frame)
+        d = terms.load.shape[1]
+        tangent_out = np.zeros((es.n_el if tangent else 1, d, d))
+        force_global = np.zeros((lay.n_sub, 3))
+        beam = es.kind == "beam"
+        for m in states:
+            w = np.empty((m.n, 3))
+            relative_velocity(state.velocity, es.connectivity, lay.element, lay.xi, m.rows,
+                              sub_frame, wave, beam, w)
+            f, dd = m.force(hydro.table_z[m.rows], w, t)
+            integrate_memory(f, dd, m.rows, lay.element, lay.xi, sub_frame, frame,
+                             self._vector_shape(es), beam, tangent, terms.load, tangent_out,
+                             force_global)
+        hydro.memory_force = force_global
+        return tangent_out if tangent else None
+
+    def _vector_shape(self, es: _ElementSet) -> FloatArray:
+        cached = self._contiguous_shapes.get(es.kind)
+        if cached is None:
+            cached = np.ascontiguousarray(es.layout.vector_shape)
+            self._contiguous_shapes[es.kind] = cached
+        return cached
 
     # ------------------------------------------------------------------ geometry
     def _round_mask(self, es: _ElementSet) -> NDArray[np.bool_] | None:
@@ -511,10 +631,11 @@ class HydroCoupling:
             out["end_pressure"] = end_force[:, None] * frame[:, 0]
             out["radiation"] = self._radiation_resultant(es, state, sub_frame, added_mass,
                                                          potential_damping)
-            memory = self.last[es.kind].memory_force if es.kind in self.last else None
-            if memory is not None:
-                out["radiation"] = out["radiation"] + np.asarray(
-                    lay.summation @ (memory * dx0))
+            last = self.last.get(es.kind)
+            for extra in ((last.memory_force, last.entry_force) if last is not None else ()):
+                if extra is not None:
+                    out["radiation"] = out["radiation"] + np.asarray(
+                        lay.summation @ (extra * dx0))
             return out
 
         return resultants
@@ -560,6 +681,10 @@ class HydroCoupling:
                      else self._numpy_terms(es, state, t))
             self.last[es.kind] = terms.hydro
             memory_tangent = self._memory_terms(es, state, t, terms, tangent)
+            entry_tangent = self._entry_terms(es, state, terms, tangent)
+            if entry_tangent is not None:
+                memory_tangent = (entry_tangent if memory_tangent is None
+                                  else memory_tangent + entry_tangent)
             frame, n_el = terms.frame, es.n_el
             d = terms.load.shape[1]
             # S in global axes: T^T on every 3-block of the element vector
@@ -636,7 +761,8 @@ class HydroCoupling:
             es, state, frame, sub_frame, terms, out["end_force"], out["m4"], out["b4"]),
             sub_frame=sub_frame, table_z=out["table_z"],
             wave_velocity=np.einsum("sij,sj->si", sub_frame, out["wave_velocity"]))
-        if plan.use_table:
+        # the memory's tables have no potential damping (B = 0): none to assemble
+        if plan.use_table and not isinstance(plan.props.radiation, MemoryRadiation):
             return ElementTerms(load, out["stacked"], k_z_global, frame, hydro,
                                 ("mass", "drag_tangent", "damping"))
         return ElementTerms(load, out["stacked"][:2], k_z_global, frame, hydro,

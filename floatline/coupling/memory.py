@@ -27,6 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
+from floatline.coupling.compiled import compiled_hook_enabled
 from floatline.hydro2d.memory import RadiationMemory, recursion_weights
 
 FloatArray = NDArray[np.float64]
@@ -52,11 +53,19 @@ class MemoryStates:
         self.axisymmetric = axisymmetric
         n = n_sub if isinstance(index, slice) else int(np.count_nonzero(index))
         self.n = n
+        #: the sub-elements' numbers in the set, in the order of the states' rows
+        self.rows = (np.arange(n_sub, dtype=np.int64) if isinstance(index, slice)
+                     else np.flatnonzero(index).astype(np.int64))
         self.poles = memory.poles
         self.states = np.zeros((n, 3, self.poles.size), dtype=complex)
         self.velocity: FloatArray | None = None  # w at the committed time
         self.time: float | None = None  # the committed time; None: no dynamic run yet
         self._weights: tuple[float, tuple[ComplexArray, ComplexArray, ComplexArray]] | None = None
+        #: the compiled kernel (floatline.coupling._memory_kernel), unless numba is missing
+        #: or FLOATLINE_COMPILED_HOOK=0; the numpy lines below stay the reference
+        self.compiled = compiled_hook_enabled()
+        self._cubics = np.ascontiguousarray(memory.residue_cubics)
+        self._zeros = np.zeros(self.poles.size, dtype=complex)
 
     # ------------------------------------------------------------------ the run
     def start(self, t: float) -> None:
@@ -93,6 +102,8 @@ class MemoryStates:
             return np.zeros((n, 3)), np.zeros((n, 3, 3))
         if self.velocity is None and t <= self.time:
             self.velocity = np.array(w, dtype=float)  # the run's first evaluation
+        if self.compiled:
+            return self._compiled_force(z_table, w, t)
         states = self.advanced(w, t)
         r = self.memory.residues_at(z_table)  # (n, 4, n_p): 22, 33, 44, 24
         if self.axisymmetric:
@@ -112,6 +123,27 @@ class MemoryStates:
             d[:, 2, 2] = ra[:, 2]
             d[:, 0, 2] = ra[:, 3]
             d[:, 2, 0] = ra[:, 3]
+        return f, d
+
+    def _compiled_force(self, z_table: FloatArray, w: FloatArray, t: float
+                        ) -> tuple[FloatArray, FloatArray]:
+        """:meth:`force` by :func:`floatline.coupling._memory_kernel.memory_force`."""
+        from floatline.coupling._memory_kernel import memory_force
+
+        assert self.time is not None
+        h = t - self.time
+        if h < -1e-12 * max(1.0, abs(t)):
+            raise ValueError(f"memory evaluated at t = {t!r} s before its last accepted time "
+                             f"{self.time!r} s")
+        w = np.ascontiguousarray(w, dtype=float)
+        w_c = w if self.velocity is None else self.velocity
+        advance = h > 0.0
+        e, beta, alpha = self.weights(h) if advance else (self._zeros,) * 3
+        f = np.empty((self.n, 3))
+        d = np.empty((self.n, 3, 3))
+        memory_force(np.ascontiguousarray(z_table, dtype=float), self.memory.z_rel,
+                     self._cubics, self.states, w_c, w, e, beta, alpha, advance,
+                     not self.axisymmetric, f, d)
         return f, d
 
     def commit(self, w: FloatArray, t: float) -> None:

@@ -261,8 +261,8 @@ class SubElementLayout:
         for q in range(rows):
             linear[:, q, q] = 1.0 - self.xi
             linear[:, q, half + q] = self.xi
-        per_sub = np.einsum("sra,srq,sqb->sab", self.vector_shape[:, :rows, :],
-                            t[:, :rows, :rows], linear)
+        per_sub = self.vector_shape[:, :rows, :].transpose(0, 2, 1) @ (
+            t[:, :rows, :rows] @ linear)
         per_el = self.summation @ per_sub.reshape(self.n_sub, d * d)
         return np.asarray(per_el).reshape(-1, d, d)
 

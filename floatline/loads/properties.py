@@ -207,6 +207,13 @@ class HydroProperties:
         buoyancy centre (through the centre of a circle). "buoyancy_centre": every transverse
         force through the buoyancy centre, r_B × (f^FK + f^S + f^D), as the theory document
         of the floating element writes it (docs/loads.md compares the two).
+    water_entry : {"off", "von_karman", "momentum"}
+        The water-entry (slamming) force of momentum theory, −(dA/dZ_rel) Ż_rel w on the
+        velocity w relative to the wave, while the immersion grows (von Kármán 1929;
+        :mod:`floatline.hydro2d.entry`): with von Kármán's flat plate of the water line
+        (heave), or with the infinite-frequency added mass of the wetted section (all
+        modes). Off by default, as in the theory of the floating element, which leaves the
+        term out.
     """
 
     section: Section
@@ -217,11 +224,17 @@ class HydroProperties:
     rho: float = DEFAULTS.water_density
     gravity: float = DEFAULTS.gravity
     moments: str = "pressure"
+    water_entry: str = "off"
 
     def __post_init__(self) -> None:
         if self.moments not in ("pressure", "buoyancy_centre"):
             raise ValueError(
                 f"moments = {self.moments!r}: expected 'pressure' or 'buoyancy_centre'"
+            )
+        if self.water_entry not in ("off", "von_karman", "momentum"):
+            raise ValueError(
+                f"water_entry = {self.water_entry!r}: expected 'off', 'von_karman' or "
+                "'momentum'"
             )
         for name in ("cd_y", "cd_z", "cd_x"):
             value = getattr(self, name)

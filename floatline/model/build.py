@@ -292,7 +292,8 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
             radiation = ConstantAddedMass(h.cm_y, h.cm_z, env.water_density)
         type_index[name] = len(props)
         props.append(HydroProperties(shape, radiation, h.cd_y, h.cd_z, h.cd_x,
-                                     env.water_density, env.gravity, moments=h.moments))
+                                     env.water_density, env.gravity, moments=h.moments,
+                                     water_entry=h.water_entry))
         if sea.components is not None:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")

@@ -52,11 +52,12 @@ def _section(kind: str) -> tuple[object, float, float]:
     return Rectangle(2.0, 1.0), mass, mass * (2.0**2 + 1.0**2) / 12
 
 
-#: A sway spring on every section [N/m per m]. With memory the slow sway of the mean wave
-#: drift force is undamped (B22 → 0 as ω → 0, where a one-frequency model damps it with
-#: B22 of the wave frequency); a free line drifts sideways by centimetres in a few periods,
-#: and the wave's phase moves with it (k Δy = 0.2 rad at T = 1.2 s). The spring holds it
-#: (sway period 14-25 s) and is in the frequency-domain reference too.
+#: A sway spring on every section [N/m per m]. With memory a slow sway is all but undamped
+#: (B22 ∝ ω³ as ω → 0, where a one-frequency model damps it with B22 of the wave
+#: frequency): a free line wanders sideways by millimetres under the mean wave force, and
+#: the wave's phase at it moves with it (k Δy = 0.014 rad for 5 mm at T = 1.2 s). The
+#: spring holds it (sway period about 20 s for the circle, 60 s for the box) and is in the
+#: frequency-domain reference too.
 SWAY_SPRING = 20.0
 
 

@@ -112,10 +112,13 @@ def test_fit_reproduces_direct_solves_between_its_samples(which: str, circle, bo
 
 
 def test_fit_error_is_small_at_floating_immersions(circle, box) -> None:
+    # 1 %: the largest misfit, 0.85 % of the peak, is the heave added mass at the band's
+    # lowest frequency, where the data's ln(1/ω) growth meets the constant continuation
+    # below the band; elsewhere it is below 0.3 %
     for memory, height in ((circle, 0.5), (box, 1.0)):
         z = memory.z_rel
         floating = (z > -0.4 * height) & (z < 0.45 * height)
-        assert np.max(memory.fit_error[floating, :2]) < 5e-3
+        assert np.max(memory.fit_error[floating, :2]) < 1e-2
 
 
 def test_kernel_is_the_cosine_transform_of_the_damping(circle) -> None:
@@ -143,3 +146,80 @@ def test_recursion_is_exact_for_a_linear_velocity() -> None:
             exact = np.exp(p * h) * i0 + re + 1j * im
             got = ek * i0 + bk * w0 + ak * w1
             assert abs(got - exact) < 1e-10 * max(1.0, abs(exact)), (p, h)
+
+
+def _largest_growth_rate(memory: RadiationMemory, section, z: float, roll: bool) -> float:
+    """max Re λ of a section on springs with the memory: M q̈ + Σ 2 Re(r I) + C q = 0,
+    İ_k = p_k I_k + q̇, with M the section's mass (ρ A_S, floating at z) plus A∞, C the
+    water plane in heave, a sway spring of period 30 s, the roll stiffness (its magnitude)."""
+    imm = section.immersion(z)
+    area = float(imm.area)
+    mass = RHO * area
+    a_inf = memory.infinite_at(z)  # 22, 33, 44, 24
+    n = 3 if roll else 2
+    m_mat = np.diag([mass + a_inf[0], mass + a_inf[1], mass * 0.2 + a_inf[2]])[:n, :n]
+    if roll:
+        m_mat[0, 2] = m_mat[2, 0] = a_inf[3]
+    c_mat = np.diag([(mass + a_inf[0]) * (2 * math.pi / 30.0) ** 2,
+                     RHO * G * float(imm.waterline),
+                     RHO * G * max(abs(float(imm.roll_stiffness)), 1e-3)])[:n, :n]
+    r = memory.residues_at(z)  # (4, n_p)
+    poles = memory.poles
+    n_p = poles.size
+    # which residue couples force row i to velocity j: 22, 33, 44, 24
+    pair = {(0, 0): 0, (1, 1): 1, (2, 2): 2, (0, 2): 3, (2, 0): 3}
+    size = 2 * n + 2 * n * n_p  # q, q̇, I_jk and their conjugates
+    sys_mat = np.zeros((size, size), dtype=complex)
+    m_inv = np.linalg.inv(m_mat)
+    sys_mat[:n, n:2 * n] = np.eye(n)
+    sys_mat[n:2 * n, :n] = -m_inv @ c_mat
+    base = 2 * n
+    for j in range(n):
+        for k in range(n_p):
+            for conj, offset in ((False, 0), (True, n * n_p)):
+                col = base + offset + j * n_p + k
+                sys_mat[col, n + j] = 1.0
+                sys_mat[col, col] = np.conj(poles[k]) if conj else poles[k]
+                for i in range(n):
+                    m_idx = pair.get((i, j))
+                    if m_idx is None:
+                        continue
+                    coef = np.conj(r[m_idx, k]) if conj else r[m_idx, k]
+                    sys_mat[n:2 * n, col] -= m_inv[:, i] * coef
+    return float(np.max(np.linalg.eigvals(sys_mat).real))
+
+
+@pytest.mark.parametrize("which", ["circle", "box"])
+def test_memory_of_every_floating_immersion_is_stable(which: str, circle, box) -> None:
+    # A section on springs with the fitted memory decays at every knot of its floating range
+    # (the radiation is passive: the fit holds Re K̂ ≥ 0 for the diagonal modes over
+    # 1e-3 … 100 × its band; before that constraint a freely floating circle's sway grew
+    # at +0.04 to +0.09 /s)
+    memory = circle if which == "circle" else box
+    section = Circle(0.5) if which == "circle" else Rectangle(2.0, 1.0)
+    height = section.height
+    for z in memory.z_rel[(memory.z_rel > -0.45 * height) & (memory.z_rel < 0.45 * height)]:
+        rate = _largest_growth_rate(memory, section, float(z), roll=which == "box")
+        # the sway on its 30 s spring is all but undamped (B22 ∝ ω³ there): up to +6e-6 /s
+        # (an e-folding time of two days) from the constraint's 1e-4 slack between its
+        # frequencies; 1e-4 /s bounds that, a thousandth of the unconstrained growth
+        assert rate < 1e-4, (z, rate)
+
+
+@pytest.mark.parametrize("which", ["circle", "box"])
+def test_fit_is_passive_and_vanishes_at_zero_frequency(which: str, circle, box) -> None:
+    # Re K̂ = B_ii ≥ 0 from 1e-4 to 300 times the band's ends (to 0.2 % of the peak B
+    # between the constrained frequencies) and K̂(0) = ∫K dτ within 2 % of the peak B (1.7 %
+    # found, in heave at the deeper floating immersions; sway's is 1e-4): a steady velocity
+    # (a current, a drift) feels next to no radiation damping
+    memory = circle if which == "circle" else box
+    height = 0.5 if which == "circle" else 1.0
+    knots = np.flatnonzero((memory.z_rel > -0.45 * height) & (memory.z_rel < 0.45 * height))
+    w = np.geomspace(1e-4 * memory.omega[0], 300 * memory.omega[-1], 1500)
+    modes = 2 if which == "circle" else 3
+    for iz in knots:
+        zk = memory.z_rel[iz]
+        k = memory.transfer(float(zk), w)
+        peak = np.max(np.abs(memory.data.values[:, iz, 4:4 + modes]), axis=0)
+        assert np.all(np.min(k[:, :modes].real, axis=0) > -2e-3 * peak), zk
+        assert np.all(np.abs(memory.transfer(float(zk), 0.0)[:modes]) < 2e-2 * peak), zk

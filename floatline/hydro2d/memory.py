@@ -23,13 +23,18 @@ Here, for every Z_rel knot of an immersion table:
 
       K̂(s) ≈ Σ_k [ r_k / (s − p_k) + r̄_k / (s − p̄_k) ],   K(τ) = Σ_k 2 Re(r_k e^{p_k τ}),
 
-  the poles p_k = |p_k| (−ζ + i√(1 − ζ²)) log-spaced in |p_k| from half the lowest to twice
-  the highest fitted frequency, the residues r_k by linear least squares on the real and
+  the poles p_k = |p_k| (−ζ + i√(1 − ζ²)) log-spaced in |p_k| from a fifth of the lowest to
+  twice the highest fitted frequency, the residues r_k by least squares on the real and
   imaginary parts (columns scaled to unit norm, a ridge of 1e-9 against cancelling
-  residues). Above the fitted band the fit continues as the rational function does: B → 0
-  and A → A∞ like 1/ω², the high-frequency tail of a body with a smooth hull; below it K̂
-  tends to a constant, where the 2D heave added mass really grows like ln(1/ω) (the band
-  starts at ξ = 0.002, periods far beyond the sea's for any section of a floating line);
+  residues) with the section's radiation passive: Re K̂(iω) = B_ii(ω) ≥ 0 at 800
+  frequencies from a thousandth of the band's start to a hundred times its end, for the
+  diagonal modes (least squares with linear inequality constraints, Lawson & Hanson 1974).
+  Unconstrained, the fit was free to give negative damping outside the band, and a freely
+  floating section's sway grew. Below the band the data are continued with B linear to
+  zero and A constant (8 samples from a third to a fiftieth of the band's start), so that
+  K̂(0) ≈ 0; there the 2D heave added mass really grows like ln(1/ω), at periods far beyond
+  the sea's for any section of a floating line (the band starts at ξ = 0.002). Above the
+  band the rational function continues with B → 0 and A → A∞ like 1/ω²;
 * the residues are interpolated in Z_rel between the knots by cubic Hermite pieces (the
   poles do not depend
   on Z_rel), so the memory's states do not depend on the immersion at all: per sub-element
@@ -65,6 +70,9 @@ _B_COLUMN = (4, 5, 6, 7)
 
 #: Default band of the fit in ξ = ω² a / g, frequencies, poles and their damping ratio.
 XI_RANGE = (0.002, 12.0)
+#: The lowest pole and the lowest continuation sample, as fractions of the band's start.
+LOWEST_POLE = 0.2
+LOW_CONTINUATION = 0.02
 N_FREQUENCIES = 64
 N_POLES = 24
 POLE_DAMPING = 0.5
@@ -98,6 +106,59 @@ def fit_residues(omega: FloatArray, transfer: ComplexArray, poles: ComplexArray,
     n_p = poles.size
     residues = (x[:n_p] + 1j * x[n_p:]).T
     fitted = (phi @ x).T
+    return residues, fitted
+
+
+def _least_squares_inequality(e: FloatArray, f: FloatArray, g: FloatArray,
+                              h: FloatArray) -> FloatArray:
+    """min ‖E x − f‖ subject to G x ≥ h, E of full column rank (Lawson & Hanson 1974,
+    ch. 23: the problem turned to least distance, solved by non-negative least squares)."""
+    from scipy.optimize import nnls
+
+    u, sv, vt = np.linalg.svd(e, full_matrices=False)
+    gt = (g @ vt.T) / sv  # G V S⁻¹
+    ft = u.T @ f
+    ht = h - gt @ ft
+    n = gt.shape[1]
+    ep = np.vstack([gt.T, ht[None, :]])
+    fp = np.zeros(n + 1)
+    fp[-1] = 1.0
+    coef, _ = nnls(ep, fp, maxiter=20 * ep.shape[1])
+    r = ep @ coef - fp
+    if abs(r[-1]) < 1e-14:  # pragma: no cover - G x >= 0 always has x = 0
+        raise RuntimeError("the passivity constraints of the memory fit are incompatible")
+    z = -r[:n] / r[-1]
+    return np.asarray(vt.T @ ((z + ft) / sv))
+
+
+def fit_passive_residues(omega: FloatArray, transfer: ComplexArray, poles: ComplexArray,
+                         check: FloatArray, passive: NDArray[np.bool_],
+                         ridge: float = RIDGE) -> tuple[ComplexArray, ComplexArray]:
+    """As :func:`fit_residues`, with Re K̂(iω) ≥ 0 at the frequencies ``check`` for the rows
+    where ``passive`` (the diagonal modes: a section's radiation absorbs energy at every
+    frequency, B_ii ≥ 0); least squares with linear inequality constraints."""
+    phi = _basis(omega, poles)
+    mat = np.vstack([phi.real, phi.imag])
+    cols = np.linalg.norm(mat, axis=0)
+    n_x = mat.shape[1]
+    e = np.vstack([mat / cols, math.sqrt(ridge) * np.eye(n_x)])
+    g = _basis(check, poles).real / cols
+    n_p = poles.size
+    residues = np.zeros((transfer.shape[0], n_p), dtype=complex)
+    for row in range(transfer.shape[0]):
+        scale = float(np.max(np.abs(transfer[row])))
+        if scale == 0.0:
+            continue
+        f = np.concatenate([transfer[row].real, transfer[row].imag, np.zeros(n_x)]) / scale
+        if passive[row]:
+            x = _least_squares_inequality(e, f, g, np.zeros(check.size))
+        else:
+            x = np.linalg.lstsq(e, f, rcond=None)[0]
+        x = x / cols * scale
+        residues[row] = x[:n_p] + 1j * x[n_p:]
+    fitted = np.sum(residues[:, None, :] / (1j * omega[None, :, None] - poles)
+                    + np.conj(residues)[:, None, :]
+                    / (1j * omega[None, :, None] - np.conj(poles)), axis=-1)
     return residues, fitted
 
 
@@ -175,15 +236,24 @@ class RadiationMemory:
         for iz, zk in enumerate(z):
             c = infinite_frequency_coefficients(outline, float(zk), rho, n_segments)
             infinite[iz] = [float(getattr(c, "a" + m)) for m in MODES]
-        mags = np.geomspace(0.5 * omega[0], 2.0 * omega[-1], int(n_poles))
+        mags = np.geomspace(LOWEST_POLE * omega[0], 2.0 * omega[-1], int(n_poles))
         poles = mags * (-pole_damping + 1j * math.sqrt(1.0 - pole_damping**2))
         a_w = data.values[:, :, list(_A_COLUMN)]  # (n_w, n_z, 4)
         b_w = data.values[:, :, list(_B_COLUMN)]
         transfer = b_w + 1j * omega[:, None, None] * (a_w - infinite[None])
-        rows = np.moveaxis(transfer, 0, -1).reshape(-1, omega.size)  # (n_z·4, n_w)
-        residues, fitted = fit_residues(omega, rows, poles)
+        # below the band: B linear to zero at ω = 0, A kept at its value at the band's start
+        # (the 2D heave added mass grows like ln(1/ω) there, sway's tends to a constant);
+        # without these the fit is free below the band and can give negative damping there
+        low = omega[0] * np.geomspace(LOW_CONTINUATION, 1.0 / 3.0, 8)
+        below = (b_w[0][None] * (low / omega[0])[:, None, None]
+                 + 1j * low[:, None, None] * (a_w[0] - infinite)[None])
+        w_fit = np.concatenate([low, omega])
+        rows = np.moveaxis(np.concatenate([below, transfer]), 0, -1).reshape(-1, w_fit.size)
+        check = omega[0] * np.geomspace(1e-3, 100.0 * omega[-1] / omega[0], 800)
+        passive = np.tile(np.array([True, True, True, False]), z.size)  # 22, 33, 44; not 24
+        residues, fitted = fit_passive_residues(w_fit, rows, poles, check, passive)
         residues = residues.reshape(z.size, 4, -1)
-        fitted = fitted.reshape(z.size, 4, -1)
+        fitted = fitted.reshape(z.size, 4, -1)[:, :, low.size:]
         error = _fit_error(omega, a_w, b_w, infinite, fitted)
         return cls(z, omega, infinite, poles, residues, error, data)
 
@@ -207,8 +277,8 @@ class RadiationMemory:
         return pieces[0] + 1j * pieces[1]
 
     def residues_at(self, z_rel: ArrayLike) -> ComplexArray:
-        """r_k of every mode at ``z_rel`` (…, 4, n_p), PCHIP between the knots; zero dry,
-        the deepest knot's below the grid."""
+        """r_k of every mode at ``z_rel`` (…, 4, n_p), cubic Hermite between the knots; zero
+        dry (and for NaN), the deepest knot's below the grid."""
         z = np.asarray(z_rel, dtype=float)
         x = self.z_rel
         flat = np.clip(z.reshape(-1), x[0], x[-1])
@@ -216,7 +286,7 @@ class RadiationMemory:
         t = ((flat - x[i]) / (x[i + 1] - x[i]))[:, None, None]
         c = self.residue_cubics[i]
         r = c[:, 0] + t * (c[:, 1] + t * (c[:, 2] + t * c[:, 3]))
-        r[z.reshape(-1) >= x[-1]] = 0.0
+        r[~(z.reshape(-1) < x[-1])] = 0.0  # dry, or NaN (no section): no memory
         return r.reshape(z.shape + self.residues.shape[1:])
 
     def infinite_at(self, z_rel: ArrayLike) -> FloatArray:

@@ -1,6 +1,6 @@
 """2D added mass and damping: building Frank close-fit tables over immersion.
 
-Target (issue 5): one table of 41 immersions x 1 frequency with 40 segments in under 1 s.
+Target: one table of 64 immersions x 1 frequency (the default grid) with 40 segments in under 1 s.
 """
 
 from __future__ import annotations
@@ -11,15 +11,15 @@ from benchmarks.registry import benchmark
 from floatline.hydro2d import ImmersionTable
 from floatline.sections import Circle, Rectangle
 
-N_IMMERSIONS = 41
+N_IMMERSIONS = 64
 
 
 @benchmark(
-    "hydro2d_table_circle_41x1",
+    "hydro2d_table_circle_64x1",
     repeat=5,
     items=N_IMMERSIONS,
     unit="immersions",
-    note="target < 1 s: 41 immersions x 1 frequency, 40 segments, lid on",
+    note="target < 1 s: 64 immersions x 1 frequency, 40 segments, lid on",
 )
 def table_circle():
     section = Circle(0.8)
@@ -32,11 +32,11 @@ def table_circle():
 
 
 @benchmark(
-    "hydro2d_table_rectangle_41x1",
+    "hydro2d_table_rectangle_64x1",
     repeat=5,
     items=N_IMMERSIONS,
     unit="immersions",
-    note="target < 1 s: B/T = 2 pontoon, 41 immersions x 1 frequency, 40 segments",
+    note="target < 1 s: B/T = 2 pontoon, 64 immersions x 1 frequency, 40 segments",
 )
 def table_rectangle():
     section = Rectangle(2.0, 1.0)

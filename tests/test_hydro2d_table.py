@@ -28,7 +28,7 @@ def circle_table() -> ImmersionTable:
 
 def test_grid_runs_from_deep_through_the_transitions_to_dry(circle_table) -> None:
     z = circle_table.z_rel
-    assert len(z) == 41 and np.all(np.diff(z) > 0)
+    assert len(z) == 64 and np.all(np.diff(z) > 0)  # the default grid
     assert z[-1] == pytest.approx(R)  # dry at Z_rel = −z_min
     assert circle_table.z_submerged == pytest.approx(-R)
     # deep end: the top at least 10 R below the surface (free-surface effects < 1 %)
@@ -178,3 +178,25 @@ def test_interpolant_is_scipys_pchip(circle_table) -> None:
     dgot = circle_table.derivative(z[1:-1]).stack()
     np.testing.assert_allclose(dgot, ref(z[1:-1], 1), rtol=1e-7,
                                atol=1e-7 * np.abs(ref(z, 1)).max())
+
+
+def test_table_follows_direct_solves_next_to_the_submergence_transition(tmp_path) -> None:
+    # The graded grid and the extra segments near the transition: at KR = 1, from 1.2 R to
+    # 0.9 R below the centre (the top 0.2 R under water to 0.1 R above it, the bridged band
+    # ±0.01 R left out), the table within 0.005 ρπR² (damping: ρπR²ω) of direct solves at
+    # 320 segments; 0.0035 found. On the former grid a33 at −1.05 R was 0.12 ρπR² off.
+    import math
+
+    radius = 0.25
+    section = Circle(2 * radius)
+    omega = math.sqrt(9.80665 / radius)
+    table = ImmersionTable.build(section, omega, cache_dir=tmp_path)
+    scale = 1025.0 * math.pi * radius**2
+    for zr in (-1.2, -1.1, -1.07, -1.05, -1.03, -1.015, -0.985, -0.97, -0.95, -0.93, -0.9):
+        direct = frank_coefficients(section, zr * radius, omega, n_segments=320)
+        got = table(zr * radius)
+        for name in ("a22", "a33"):
+            assert abs(float(getattr(got, name)) - float(getattr(direct, name))) < 5e-3 * scale
+        for name in ("b22", "b33"):
+            diff = float(getattr(got, name)) - float(getattr(direct, name))
+            assert abs(diff) < 5e-3 * scale * omega, (zr, name)

@@ -216,7 +216,7 @@ def table() -> None:
         axes[0].plot(knots / radius, ck.a33 / full, ".", color=color, ms=4)
         axes[1].plot(knots / radius, ck.b33 / (full * w), ".", color=color, ms=4)
     for ax in axes:
-        ax.axvspan(-1.1, -0.9, color="0.92")
+        ax.axvspan(-1.01, -0.99, color="0.92")
         ax.axvline(-1.0, color="0.6", lw=0.8)
         ax.axvline(1.0, color="0.6", lw=0.8)
         ax.set_xlabel("Z_rel / R")
@@ -224,7 +224,7 @@ def table() -> None:
         ax.legend(fontsize=7)
     axes[0].set_ylabel("A/(ρπR²)")
     axes[1].set_ylabel("B/(ρωπR²)")
-    fig.suptitle(f"ImmersionTable of a circle D = {2 * radius} m: 41 knots x 3 frequencies "
+    fig.suptitle(f"ImmersionTable of a circle D = {2 * radius} m: {tab.z_rel.size} knots x 3 frequencies "
                  f"(built in {elapsed:.2f} s here); dots = knots, grey = bridged band")
     fig.savefig(OUT / "table_circle.png", dpi=110)
     plt.close(fig)

@@ -73,7 +73,7 @@ def coefficients_command(
     ),
     gravity: Annotated[float, typer.Option(help="Gravity [m/s^2].")] = DEFAULTS.gravity,
     segments: Annotated[int, typer.Option(help="Segments on the immersed half contour.")] = 40,
-    immersions: Annotated[int, typer.Option(help="Knots in Z_rel, dry to deep.")] = 41,
+    immersions: Annotated[int, typer.Option(help="Knots in Z_rel, dry to deep.")] = 64,
     output: Annotated[
         Path, typer.Option("--output", "-o", help="Output prefix: writes .csv, .nc, .png.")
     ] = Path("coefficients"),

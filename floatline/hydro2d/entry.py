@@ -34,7 +34,7 @@ MODELS = ("von_karman", "momentum")
 
 
 def entry_added_mass(section: Any, model: str, rho: float, n_segments: int = 40,
-                     n_immersions: int = 41, k_min: float = 1.0) -> ImmersionTable:
+                     n_immersions: int = 161, k_min: float = 1.0) -> ImmersionTable:
     """A(Z_rel) of the water-entry force (module notes) as an :class:`ImmersionTable`
     (B = 0) on the knots of :func:`~floatline.hydro2d.table.immersion_grid`; ``k_min``
     [1/m] sets how deep that grid reaches (it does not matter here: the entry force acts

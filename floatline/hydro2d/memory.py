@@ -208,7 +208,7 @@ class RadiationMemory:
         rho: float = DEFAULTS.water_density,
         g: float = DEFAULTS.gravity,
         n_segments: int = 40,
-        n_immersions: int = 41,
+        n_immersions: int = 64,
         cache_dir: str | os.PathLike[str] | None = None,
         xi_range: tuple[float, float] = XI_RANGE,
         n_frequencies: int = N_FREQUENCIES,
@@ -229,8 +229,12 @@ class RadiationMemory:
         outline = _outline_of(section)
         a = 0.5 * max(2.0 * float(outline[:, 0].max()), float(np.ptp(outline[:, 1])))
         omega = np.sqrt(np.geomspace(lo, hi, int(n_frequencies)) * g / a)
+        # no extra segments near the submergence transition: there the coefficients swing
+        # with frequency faster than any fit of the whole band follows (the fit's error is
+        # stored), and 64 frequencies of them would cost five times the table
         data = ImmersionTable.build(section, omega, rho=rho, n_segments=n_segments,
-                                    n_immersions=n_immersions, cache_dir=cache_dir, g=g)
+                                    n_immersions=n_immersions, cache_dir=cache_dir, g=g,
+                                    transition_segments=1.0)
         z = data.z_rel
         infinite = np.zeros((z.size, 4))
         for iz, zk in enumerate(z):

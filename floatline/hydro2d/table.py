@@ -4,16 +4,17 @@ The load model needs A_ij(Z_rel) and B_ij(Z_rel) at the wave frequency for every
 sub-element at every Newton iteration, so they are precomputed once per section and
 frequency on a grid of Z_rel and interpolated:
 
-* the grid runs from dry (Z_rel = −z_min, all coefficients zero) through the partly
-  immersed range (cosine spacing, so both ends are resolved) to a depth where the free
+* the grid runs from dry (Z_rel = −z_min, all coefficients zero) to a depth where the free
   surface no longer matters (top of the section ``max(10 a, 2.5/K)`` below the surface,
   at most 50 a, with a the larger half-dimension; there e^{−2Kd} < 1 % and the image
-  term 2(a/2h)² < 0.5 %), graded geometrically;
-* the submergence transition itself is bridged: linear theory is singular where the
-  top of the section meets the surface (the gap flow over a just-submerged top makes the
-  damping grow without bound as the gap closes, and the just-piercing section has a
-  vanishing water line), so there are no knots within ``band·height`` (default 5 %) of
-  Z_rel = −z_max on either side and the interpolant joins the two branches smoothly;
+  term 2(a/2h)² < 0.5 %), with knots graded geometrically toward the submergence
+  transition Z_rel = −z_max from both sides (:func:`immersion_grid`);
+* the transition itself is bridged: where the top of the section meets the surface linear
+  theory has no limit (the coefficients stay bounded but oscillate in ln h, h the gap over a
+  just-submerged top or the freeboard of a just-piercing one, with a period ≈ 2π/√(2KR)
+  measured on a circle), so there are no knots within ``band·height`` (default 0.5 %) of
+  it and the interpolant joins the two sides; near it the solutions take up to four times
+  the segments (:func:`segments_at`);
 * between knots: PCHIP (C¹, no new extrema — an added mass that starts at zero when dry
   stays non-negative); in frequency likewise when several are given;
 * outside: dry gives zeros, deeper than the grid gives the deepest row.
@@ -26,6 +27,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 import os
 import tempfile
 from collections.abc import Sequence
@@ -54,10 +56,15 @@ from floatline.hydro2d.solver import (
 FloatArray = NDArray[np.float64]
 
 #: Bump when the numbers a table holds would change for the same inputs.
-METHOD_VERSION = "frank-closefit-1"
+METHOD_VERSION = "frank-closefit-2"
 
-#: Share of the grid points in the partly immersed range.
-PARTIAL_SHARE = 0.6
+#: The bridged half-width around the submergence transition (a fraction of the height),
+#: the growth of the knot spacing away from it, and how far the graded knots reach.
+BAND = 0.005
+RATIO = 1.3
+GRADED_SHARE = 0.3
+#: Share of the remaining knots on the dry side (the rest go to the deep end).
+DRY_SHARE = 0.7
 
 UNITS = {
     "a22": "kg/m", "a33": "kg/m", "a44": "kg m", "a24": "kg",
@@ -74,12 +81,20 @@ LONG_NAMES = {
 
 
 def immersion_grid(
-    outline: FloatArray, k_min: float, n_immersions: int, band: float = 0.05
+    outline: FloatArray, k_min: float, n_immersions: int, band: float = BAND,
+    ratio: float = RATIO,
 ) -> tuple[FloatArray, float]:
     """Z_rel knots (ascending: deepest first, dry last) [m] and the deep depth of the top [m].
 
-    ``band`` [-] is the half-width of the bridged band around the submergence transition,
-    as a fraction of the section height (see the module docstring).
+    Around the submergence transition Z_rel = −z_max the knots are geometric in the distance
+    h = |Z_rel + z_max| with ``ratio`` q, from ``band``·height (the bridged half-width) to
+    0.3·height, on both sides (m knots each: ⌈ln(0.3/band)/ln q⌉ + 1, fewer with a coarser
+    ratio when ``n_immersions`` is too small for them); of the rest, 70 % continue to dry
+    (clustered toward it, h = 0.3 + 0.7 sin(πv/2) of the height) and 30 % geometrically to
+    the deep end (the top of the section max(10 a, 2.5/K) below the surface, at most 50 a).
+    The coefficients oscillate in ln h near the transition with a period ≈ 2π/√(2KR)
+    (measured on the circle; the just-submerged gap and the just-piercing top alike), which
+    the geometric knots follow.
     """
     if int(n_immersions) != n_immersions or n_immersions < 8:
         raise ValueError(
@@ -88,20 +103,42 @@ def immersion_grid(
         )
     if not (0.0 < band < 0.25):
         raise ValueError(f"band = {band!r}: expected a fraction of the height in (0, 0.25)")
+    if not ratio > 1.0:
+        raise ValueError(f"ratio = {ratio!r}: expected > 1 (the growth of the knot spacing)")
+    n_immersions = int(n_immersions)
     z_min, z_max = float(outline[:, 1].min()), float(outline[:, 1].max())
     height = z_max - z_min
     a = 0.5 * max(2.0 * float(outline[:, 0].max()), height)
     gap = band * height
     depth = float(min(max(10.0 * a, 2.5 / k_min), 50.0 * a))
-    n_part = int(round(PARTIAL_SHARE * n_immersions))
-    n_deep = int(n_immersions) - n_part
-    u = 0.5 * (1.0 - np.cos(np.pi * np.linspace(0.0, 1.0, n_part)))
-    partial = (-z_max + gap) + u * (height - gap)  # freeboard `gap` .. dry (Z_rel = −z_min)
+    h_graded = max(GRADED_SHARE * height, 2.0 * gap)
+    m = max(2, int(math.ceil(math.log(h_graded / gap) / math.log(ratio))) + 1)
+    m = max(1, min(m, (n_immersions - 4) // 2))  # leave two knots on each outer range
+    geometric = gap * (h_graded / gap) ** np.linspace(0.0, 1.0, m) if m > 1 else np.array([gap])
+    rest = n_immersions - 2 * m
+    n_dry = int(round(DRY_SHARE * rest))
+    n_deep = rest - n_dry
+    v = np.linspace(0.0, 1.0, n_dry + 1)[1:]
+    to_dry = h_graded + (height - h_graded) * np.sin(0.5 * np.pi * v)
+    w = np.linspace(0.0, 1.0, n_deep + 1)[1:]
+    to_deep = h_graded * (max(depth, 2.0 * h_graded) / h_graded) ** w
+    partial = -z_max + np.concatenate([geometric, to_dry])
     partial[-1] = -z_min  # exactly dry
-    c = 40.0  # geometric grading of the depths of the top below the surface
-    v = np.linspace(0.0, 1.0, n_deep)
-    deep = -z_max - gap - (depth - gap) * np.expm1(np.log1p(c) * v) / c
+    deep = -z_max - np.concatenate([geometric, to_deep])
     return np.concatenate([deep[::-1], partial]), depth
+
+
+def segments_at(z_rel: float, outline: FloatArray, n_segments: int,
+                most: float = 4.0) -> int:
+    """Segments of the Frank solution at one knot: ``n_segments`` away from the submergence
+    transition, up to four times as many within half the height of it,
+    n·clip(√(0.5/η), 1, ``most``) with η = |Z_rel + z_max|/height (the just-submerged gap and the
+    just-piercing top need them: within 0.05 R of the transition the circle's coefficients
+    at 40 segments were up to 3.8 % of ρπR² off those at 640, at 160 up to 0.4 %)."""
+    z_min, z_max = float(outline[:, 1].min()), float(outline[:, 1].max())
+    eta = abs(z_rel + z_max) / (z_max - z_min)
+    factor = min(most, max(1.0, math.sqrt(0.5 / max(eta, 1e-12))))
+    return int(round(n_segments * factor))
 
 
 def _cache_key(payload: dict[str, Any], outline: FloatArray) -> str:
@@ -140,11 +177,12 @@ class ImmersionTable:
         omega: float | Sequence[float] | FloatArray,
         rho: float = DEFAULTS.water_density,
         n_segments: int = 40,
-        n_immersions: int = 41,
+        n_immersions: int = 64,
         cache_dir: str | os.PathLike[str] | None = None,
         g: float = DEFAULTS.gravity,
         remove_irregular: bool = True,
-        band: float = 0.05,
+        band: float = BAND,
+        transition_segments: float = 4.0,
     ) -> ImmersionTable:
         """Compute (or load from ``cache_dir``) the table of a section.
 
@@ -158,7 +196,8 @@ class ImmersionTable:
         rho : float
             Water density [kg/m^3].
         n_segments : int
-            Segments on the immersed half contour at every immersion (>= 4).
+            Segments on the immersed half contour away from the submergence transition
+            (>= 4); up to four times as many near it (:func:`segments_at`).
         n_immersions : int
             Knots in Z_rel, including the dry one (>= 8).
         cache_dir : path or None
@@ -170,6 +209,9 @@ class ImmersionTable:
         band : float
             Half-width of the bridged band around the submergence transition, as a
             fraction of the section height [-].
+        transition_segments : float
+            At most this many times ``n_segments`` near the transition
+            (:func:`segments_at`; 1 for none).
         """
         outline = _outline_of(section)
         om = np.sort(_check_omega(omega))
@@ -193,6 +235,8 @@ class ImmersionTable:
             "n_immersions": int(n_immersions),
             "remove_irregular": bool(remove_irregular),
             "band": float(band),
+            "grid": f"graded-{RATIO:g}-{GRADED_SHARE:g}",
+            "transition_segments": float(transition_segments),
         }
         key = _cache_key(payload, outline)
         path = Path(cache_dir) / f"hydro2d-{key[:24]}.npz" if cache_dir is not None else None
@@ -205,7 +249,8 @@ class ImmersionTable:
             contour = wet_contour(outline, float(z))
             if contour.wetting is Wetting.DRY:
                 continue
-            geo = _rankine(discretise_contour(contour, n_segments, remove_irregular))
+            n_seg = segments_at(float(z), outline, n_segments, transition_segments)
+            geo = _rankine(discretise_contour(contour, n_seg, remove_irregular))
             for iw in range(len(om)):
                 sol = _solve(geo, float(om[iw]), float(k[iw]), rho)
                 values[iw, iz] = _symmetrised(sol.coefficients)

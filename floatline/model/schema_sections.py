@@ -135,7 +135,8 @@ class FrankSettings(Strict):
         40, description="Segments on the wetted contour [-]."
     )
     n_immersions: Annotated[Integer, Field(ge=8, le=401)] = Field(
-        41, description="Immersion levels in the table, from just touching to just submerged [-]."
+        64, description="Immersion levels in the table, from dry to deep, graded toward the "
+        "submergence transition [-]."
     )
     radiation: Literal["one_frequency", "memory"] = Field(
         "one_frequency",

@@ -159,3 +159,16 @@ def test_model_file_key(tmp_path) -> None:
     bad = text.replace(anchor, anchor + "      water_entry: wagner\n")
     with pytest.raises(ModelFileError, match="water_entry"):
         loads_model(bad, "hose.yaml")
+
+
+def test_no_entry_force_rising_in_the_lower_half_or_submerged() -> None:
+    # von Kármán's plate shrinks again below the centre (h > R): a circle rising there is
+    # leaving the water and gets no force; a submerged section going down gets none from
+    # the momentum model's A∞ (which keeps growing with depth)
+    structure, coupling = _coupling("von_karman")
+    for hr in (1.1, 1.5, 1.9):
+        assert _slamming(structure, coupling, hr * R, -2.0) == pytest.approx(0.0, abs=1e-9)
+        assert _slamming(structure, coupling, hr * R, 2.0) == pytest.approx(0.0, abs=1e-9)
+    structure, coupling = _coupling("momentum")
+    for hr in (2.02, 3.0, 4.0):
+        assert _slamming(structure, coupling, hr * R, 2.0) == pytest.approx(0.0, abs=1e-6)

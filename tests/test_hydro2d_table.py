@@ -67,10 +67,10 @@ def test_deepest_row_is_the_infinite_fluid_added_mass(circle_table) -> None:
 
 
 def test_interpolation_between_knots_follows_the_direct_solution(circle_table) -> None:
-    # Off-knot immersions (mid-way between knots, away from the bridged band): PCHIP on
-    # 41 knots within 3 % of each coefficient's range over the table. (Relative to the
-    # local value would be meaningless where B33 passes through its zero near Z_rel = −R/2
-    # and A22 changes sign.)
+    # Off-knot immersions (mid-way between knots, away from the transition's band and its
+    # graded knots, 0.1 R either side): PCHIP within 3 % of each coefficient's range.
+    # (Relative to the local value would be meaningless where B33 passes through its zero
+    # near Z_rel = −R/2 and A22 changes sign.)
     z = circle_table.z_rel
     mids = 0.5 * (z[1:] + z[:-1])
     band = 0.05 * 2 * R

@@ -224,8 +224,9 @@ def table() -> None:
         ax.legend(fontsize=7)
     axes[0].set_ylabel("A/(ρπR²)")
     axes[1].set_ylabel("B/(ρωπR²)")
-    fig.suptitle(f"ImmersionTable of a circle D = {2 * radius} m: {tab.z_rel.size} knots x 3 frequencies "
-                 f"(built in {elapsed:.2f} s here); dots = knots, grey = bridged band")
+    fig.suptitle(f"ImmersionTable of a circle D = {2 * radius} m: {tab.z_rel.size} knots x 3 "
+                 f"frequencies (built in {elapsed:.2f} s here); dots = knots, grey = bridged "
+                 "band")
     fig.savefig(OUT / "table_circle.png", dpi=110)
     plt.close(fig)
 

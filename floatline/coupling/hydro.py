@@ -313,8 +313,12 @@ class HydroCoupling:
 
         Per sub-element in its frame, w = (w_y, w_z, θ̇_x) the velocity relative to the
         wave and Ż = w_z the rate of immersion change of an upright section: f_i =
-        −Σ_j A'_ij w_z w_j with A' = dA/dZ at the table's immersion, while A'_33 w_z > 0
-        (the added mass grows); −∂f_i/∂w_j = A'_ij w_z + δ_j3 Σ_k A'_ik w_k.
+        −Σ_j A'_ij w_z w_j with A' = dA/dZ at the table's immersion, while the section goes
+        in (w_z < 0), pierces the surface, and A'_33 w_z > 0 (its added mass grows);
+        −∂f_i/∂w_j = A'_ij w_z + δ_j3 Σ_k A'_ik w_k (the tangent leaves out the term of
+        A'' through the immersion). The rate w_z is that of an upright section: the table is
+        entered at Z_rel/cos α for a section plane inclined by α to the vertical, whose rate
+        is w_z/cos²α, so an inclined section's force is low by cos²α.
         """
         entries = self._entry.get(es.kind)
         if not entries:
@@ -326,6 +330,7 @@ class HydroCoupling:
         f_sub = np.zeros((lay.n_sub, 3))
         d_sub = np.zeros((lay.n_sub, 3, 3))
         for sub_mask, table in entries:
+            z_submerged = float(table.z_submerged)  # type: ignore[attr-defined]
             z = np.nan_to_num(hydro.table_z[sub_mask], nan=np.inf)
             c = table.derivative(np.where(np.isfinite(z), z, table.z_rel[-1] + 1.0))  # type: ignore[attr-defined]
             slope = np.zeros((z.size, 3, 3))
@@ -335,7 +340,10 @@ class HydroCoupling:
             slope[:, 0, 2] = slope[:, 2, 0] = c.a24
             ww = w[sub_mask]
             rate = ww[:, 1]
-            entering = (slope[:, 1, 1] * rate > 0.0) & np.isfinite(z)  # dA33/dt > 0
+            # going in (Z_rel falling) while the section pierces the surface and its added
+            # mass grows; a submerged section (whose A∞ still grows with depth) gets none
+            entering = ((rate < 0.0) & (slope[:, 1, 1] * rate > 0.0) & np.isfinite(z)
+                        & (z > z_submerged))
             slope[~entering] = 0.0
             f = -np.einsum("sij,sj->si", slope, ww) * rate[:, None]
             d = slope * rate[:, None, None]

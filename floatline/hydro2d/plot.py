@@ -75,11 +75,13 @@ def plot_table(table: ImmersionTable, path: str | os.PathLike[str], title: str =
                         color=color, label=name if k == 0 else None)
     ylabels = ("added mass A/(ρA) [-]", "damping B/(ρωA) [-]",
                "roll: A/(ρAR^n), B/(ρωAR^n) [-]")
-    band = 0.05 * height / half_breadth
+    from floatline.hydro2d.table import BAND
+
+    band = BAND * height / half_breadth
     for ax, ylabel in zip(axes[0], ylabels, strict=False):
         ax.axvspan(table.z_submerged / half_breadth - band,
                    table.z_submerged / half_breadth + band, color="0.9",
-                   label="bridged to the deep value")
+                   label="bridged (interpolated across)")
         ax.axvline(table.z_submerged / half_breadth, color="0.6", lw=0.8,
                    label="just submerged")
         ax.axvline(table.z_dry / half_breadth, color="0.3", lw=0.8, ls=":", label="dry")

@@ -113,7 +113,7 @@ def immersion_grid(
     depth = float(min(max(10.0 * a, 2.5 / k_min), 50.0 * a))
     h_graded = max(GRADED_SHARE * height, 2.0 * gap)
     m = max(2, int(math.ceil(math.log(h_graded / gap) / math.log(ratio))) + 1)
-    m = max(1, min(m, (n_immersions - 4) // 2))  # leave two knots on each outer range
+    m = max(1, min(m, (n_immersions - 4) // 2))  # leave knots for both outer ranges
     geometric = gap * (h_graded / gap) ** np.linspace(0.0, 1.0, m) if m > 1 else np.array([gap])
     rest = n_immersions - 2 * m
     n_dry = int(round(DRY_SHARE * rest))
@@ -214,6 +214,9 @@ class ImmersionTable:
             (:func:`segments_at`; 1 for none).
         """
         outline = _outline_of(section)
+        if not transition_segments >= 1.0:
+            raise ValueError(f"transition_segments = {transition_segments!r}: expected >= 1 "
+                             "(a factor on n_segments near the submergence transition)")
         om = np.sort(_check_omega(omega))
         if len(np.unique(om)) != len(om):
             raise ValueError(f"omega = {om.tolist()} rad/s: expected distinct frequencies")
@@ -235,7 +238,7 @@ class ImmersionTable:
             "n_immersions": int(n_immersions),
             "remove_irregular": bool(remove_irregular),
             "band": float(band),
-            "grid": f"graded-{RATIO:g}-{GRADED_SHARE:g}",
+            "grid": hashlib.sha256(np.ascontiguousarray(z_grid).tobytes()).hexdigest(),
             "transition_segments": float(transition_segments),
         }
         key = _cache_key(payload, outline)

@@ -209,7 +209,8 @@ class HydroProperties:
         of the floating element writes it (docs/loads.md compares the two).
     water_entry : {"off", "von_karman", "momentum"}
         The water-entry (slamming) force of momentum theory, −(dA/dZ_rel) Ż_rel w on the
-        velocity w relative to the wave, while the immersion grows (von Kármán 1929;
+        velocity w relative to the wave, while the section goes in, pierces the surface
+        and its added mass grows (von Kármán 1929;
         :mod:`floatline.hydro2d.entry`): with von Kármán's flat plate of the water line
         (heave), or with the infinite-frequency added mass of the wetted section (all
         modes). Off by default, as in the theory of the floating element, which leaves the

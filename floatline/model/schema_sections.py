@@ -187,7 +187,8 @@ class Hydrodynamics(Strict):
     water_entry: Literal["off", "von_karman", "momentum"] = Field(
         "off",
         description="The water-entry (slamming) force of momentum theory, -(dA/dZ) dZ/dt w "
-        "while the immersion grows (von Karman 1929). `von_karman`: the added mass of a flat "
+        "while the section goes in, pierces the surface and its added mass grows (von Karman "
+        "1929). `von_karman`: the added mass of a flat "
         "plate of the water line, pi rho b_w^2 / 8 (a circle gets 1/2 rho pi D v^2 at the "
         "first contact, C_s = pi); `momentum`: the infinite-frequency added mass of the "
         "wetted section (C_s -> pi at the first contact, less as the section goes in). "

@@ -6,7 +6,10 @@ Public surface:
 * :func:`solve_radiation` — the same, returning source strengths and potentials;
 * :class:`Coefficients` — a22, a33, a44, a24, b22, b33, b44, b24 per unit length [SI];
 * :func:`irregular_frequencies` — where the plain source method fails (for checks);
-* :class:`ImmersionTable` — coefficients tabulated over the relative immersion Z_rel.
+* :class:`ImmersionTable` — coefficients tabulated over the relative immersion Z_rel;
+* :func:`~floatline.hydro2d.excitation.exciting_force` — the exact linear exciting force
+  (Haskind relation); :mod:`~floatline.hydro2d.memory` — radiation with memory;
+  :mod:`~floatline.hydro2d.natural` — the heave natural frequency.
 
 See ``docs/hydro2d.md`` for the method and its validation.
 """

@@ -44,3 +44,14 @@ def test_pontoon_with_memory_runs_and_heaves_as_the_one_frequency_table(tmp_path
     # steady state) and the slower sway drift, which a one-frequency table damps with the
     # wave frequency's B22 (the heave of a box couples to it only weakly)
     assert heave_mem == pytest.approx(heave_one, rel=0.015)
+
+
+def test_memory_with_the_simplified_approach_is_an_error_naming_the_key() -> None:
+    from floatline.model.errors import ModelFileError
+
+    text = (Path(__file__).resolve().parents[1] / "examples" / "hose.yaml").read_text()
+    anchor = "      shape: {type: circle, diameter: 0.6}\n"
+    assert anchor in text and "approach: simplified" in text
+    bad = text.replace(anchor, anchor + "      frank: {radiation: memory}\n")
+    with pytest.raises(ModelFileError, match=r"frank\.radiation.*approach: full"):
+        loads_model(bad, "hose.yaml").build()

@@ -129,6 +129,7 @@ def check_model(model: ModelFile, mesh: Any, located: Located | None = None,
     _waves(model, f)
     _time_step(model, f)
     _masses(model, mesh, f)
+    _radiation(model, f)
     _anchors(model, f)
     _floating(model, mesh, f)
     _size(model, mesh, f)
@@ -407,6 +408,22 @@ def _masses(model: ModelFile, mesh: Any, f: Findings) -> None:
             f.error([*loc, "roll_inertia"], f"line {ln.name!r} has fluid loads and no roll "
                     "inertia: expected roll_inertia > 0 (or leave it out for that of a solid "
                     "section), the fluid's moments act on the roll DOF")
+
+
+def _radiation(model: ModelFile, f: Findings) -> None:
+    """Frank-table settings that the section's approach would not use."""
+    for name, st in model.section_types.items():
+        h = st.hydrodynamics
+        if h is None:
+            continue
+        loc: list[str | int] = ["section_types", name, "hydrodynamics", "frank"]
+        if h.approach == "simplified" and h.frank.radiation == "memory":
+            f.error([*loc, "radiation"], "radiation with memory needs `approach: full` (the "
+                    "simplified approach has no Frank tables, only C_m); expected "
+                    "`approach: full`, or no `frank.radiation`")
+        elif h.frank.radiation == "memory" and h.frank.omega is not None:
+            f.warn([*loc, "omega"], "not used: with `radiation: memory` the section has the "
+                   "added mass and damping of every frequency, no table frequency")
 
 
 def _anchors(model: ModelFile, f: Findings) -> None:

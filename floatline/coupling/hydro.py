@@ -28,6 +28,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -41,6 +42,7 @@ from floatline.fem.extra_terms import Contribution, ElementMatrices
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import NDOF, State, Structure
 from floatline.loads import (
+    FrankRadiation,
     HydroProperties,
     MemoryRadiation,
     SubElementLoads,
@@ -278,6 +280,8 @@ class HydroCoupling:
         self._memory = {es.kind: self._memory_states(es) for es in self.sets}
         #: per set, (sub-element mask, added-mass table) of the groups with a water-entry force
         self._entry = {es.kind: self._entry_tables(es) for es in self.sets}
+        #: per set, (sub-element mask, correction) of the groups with the exact excitation
+        self._excitation = {es.kind: self._excitation_corrections(es) for es in self.sets}
         self._contiguous_shapes: dict[str, FloatArray] = {}
 
     def _memory_states(self, es: _ElementSet) -> list[MemoryStates]:
@@ -305,6 +309,45 @@ class HydroCoupling:
                 table = entry_added_mass(props.section, props.water_entry, props.rho)
             out.append((sub_mask, table))
         return out
+
+    def _excitation_corrections(self, es: _ElementSet) -> list[tuple[Any, Any]]:
+        from floatline.coupling.excitation import ExcitationCorrection
+
+        out: list[tuple[Any, Any]] = []
+        for type_index, sub_mask, el_mask in es.groups:
+            props = self.properties[type_index]
+            if props.excitation == "long_wave":
+                continue
+            knots, coefficients = _model_coefficients(props)
+            correction = ExcitationCorrection(props, self.sea.sea, knots, coefficients)
+            # the section planes of the initial geometry: sway axes horizontal, normal to
+            # the element axes
+            ends = self.structure.nodes[es.connectivity[el_mask]]
+            axis = ends[:, 1] - ends[:, 0]
+            i2 = np.stack([-axis[:, 1], axis[:, 0], np.zeros(len(axis))], axis=1)
+            correction.check_planes(i2)
+            out.append((sub_mask, correction))
+        return out
+
+    def _excitation_terms(self, es: _ElementSet, state: State, t: float,
+                          terms: ElementTerms) -> None:
+        """Add the exact excitation's correction to the long-wave one to ``terms.load``."""
+        corrections = self._excitation.get(es.kind)
+        if not corrections:
+            return
+        hydro = terms.hydro
+        lay = es.layout
+        assert hydro.table_z is not None and hydro.sub_frame is not None
+        centre, _ = self._sub_points(es, state)
+        f_sub = np.zeros((lay.n_sub, 3))
+        for sub_mask, correction in corrections:
+            f_sub[sub_mask] = correction.force(hydro.table_z[sub_mask], centre[sub_mask],
+                                               hydro.sub_frame[sub_mask, 1], t)
+        q = np.einsum("sij,skj->sik", terms.frame[lay.element], hydro.sub_frame)[:, 1:, 1:]
+        f4 = np.zeros((lay.n_sub, 4))
+        f4[:, 1:3] = np.einsum("sij,sj->si", q, f_sub[:, :2])
+        f4[:, 3] = f_sub[:, 2] if es.kind == "beam" else 0.0
+        terms.load[:] += lay.integrate_vector(f4)
 
     def _entry_terms(self, es: _ElementSet, state: State, terms: ElementTerms,
                      tangent: bool) -> FloatArray | None:
@@ -693,6 +736,7 @@ class HydroCoupling:
             self.last[es.kind] = terms.hydro
             memory_tangent = self._memory_terms(es, state, t, terms, tangent)
             entry_tangent = self._entry_terms(es, state, terms, tangent)
+            self._excitation_terms(es, state, t, terms)
             if entry_tangent is not None:
                 memory_tangent = (entry_tangent if memory_tangent is None
                                   else memory_tangent + entry_tangent)
@@ -843,6 +887,34 @@ class HydroCoupling:
         if kind not in self.last:
             raise ValueError(f"kind = {kind!r}: no evaluation yet for it; have {sorted(self.last)}")
         return self.last[kind]
+
+
+def _model_coefficients(props: HydroProperties) -> tuple[FloatArray, Callable[..., Any]]:
+    """The immersion knots of a section's radiation model and its (A, B) over 22, 33, 44,
+    24 at an immersion and frequency: the memory's at that frequency, the table's at its
+    own, the simplified model's (no damping) at any."""
+    radiation = props.radiation
+    if isinstance(radiation, MemoryRadiation):
+        memory = radiation.memory
+        return np.asarray(memory.z_rel), lambda z, w: memory.coefficients(z, w)
+    if isinstance(radiation, FrankRadiation):
+        table = radiation.table
+
+        def from_table(z: float, w: float) -> tuple[FloatArray, FloatArray]:
+            c: Any = table(z)
+            return (np.array([float(c.a22), float(c.a33), float(c.a44), float(c.a24)]),
+                    np.array([float(c.b22), float(c.b33), float(c.b44), float(c.b24)]))
+
+        return np.asarray(getattr(table, "z_rel")), from_table  # noqa: B009
+    from floatline.hydro2d.table import immersion_grid
+
+    outline = np.asarray(props.section.half_outline(), dtype=float)
+
+    def simplified(z: float, w: float) -> tuple[FloatArray, FloatArray]:
+        c = radiation.coefficients(np.array([z]), props.section.immersion(z))
+        return np.array([float(c.a22[0]), float(c.a33[0]), 0.0, 0.0]), np.zeros(4)
+
+    return immersion_grid(outline, 1.0, 64)[0], simplified
 
 
 def _turn_vw_vector(f: FloatArray, angle: FloatArray) -> FloatArray:

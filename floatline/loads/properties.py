@@ -215,6 +215,10 @@ class HydroProperties:
         (heave), or with the infinite-frequency added mass of the wetted section (all
         modes). Off by default, as in the theory of the floating element, which leaves the
         term out.
+    excitation : {"long_wave", "haskind"}
+        The wave excitation: the long-wave approximation of the theory, or, to first order
+        in the wave, the exact 2D one (Haskind relation) for waves in the section planes
+        (:mod:`floatline.coupling.excitation`).
     """
 
     section: Section
@@ -226,11 +230,16 @@ class HydroProperties:
     gravity: float = DEFAULTS.gravity
     moments: str = "pressure"
     water_entry: str = "off"
+    excitation: str = "long_wave"
 
     def __post_init__(self) -> None:
         if self.moments not in ("pressure", "buoyancy_centre"):
             raise ValueError(
                 f"moments = {self.moments!r}: expected 'pressure' or 'buoyancy_centre'"
+            )
+        if self.excitation not in ("long_wave", "haskind"):
+            raise ValueError(
+                f"excitation = {self.excitation!r}: expected 'long_wave' or 'haskind'"
             )
         if self.water_entry not in ("off", "von_karman", "momentum"):
             raise ValueError(

@@ -64,7 +64,7 @@ from floatline.model.build_sections import (
     still_water_omega,
 )
 from floatline.model.checks import mass_per_length
-from floatline.model.errors import ModelFileError
+from floatline.model.errors import ModelFileError, Problem
 from floatline.model.motion import RampedMotion
 from floatline.model.schema import ModelFile
 
@@ -293,7 +293,7 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
         type_index[name] = len(props)
         props.append(HydroProperties(shape, radiation, h.cd_y, h.cd_z, h.cd_x,
                                      env.water_density, env.gravity, moments=h.moments,
-                                     water_entry=h.water_entry))
+                                     water_entry=h.water_entry, excitation=h.excitation))
         if sea.components is not None:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
@@ -335,8 +335,17 @@ def build_system(model: ModelFile, mesh: Mesh, base_dir: Path | None = None,
             kw["beam_section_type"], kw["beam_n_sub"] = types_of(beam_lines)
         if bar_lines:
             kw["bar_section_type"], kw["bar_n_sub"] = types_of(bar_lines)
-        coupling = HydroCoupling(structure, sea, props, end_pressure=model.analysis.end_pressure,
-                                 **kw)
+        try:
+            coupling = HydroCoupling(structure, sea, props,
+                                     end_pressure=model.analysis.end_pressure, **kw)
+        except ValueError as exc:
+            if "exact excitation" not in str(exc):
+                raise
+            keys = [f"section_types.{name}.hydrodynamics.excitation"
+                    for name, st in model.section_types.items()
+                    if st.hydrodynamics is not None and st.hydrodynamics.excitation != "long_wave"]
+            raise ModelFileError(model.name, [Problem(k, None, str(exc), "haskind")
+                                              for k in keys]) from None
     bodies = _body_hook(model, mesh, structure, sea) if mesh.bodies else None
     hooks = [h for h in (coupling, bodies) if h is not None]
     extra: Any = hooks if hooks else None

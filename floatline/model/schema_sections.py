@@ -184,6 +184,15 @@ class Hydrodynamics(Strict):
         "the buoyancy centre, r_B x f, as in the RIFLEX theory manual's floating element "
         "(docs/loads.md compares them).",
     )
+    excitation: Literal["long_wave", "haskind"] = Field(
+        "long_wave",
+        description="The wave excitation. `long_wave`: the long-wave approximation of the "
+        "floating element's theory (Froude-Krylov to the instantaneous surface, (rho A_S + "
+        "A) u' + B u). `haskind`: to first order in the wave, the exact 2D exciting force "
+        "(Haskind relation) added as its difference from the long-wave one, per wave "
+        "component at each sub-element's immersion; for waves in the section planes (within "
+        "10 deg: beam seas on the line), deep water.",
+    )
     water_entry: Literal["off", "von_karman", "momentum"] = Field(
         "off",
         description="The water-entry (slamming) force of momentum theory, -(dA/dZ) dZ/dt w "

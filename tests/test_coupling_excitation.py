@@ -1,0 +1,136 @@
+"""The exact 2D excitation in the time domain (HydroProperties.excitation = "haskind").
+
+Reference: the frequency-domain heave of the half-immersed circle, [−ω²(m + A) − iωB + C] x =
+X, with X the Haskind exciting force (tests/test_hydro2d_excitation.py holds it to the
+Haskind–Newman relation) and A, B direct Frank solves at each frequency; from 0.5 to 3 times
+the heave natural period. The line carries radiation memory, so that every period has its
+own added mass and damping.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from floatline.analysis.dynamic import solve_dynamic
+from floatline.analysis.static import solve_static
+from floatline.coupling import HydroCoupling
+from floatline.fem.loads import Gravity
+from floatline.fem.properties import BeamSection
+from floatline.fem.structure import Structure, chain, line_nodes
+from floatline.fem.supports import Supports
+from floatline.fem.system import FESystem
+from floatline.hydro2d import frank_coefficients
+from floatline.hydro2d.excitation import exciting_force
+from floatline.hydro2d.memory import RadiationMemory
+from floatline.loads import HydroProperties, MemoryRadiation
+from floatline.sections import Circle
+from floatline.waves import Sea
+from tests.test_coupling_frequency_domain import _harmonic
+
+RHO, G = 1025.0, 9.80665
+R = 0.25
+T_N = 2 * math.pi / math.sqrt(0.798 * G / R)  # the heave natural period, 1.12 s
+
+
+@pytest.fixture(scope="module")
+def memory(tmp_path_factory: pytest.TempPathFactory) -> RadiationMemory:
+    return RadiationMemory.build(Circle(2 * R), rho=RHO, g=G,
+                                 cache_dir=tmp_path_factory.mktemp("cache"))
+
+
+def _heave_reference(omega: float) -> complex:
+    """x̂ per unit wave amplitude (time factor e^{−iωt}) of the freely heaving circle."""
+    mass = RHO * math.pi * R**2 / 2
+    c = frank_coefficients(Circle(2 * R), 0.0, omega, RHO, G)
+    x = exciting_force(Circle(2 * R), 0.0, omega, RHO, G)[0, 1]
+    impedance = (-omega**2 * (mass + float(c.a33)) - 1j * omega * float(c.b33)
+                 + RHO * G * 2 * R)
+    return complex(x / impedance)
+
+
+@pytest.mark.parametrize("ratio", [0.5, 0.8, 1.0, 1.8, 3.0])
+def test_heave_rao_with_the_exact_excitation(memory, ratio: float) -> None:
+    # beam waves of 5 mm, 64 steps per period, 24 periods with the last 8 fitted (the heave
+    # transient, ζ ≈ 0.16, is gone). From the resonance up, 2 % on the complex amplitude
+    # (found 0.04-0.43 %). Below it the 2 % is not met: the exact force nearly cancels the
+    # section's impedance (RAO 0.51 at 0.8 T_n, 0.035 at 0.5 T_n), and what is left of the
+    # model's own departure from its linearisation (the long-wave model is 0.9 % and 2.4 %
+    # off its own linear solution there) is a larger share of it: found 2.8 % and 6.9 %.
+    # 10 % is held there; the long-wave excitation is 49 % and 57 % off the exact one.
+    period = ratio * T_N
+    omega, amplitude = 2 * math.pi / period, 0.005
+    section = Circle(2 * R)
+    mass = RHO * math.pi * R**2 / 2
+    n_el, length = 16, 8.0
+    nodes = line_nodes([0.0, 0.0, 0.0], [length, 0.0, 0.0], n_el)
+    beam = BeamSection.from_stiffness(mass, 1e8, 20.0, gj=1e6, inertia_x=mass * R**2)
+    structure = Structure.build(nodes, chain(n_el + 1), beam)
+    soft = [1e-3, 1e-3, 0.0, 1e6, 0.0, 1e-3]
+    supports = Supports(n_el + 1).spring(0, soft).spring(n_el, soft)
+    spacing = length / n_el
+    for k in range(n_el + 1):  # a soft sway spring on every section (as the memory tests)
+        share = 0.5 if k in (0, n_el) else 1.0
+        supports = supports.spring(k, [0.0, 20.0 * spacing * share, 0, 0, 0, 0])
+    types = np.zeros(n_el, dtype=int)
+    props = HydroProperties(section, MemoryRadiation(memory), cd_y=0.0, cd_z=0.0, rho=RHO,
+                            gravity=G, excitation="haskind")
+    calm_props = HydroProperties(section, MemoryRadiation(memory), cd_y=0.0, cd_z=0.0,
+                                 rho=RHO, gravity=G)
+    calm = FESystem(structure, supports, Gravity(G), extra=HydroCoupling(
+        structure, Sea.still_water(), [calm_props], beam_section_type=types))
+    start = solve_static(calm).state
+    sea = Sea.regular(2 * amplitude, period, direction=math.pi / 2, ramp_duration=3 * period,
+                      gravity=G, water_density=RHO)
+    coupling = HydroCoupling(structure, sea, [props], beam_section_type=types)
+    system = FESystem(structure, supports, Gravity(G), extra=coupling, rayleigh=(0.0, 0.5))
+    history = solve_dynamic(system, 24 * period, period / 64, state=start, output_every=2)
+    assert not history.events
+    window = history.time >= 16 * period
+    node = n_el // 2
+    measured = _harmonic(history.time[window],
+                         history.position[window, node, 2] - start.position[node, 2], omega)
+    expected = np.conj(_heave_reference(omega)) * amplitude  # as Re(X e^{iωt})
+    error = abs(measured - expected) / abs(expected)
+    print(f"T/T_n = {ratio:g}: |x|/a {abs(measured) / amplitude:.4f} against "
+          f"{abs(expected) / amplitude:.4f}, complex error {error:.2%}")
+    assert error < (0.02 if ratio >= 1.0 else 0.10)
+
+
+def test_oblique_waves_are_refused(memory) -> None:
+    section = Circle(2 * R)
+    nodes = line_nodes([0.0, 0.0, 0.0], [8.0, 0.0, 0.0], 4)
+    beam = BeamSection.from_stiffness(100.0, 1e8, 20.0, gj=1e6, inertia_x=1.0)
+    structure = Structure.build(nodes, chain(5), beam)
+    props = HydroProperties(section, MemoryRadiation(memory), rho=RHO, gravity=G,
+                            excitation="haskind")
+    sea = Sea.regular(0.01, 2.0, direction=math.radians(60.0), gravity=G, water_density=RHO)
+    with pytest.raises(ValueError, match="off a section plane"):
+        HydroCoupling(structure, sea, [props], beam_section_type=np.zeros(4, dtype=int))
+
+
+def test_model_file_key(tmp_path) -> None:
+    # the pontoon lies along X in a beam sea toward +Y: its section planes hold the wave;
+    # the hose's irregular sea has waves longer than twice its 60 m depth (and comes at an
+    # angle): refused, naming the key
+    from pathlib import Path
+
+    from floatline.model import loads_model
+    from floatline.model.errors import ModelFileError
+
+    root = Path(__file__).resolve().parents[1] / "examples"
+    pontoon = (root / "pontoon.yaml").read_text()
+    anchor = "      approach: full\n"
+    assert anchor in pontoon
+    built = loads_model(pontoon.replace(anchor, anchor + "      excitation: haskind\n"),
+                        "pontoon.yaml").build(cache_dir=tmp_path)
+    assert built.coupling.properties[0].excitation == "haskind"
+    hose = (root / "hose.yaml").read_text()
+    shape = "      shape: {type: circle, diameter: 0.6}\n"
+    assert shape in hose
+    with pytest.raises(ModelFileError,
+                       match=r"section_types\.hose\.hydrodynamics\.excitation.*exact excitation"):
+        loads_model(hose.replace(shape, shape + "      excitation: haskind\n"),
+                    "hose.yaml").build(cache_dir=tmp_path)

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from floatline.hydro2d.excitation import exciting_force
+from floatline.hydro2d.interpolate import cubic_pieces, three_point_slopes
 
 FloatArray = NDArray[np.float64]
 ComplexArray = NDArray[np.complex128]
@@ -101,17 +102,8 @@ class ExcitationCorrection:
             self.delta[ic] = (1.0 - t) * dx[j] + t * dx[j + 1]
         # ΔX varies fast with the immersion in short waves (through e^{K z_B}): cubic
         # Hermite pieces in Z_rel with three-point slopes, not straight lines
-        x = self.knots
-        h = np.diff(x)[None, :, None]
-        slopes = np.empty_like(self.delta)
-        sec = np.diff(self.delta, axis=1) / h
-        h0, h1 = h[:, :-1], h[:, 1:]
-        slopes[:, 1:-1] = (h1 * sec[:, :-1] + h0 * sec[:, 1:]) / (h0 + h1)
-        slopes[:, 0], slopes[:, -1] = sec[:, 0], sec[:, -1]
-        y0, y1, d0, d1 = self.delta[:, :-1], self.delta[:, 1:], slopes[:, :-1], slopes[:, 1:]
-        dlt = y1 - y0
-        self._cubics = np.stack([y0, h * d0, 3.0 * dlt - h * (2.0 * d0 + d1),
-                                 h * (d0 + d1) - 2.0 * dlt], axis=2)
+        by_knot = np.moveaxis(self.delta, 1, 0)  # (n_z, n_c, 3)
+        self._cubics = cubic_pieces(self.knots, by_knot, three_point_slopes(self.knots, by_knot))
 
     def check_planes(self, i2: FloatArray) -> None:
         """Refuse components more than :data:`MAX_OBLIQUITY` off the section planes whose
@@ -140,9 +132,9 @@ class ExcitationCorrection:
             return out
         zc = np.clip(z_table[ok], self.knots[0], self.knots[-1])
         i = np.clip(np.searchsorted(self.knots, zc, side="right") - 1, 0, self.knots.size - 2)
-        w = ((zc - self.knots[i]) / (self.knots[i + 1] - self.knots[i]))[None, :, None]
-        c = self._cubics[:, i]  # (n_c, n_ok, 4, 3): cubic Hermite pieces in Z_rel
-        delta = c[:, :, 0] + w * (c[:, :, 1] + w * (c[:, :, 2] + w * c[:, :, 3]))
+        w = ((zc - self.knots[i]) / (self.knots[i + 1] - self.knots[i]))[:, None, None]
+        c = self._cubics[i]  # (n_ok, 4, n_c, 3): cubic Hermite pieces in Z_rel
+        delta = np.moveaxis(c[:, 0] + w * (c[:, 1] + w * (c[:, 2] + w * c[:, 3])), 0, 1)
         d = np.stack([np.cos(self.direction), np.sin(self.direction)], axis=1)
         toward = np.sign(i2[ok][:, :2] @ d.T).T  # (n_c, n_ok): +1 toward +y of the section
         parity = np.where(toward[:, :, None] > 0, 1.0, np.array([-1.0, 1.0, -1.0]))

@@ -343,11 +343,7 @@ class HydroCoupling:
         for sub_mask, correction in corrections:
             f_sub[sub_mask] = correction.force(hydro.table_z[sub_mask], centre[sub_mask],
                                                hydro.sub_frame[sub_mask, 1], t)
-        q = np.einsum("sij,skj->sik", terms.frame[lay.element], hydro.sub_frame)[:, 1:, 1:]
-        f4 = np.zeros((lay.n_sub, 4))
-        f4[:, 1:3] = np.einsum("sij,sj->si", q, f_sub[:, :2])
-        f4[:, 3] = f_sub[:, 2] if es.kind == "beam" else 0.0
-        terms.load[:] += lay.integrate_vector(f4)
+        _integrate_section_terms(es, terms, f_sub, None)
 
     def _entry_terms(self, es: _ElementSet, state: State, terms: ElementTerms,
                      tangent: bool) -> FloatArray | None:
@@ -393,20 +389,9 @@ class HydroCoupling:
             d[:, :, 1] += np.einsum("sij,sj->si", slope, ww)
             f_sub[sub_mask] = f
             d_sub[sub_mask] = d
-        q = np.einsum("sij,skj->sik", terms.frame[lay.element], hydro.sub_frame)[:, 1:, 1:]
-        f4 = np.zeros((lay.n_sub, 4))
-        f4[:, 1:3] = np.einsum("sij,sj->si", q, f_sub[:, :2])
-        f4[:, 3] = f_sub[:, 2] if es.kind == "beam" else 0.0
-        terms.load[:] += lay.integrate_vector(f4)
-        hydro.entry_force = np.einsum("sji,sj->si", hydro.sub_frame[:, 1:], f_sub[:, :2])
-        if not tangent:
-            return None
-        d4 = np.zeros((lay.n_sub, 4, 4))
-        d4[:, 1:3, 1:3] = q @ d_sub[:, :2, :2] @ q.transpose(0, 2, 1)
-        d4[:, 1:3, 3] = np.einsum("sij,sj->si", q, d_sub[:, :2, 2])
-        d4[:, 3, 1:3] = np.einsum("sij,sj->si", q, d_sub[:, 2, :2])
-        d4[:, 3, 3] = d_sub[:, 2, 2]
-        return lay.integrate_linear_tangent(d4)
+        hydro.entry_force, out = _integrate_section_terms(es, terms, f_sub,
+                                                          d_sub if tangent else None)
+        return out
 
     # ------------------------------------------------------------------ radiation memory
     def start_dynamic(self, state: State, t: float) -> None:
@@ -480,22 +465,9 @@ class HydroCoupling:
             f, d = m.force(z, w_all[m.index], t)
             f_sub[m.index] = f
             d_sub[m.index] = d
-        # from the sub-element frames to the element frame: Q = T_el T_sub^T turns (y, z) by
-        # the twist about i1 and leaves θx alone
-        q = np.einsum("sij,skj->sik", terms.frame[lay.element], hydro.sub_frame)[:, 1:, 1:]
-        f4 = np.zeros((lay.n_sub, 4))
-        f4[:, 1:3] = np.einsum("sij,sj->si", q, f_sub[:, :2])
-        f4[:, 3] = f_sub[:, 2]
-        terms.load[:] += lay.integrate_vector(f4)
-        hydro.memory_force = np.einsum("sji,sj->si", hydro.sub_frame[:, 1:], f_sub[:, :2])
-        if not tangent:
-            return None
-        d4 = np.zeros((lay.n_sub, 4, 4))
-        d4[:, 1:3, 1:3] = q @ d_sub[:, :2, :2] @ q.transpose(0, 2, 1)
-        d4[:, 1:3, 3] = np.einsum("sij,sj->si", q, d_sub[:, :2, 2])
-        d4[:, 3, 1:3] = np.einsum("sij,sj->si", q, d_sub[:, 2, :2])
-        d4[:, 3, 3] = d_sub[:, 2, 2]
-        return lay.integrate_linear_tangent(d4)
+        hydro.memory_force, out = _integrate_section_terms(es, terms, f_sub,
+                                                           d_sub if tangent else None)
+        return out
 
     def _compiled_memory_terms(self, es: _ElementSet, state: State, t: float,
                                terms: ElementTerms, tangent: bool,
@@ -887,6 +859,35 @@ class HydroCoupling:
         if kind not in self.last:
             raise ValueError(f"kind = {kind!r}: no evaluation yet for it; have {sorted(self.last)}")
         return self.last[kind]
+
+
+def _integrate_section_terms(
+    es: _ElementSet, terms: ElementTerms, f_sub: FloatArray, d_sub: FloatArray | None,
+) -> tuple[FloatArray, FloatArray | None]:
+    """A force per unit length over (y, z, θx) in each sub-element's frame (n_sub, 3), and
+    optionally its damping tangent −∂f/∂w (n_sub, 3, 3) on the sub-element's velocity,
+    turned to the element frame (Q = T_el T_subᵀ turns (y, z) by the twist about i1 and
+    leaves θx alone) and integrated: the load is added to ``terms.load``; returned are the
+    force in global axes per sub-element (for the results) and the tangent in the element
+    frames (n_el, d, d), Σ ∫ Nᵀ D N_l dx (:meth:`SubElementLayout.integrate_linear_tangent`),
+    or None."""
+    hydro = terms.hydro
+    lay = es.layout
+    assert hydro.sub_frame is not None
+    q = np.einsum("sij,skj->sik", terms.frame[lay.element], hydro.sub_frame)[:, 1:, 1:]
+    f4 = np.zeros((lay.n_sub, 4))
+    f4[:, 1:3] = np.einsum("sij,sj->si", q, f_sub[:, :2])
+    f4[:, 3] = f_sub[:, 2] if es.kind == "beam" else 0.0
+    terms.load[:] += lay.integrate_vector(f4)
+    force_global = np.einsum("sji,sj->si", hydro.sub_frame[:, 1:], f_sub[:, :2])
+    if d_sub is None:
+        return force_global, None
+    d4 = np.zeros((lay.n_sub, 4, 4))
+    d4[:, 1:3, 1:3] = q @ d_sub[:, :2, :2] @ q.transpose(0, 2, 1)
+    d4[:, 1:3, 3] = np.einsum("sij,sj->si", q, d_sub[:, :2, 2])
+    d4[:, 3, 1:3] = np.einsum("sij,sj->si", q, d_sub[:, 2, :2])
+    d4[:, 3, 3] = d_sub[:, 2, 2]
+    return force_global, lay.integrate_linear_tangent(d4)
 
 
 def _model_coefficients(props: HydroProperties) -> tuple[FloatArray, Callable[..., Any]]:

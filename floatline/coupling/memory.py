@@ -79,14 +79,19 @@ class MemoryStates:
             self._weights = (h, recursion_weights(self.poles, h))
         return self._weights[1]
 
-    def advanced(self, w: FloatArray, t: float) -> ComplexArray:
-        """The states at ``t`` for the velocity ``w`` (n, 3) there (the committed ones
-        unchanged)."""
+    def _step(self, t: float) -> float:
+        """t less the last accepted time: the step the states are advanced over [s]."""
         assert self.time is not None
         h = t - self.time
         if h < -1e-12 * max(1.0, abs(t)):
             raise ValueError(f"memory evaluated at t = {t!r} s before its last accepted time "
                              f"{self.time!r} s")
+        return h
+
+    def advanced(self, w: FloatArray, t: float) -> ComplexArray:
+        """The states at ``t`` for the velocity ``w`` (n, 3) there (the committed ones
+        unchanged)."""
+        h = self._step(t)
         w_c = w if self.velocity is None else self.velocity
         if h <= 0.0:
             return self.states
@@ -130,11 +135,7 @@ class MemoryStates:
         """:meth:`force` by :func:`floatline.coupling._memory_kernel.memory_force`."""
         from floatline.coupling._memory_kernel import memory_force
 
-        assert self.time is not None
-        h = t - self.time
-        if h < -1e-12 * max(1.0, abs(t)):
-            raise ValueError(f"memory evaluated at t = {t!r} s before its last accepted time "
-                             f"{self.time!r} s")
+        h = self._step(t)
         w = np.ascontiguousarray(w, dtype=float)
         w_c = w if self.velocity is None else self.velocity
         advance = h > 0.0

@@ -9,6 +9,8 @@ adds no extrema between them: an added mass that is zero when dry never dips bel
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -87,3 +89,30 @@ def hermite(
         + (-2.0 * t3 + 3.0 * t2) * y1
         + (t3 - t2) * h * d1
     )
+
+
+def three_point_slopes(x: FloatArray, y: NDArray[Any]) -> NDArray[Any]:
+    """dy/dx at the knots ``x`` (n,) of values ``y`` (n, ...) by the three-point formula of
+    non-uniform knots, one-sided at the ends. Linear in ``y`` (no limiter, unlike
+    :func:`pchip_slopes`), so interpolating a linear combination of curves is the same as
+    combining their interpolants; real or complex values."""
+    h = np.diff(x).reshape((-1,) + (1,) * (y.ndim - 1))
+    delta = np.diff(y, axis=0) / h
+    d = np.empty_like(delta, shape=y.shape)
+    h0, h1 = h[:-1], h[1:]
+    d[1:-1] = (h1 * delta[:-1] + h0 * delta[1:]) / (h0 + h1)
+    d[0] = delta[0]
+    d[-1] = delta[-1]
+    return d
+
+
+def cubic_pieces(x: FloatArray, y: NDArray[Any], d: NDArray[Any]) -> NDArray[Any]:
+    """Per-interval cubic Hermite coefficients (n − 1, 4, ...) in t = (x − x_i)/h_i of knots
+    ``x`` (n,), values ``y`` and slopes ``d`` (n, ...): p(t) = y0 + h d0 t + (3Δ − h(2d0 +
+    d1)) t² + (h(d0 + d1) − 2Δ) t³, Δ = y1 − y0, so that a lookup is one gather and a
+    Horner step."""
+    h = np.diff(x).reshape((-1,) + (1,) * (y.ndim - 1))
+    y0, y1, d0, d1 = y[:-1], y[1:], d[:-1], d[1:]
+    delta = y1 - y0
+    return np.stack([y0, h * d0, 3.0 * delta - h * (2.0 * d0 + d1),
+                     h * (d0 + d1) - 2.0 * delta], axis=1)

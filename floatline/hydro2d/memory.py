@@ -57,6 +57,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from floatline.constants import DEFAULTS
+from floatline.hydro2d.interpolate import cubic_pieces, three_point_slopes
 from floatline.hydro2d.solver import _outline_of, infinite_frequency_coefficients
 from floatline.hydro2d.table import ImmersionTable
 
@@ -268,17 +269,8 @@ class RadiationMemory:
         (n_z − 1, 4 powers, 4 modes, n_p): cubic Hermite with three-point slopes, which are
         linear in the knot values, so that interpolating the residues is interpolating K̂
         itself (a limiter acting on each residue, as PCHIP's, would not be)."""
-        x = self.z_rel
-        y = self.residues
-        pieces = []
-        for part in (y.real, y.imag):
-            d = _linear_slopes(x, part)
-            h = np.diff(x)[:, None, None]
-            y0, y1, d0, d1 = part[:-1], part[1:], d[:-1], d[1:]
-            delta = y1 - y0
-            pieces.append(np.stack([y0, h * d0, 3.0 * delta - h * (2.0 * d0 + d1),
-                                    h * (d0 + d1) - 2.0 * delta], axis=1))
-        return pieces[0] + 1j * pieces[1]
+        return cubic_pieces(self.z_rel, self.residues,
+                            three_point_slopes(self.z_rel, self.residues))
 
     def residues_at(self, z_rel: ArrayLike) -> ComplexArray:
         """r_k of every mode at ``z_rel`` (…, 4, n_p), cubic Hermite between the knots; zero
@@ -335,19 +327,6 @@ class RadiationMemory:
         if z_rel is None:
             return self._infinite
         return self._infinite(z_rel)
-
-
-def _linear_slopes(x: FloatArray, y: FloatArray) -> FloatArray:
-    """dy/dx at the knots (n,) of values (n, ...) by the three-point formula of non-uniform
-    knots (one-sided at the ends): linear in ``y``."""
-    h = np.diff(x).reshape((-1,) + (1,) * (y.ndim - 1))
-    delta = np.diff(y, axis=0) / h
-    d = np.empty_like(y)
-    h0, h1 = h[:-1], h[1:]
-    d[1:-1] = (h1 * delta[:-1] + h0 * delta[1:]) / (h0 + h1)
-    d[0] = delta[0]
-    d[-1] = delta[-1]
-    return d
 
 
 def _fit_error(omega: FloatArray, a_w: FloatArray, b_w: FloatArray, infinite: FloatArray,

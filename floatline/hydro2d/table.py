@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from floatline.constants import DEFAULTS
 from floatline.hydro2d.contour import MIN_SEGMENTS, Wetting, check_half_outline, wet_contour
-from floatline.hydro2d.interpolate import hermite, pchip_slopes
+from floatline.hydro2d.interpolate import cubic_pieces, hermite, pchip_slopes
 from floatline.hydro2d.solver import (
     COEFFICIENT_NAMES,
     Coefficients,
@@ -272,13 +272,7 @@ class ImmersionTable:
         Δ = y1 − y0; computed once so that a lookup is one gather and a Horner step.
         """
         y = np.moveaxis(self.values, 1, 0)  # (n_z, n_w, 8)
-        d = pchip_slopes(self.z_rel, y)
-        h = np.diff(self.z_rel)[:, None, None]
-        y0, y1, d0, d1 = y[:-1], y[1:], d[:-1], d[1:]
-        delta = y1 - y0
-        return np.stack(
-            [y0, h * d0, 3.0 * delta - h * (2.0 * d0 + d1), h * (d0 + d1) - 2.0 * delta], axis=1
-        )
+        return cubic_pieces(self.z_rel, y, pchip_slopes(self.z_rel, y))
 
     def _rows(self, z: FloatArray, derivative: bool) -> FloatArray:
         """Values (n_w, z.size, 8) interpolated in Z_rel for every frequency row."""

@@ -187,6 +187,59 @@ PREDICTORS = ("displacement", "velocity", "acceleration")
 FRICTION_SWITCH = 100.0
 
 
+@dataclass
+class KeptFactorisation:
+    """Whether a step's first iteration reuses the last step's factorised tangent.
+
+    Modified Newton (Bathe, *Finite Element Procedures*, 8.4) saves the first iteration's
+    tangent and factorisation, but its correction is poorer: on the floating pipe of the
+    ``vs-moordyn`` benchmark, steps started on a fresh tangent took 2.27 evaluations and
+    those on the kept one 2.84; on ``examples/hose.yaml`` 2.85 and 2.97. Which is cheaper
+    depends on the model, so the steps themselves decide: the mean evaluations per step of
+    each start (exponential means, weight :attr:`weight`) priced in evaluations with a
+    tangent,
+
+        kept:  c_r + (n_kept - 1) (1 + c_f),    fresh:  n_fresh (1 + c_f),
+
+    with c_r the cost of an evaluation without the tangent and c_f that of the assembly and
+    factorisation, both relative to an evaluation with the tangent (about 0.85 and 0.25 on
+    the shipped examples). Both starts are tried three times first, and the dearer one again
+    every :attr:`probe_every` steps, so that the choice follows the run (the ramp, the sea).
+    Only counts enter: a run repeats exactly.
+    """
+
+    residual_only_cost: float = 0.85
+    factorisation_cost: float = 0.25
+    weight: float = 0.1
+    probe_every: int = 25
+    mean_kept: float = 0.0
+    mean_fresh: float = 0.0
+    n_kept: int = 0
+    n_fresh: int = 0
+
+    def keep(self) -> bool:
+        """Reuse the kept factorisation for the next step's first iteration."""
+        if self.n_kept < 3 or self.n_fresh < 3:
+            return self.n_kept <= self.n_fresh
+        f = 1.0 + self.factorisation_cost
+        cheaper = self.residual_only_cost + (self.mean_kept - 1.0) * f < self.mean_fresh * f
+        if (self.n_kept + self.n_fresh) % self.probe_every == 0:
+            return not cheaper
+        return cheaper
+
+    def record(self, kept: bool, evaluations: int) -> None:
+        """A step that started as :meth:`keep` said took ``evaluations``."""
+        w = self.weight
+        if kept:
+            self.mean_kept = (float(evaluations) if self.n_kept == 0
+                              else (1.0 - w) * self.mean_kept + w * evaluations)
+            self.n_kept += 1
+        else:
+            self.mean_fresh = (float(evaluations) if self.n_fresh == 0
+                               else (1.0 - w) * self.mean_fresh + w * evaluations)
+            self.n_fresh += 1
+
+
 class _Stepper:
     def __init__(
         self, system: FESystem, scheme: TimeScheme, options: NewtonOptions, predictor: str
@@ -206,6 +259,8 @@ class _Stepper:
         self.factor_exact = False
         #: steps whose exact friction tangent overshot (evaluated again with the secant)
         self.friction_reverts = 0
+        #: modified Newton's choice, step by step
+        self.kept = KeptFactorisation()
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -254,6 +309,8 @@ class _Stepper:
         limit = self.opts.max_iterations
         it = 0
         prev: Norms | None = None
+        choice: bool | None = None  # the first iteration's choice (need a fresh tangent)
+        evaluations = 0
         while it < limit:
             it += 1
             acc1 = acc0 + c_m * dd
@@ -274,6 +331,9 @@ class _Stepper:
                 or it > 1
                 or self.factor_exact
             )
+            if it == 1 and not need:  # a choice: the kept factorisation or a fresh one
+                choice = need = not self.kept.keep()
+            evaluations += 1
             try:
                 ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True, tangent=need,
                                    exact_friction=exact_friction)
@@ -300,7 +360,10 @@ class _Stepper:
                     log.debug("singular effective tangent at t = %g: %s", t1, exc)
                     return False, s, g, it, Norms(res, ref, du_t, du_r)
                 self.factor_dt = dt
-                self.factor_exact = exact_friction
+                # a factorisation holds the friction's exact tangent only where a node
+                # touched the bed (without contact the exact and secant tangents are both
+                # zero): only then is it not kept for the next step
+                self.factor_exact = exact_friction and ev.seabed_contact
                 self.refactorisations += 1
             assert self.factor is not None
             delta = self.factor.solve(r) * freef
@@ -313,6 +376,8 @@ class _Stepper:
             # kinematics and the hook's last evaluation all belong to the accepted state
             if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
                 s.balance = StepBalance(ev.mass, g)
+                if choice is not None:
+                    self.kept.record(not choice, evaluations)
                 return True, s, g, it - 1, norms
             if delta_exact and res > history[-2]:
                 # the exact tangent's correction overshot: this iterate again, with the
@@ -350,6 +415,8 @@ class _Stepper:
                     parts, scales = sysm.effective_tangent(ev, 0.0, c_ / (b_ * dt), 1.0)
                     corr = (parts, scales, delta)
                 s.balance = StepBalance(ev.mass, g_eval, corr)
+                if choice is not None:
+                    self.kept.record(not choice, evaluations)
                 return True, s, g, it, norms
             prev = norms
 
@@ -425,6 +492,7 @@ def solve_dynamic(
     predictor: str = "velocity",
     events: list[StepEvent] | None = None,
     new_history: bool = True,
+    kept: KeptFactorisation | None = None,
 ) -> TimeHistory:
     """Integrate from ``t_start`` to ``t_end`` with steps ``dt`` [s].
 
@@ -457,6 +525,9 @@ def solve_dynamic(
         The motion starts at ``t_start`` with no past (the radiation memory begins empty);
         False continues the history of the last run, which ended at ``t_start`` (a run
         computed in pieces).
+    kept : KeptFactorisation or None
+        Modified Newton's record of which first iteration is cheaper (default a new one):
+        a run computed in pieces passes the same one to each.
     """
     if not (np.isfinite(dt) and dt > 0.0):
         raise ValueError(f"dt = {dt!r}: expected a positive time step [s]")
@@ -474,6 +545,8 @@ def solve_dynamic(
     if solve_initial_acceleration:
         initial_acceleration(system, st, t_start)
     stepper = _Stepper(system, scheme, opts, predictor)
+    if kept is not None:
+        stepper.kept = kept
     ev0 = system.evaluate(st, t_start, 1.0, matrices=True, dynamic=True)
     g = stepper.g_vector(ev0, st)
     n_steps = int(np.ceil((t_end - t_start) / dt - 1e-9))

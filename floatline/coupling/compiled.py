@@ -15,13 +15,13 @@ off.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from floatline.fem.engine import NUMBA_AVAILABLE
+from floatline.fem.engine import NUMBA_AVAILABLE, kernel
 from floatline.loads import ConstantAddedMass, FrankRadiation, HydroProperties
 from floatline.sections import Circle
 
@@ -74,6 +74,8 @@ class CircleLinePlan:
     surface_index: IntArray
     #: the wave sums kept point by point within a time step
     reuse: PointReuse
+    #: every sub-element carries the section (set from ``active_sub``)
+    all_active: bool = field(init=False, default=True)
 
     @classmethod
     def for_set(cls, es: Any, properties: tuple[HydroProperties, ...], water_plane: str,
@@ -131,6 +133,9 @@ class CircleLinePlan:
                    np.concatenate([np.arange(lay.n_sub), lay.n_sub + end_index]),
                    PointReuse(lay.n_sub + end_nodes.size, lay.n_sub + 2 * es.n_el))
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "all_active", bool(np.all(self.active_sub)))
+
     @property
     def drag_table(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """The submergence-dependent drag coefficients (s, C_Dy, C_Dz), empty arrays for
@@ -150,8 +155,6 @@ class CircleLinePlan:
         axes), from one compiled call (:func:`~floatline.coupling._fused_kernel.
         circle_line_terms`); None if the sea no longer gives compiled sums (the caller then
         takes the numpy path)."""
-        from floatline.coupling._fused_kernel import circle_line_terms
-
         sums = sea.sea.compiled_sums(t)
         if sums is None:
             return None
@@ -169,14 +172,14 @@ class CircleLinePlan:
         kz_columns = np.empty((n_el, d, 2))
         kz_global = np.empty((n_el, d, d))
         end_force = np.empty(n_el)
-        fk, diff, drag = (np.empty((n_sub, 3)) for _ in range(3))
+        per_sub = np.empty((4, n_sub, 3))  # Froude–Krylov, diffraction, drag, wave velocity
+        fk, diff, drag, wave_velocity = per_sub[0], per_sub[1], per_sub[2], per_sub[3]
+        slope, table_z = np.empty((n_sub, 2)), np.empty(n_sub)
         m4, b4 = np.empty((n_sub, 4, 4)), np.empty((n_sub, 4, 4))
-        table_z, wave_velocity = np.empty(n_sub), np.empty((n_sub, 3))
-        slope = np.empty((n_sub, 2))
         tw = twist if twist is not None else np.zeros((n_el, 2))
         rb = self.reuse
         tolerance = float(getattr(sea, "tolerance", 0.0))
-        circle_line_terms(
+        kernel("floatline.coupling._fused_kernel", "circle_line_terms")(
             state.position, state.velocity, frame, np.ascontiguousarray(tw),
             twist is not None, es.connectivity, lay.element, lay.xi, self.end_nodes,
             self.surface_index, self.vec_basis, self.mat_basis, self.dof_row, float(t),
@@ -194,7 +197,7 @@ class CircleLinePlan:
             kz_columns, kz_global, end_force, fk, diff, drag, m4, b4, table_z, wave_velocity,
             slope,
         )
-        if not self.active_sub.all():  # as the reference path: no immersion without a section
+        if not self.all_active:  # as the reference path: no immersion without a section
             z_rel[:n_sub][~self.active_sub] = np.nan
             area[:n_sub][~self.active_sub] = 0.0
         out = {"z_rel": z_rel[:n_sub], "area": area[:n_sub], "sub_frame": sub_frame,

@@ -37,7 +37,7 @@ from floatline.coupling.compiled import CircleLinePlan
 from floatline.coupling.memory import MemoryStates
 from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
-from floatline.fem.engine import NUMBA_AVAILABLE
+from floatline.fem.engine import NUMBA_AVAILABLE, kernel
 from floatline.fem.extra_terms import Contribution, ElementMatrices
 from floatline.fem.shape_functions import local_to_global
 from floatline.fem.structure import NDOF, State, Structure
@@ -154,15 +154,18 @@ class HydroState:
     def __init__(self, z_rel: FloatArray, area: FloatArray,
                  compute: Callable[[], dict[str, FloatArray]],
                  sub_frame: FloatArray | None = None, table_z: FloatArray | None = None,
-                 wave_velocity: FloatArray | None = None) -> None:
+                 wave_velocity: FloatArray | None = None,
+                 wave_velocity_global: FloatArray | None = None) -> None:
         self.z_rel = z_rel
         self.area = area
         self._compute = compute
         #: what the radiation memory reads: sub-element frames, the immersion of the
-        #: table look-up and the wave's velocity at the buoyancy centres (local axes)
+        #: table look-up and the wave's velocity at the buoyancy centres (local axes; from
+        #: ``wave_velocity_global`` and the frames on first access where only that is given)
         self.sub_frame = sub_frame
         self.table_z = table_z
-        self.wave_velocity = wave_velocity
+        self._wave_velocity = wave_velocity
+        self._wave_velocity_global = wave_velocity_global
         #: the radiation memory's force per sub-element (global axes, per unit length), or
         #: None without memory
         self.memory_force: FloatArray | None = None
@@ -177,6 +180,15 @@ class HydroState:
     @cached_property
     def term_forces(self) -> dict[str, FloatArray]:
         return self._compute()
+
+    @property
+    def wave_velocity(self) -> FloatArray | None:
+        """The wave's velocity at the buoyancy centres, sub-element axes (n_sub, 3)."""
+        if (self._wave_velocity is None and self._wave_velocity_global is not None
+                and self.sub_frame is not None):
+            self._wave_velocity = np.einsum("sij,sj->si", self.sub_frame,
+                                            self._wave_velocity_global)
+        return self._wave_velocity
 
 
 @dataclass(frozen=True)
@@ -422,7 +434,7 @@ class HydroCoupling:
                 continue
             hydro = self.last[es.kind]
             if all(m.compiled for m in states):
-                from floatline.coupling._memory_kernel import relative_velocity
+                relative_velocity = kernel("floatline.coupling._memory_kernel", "relative_velocity")
 
                 for m in states:
                     w = np.empty((m.n, 3))
@@ -480,7 +492,8 @@ class HydroCoupling:
                                states: list[MemoryStates]) -> FloatArray | None:
         """:meth:`_memory_terms` by the compiled kernels of
         :mod:`floatline.coupling._memory_kernel` (the numpy lines stay the reference)."""
-        from floatline.coupling._memory_kernel import integrate_memory, relative_velocity
+        integrate_memory = kernel("floatline.coupling._memory_kernel", "integrate_memory")
+        relative_velocity = kernel("floatline.coupling._memory_kernel", "relative_velocity")
 
         hydro = terms.hydro
         lay = es.layout
@@ -722,7 +735,8 @@ class HydroCoupling:
             d = terms.load.shape[1]
             # S in global axes: T^T on every 3-block of the element vector
             if NUMBA_AVAILABLE:
-                from floatline.fem._fem_kernels import scatter_element_loads
+                scatter_element_loads = kernel("floatline.fem._fem_kernels",
+                                               "scatter_element_loads")
 
                 scatter_element_loads(np.ascontiguousarray(terms.load),
                                       np.ascontiguousarray(frame), dofs, float(load_factor),
@@ -750,7 +764,8 @@ class HydroCoupling:
                 mats["damping"][es.kind] = rotated["damping"]
             if not tangent:
                 continue
-            k_global = load_factor * terms.buoyancy_spring
+            k_global = (terms.buoyancy_spring if load_factor == 1.0
+                        else load_factor * terms.buoyancy_spring)
             if "roll_stiffness" in rotated:
                 k_global = k_global + rotated["roll_stiffness"]
             damping_tangent = rotated["drag_tangent"]
@@ -778,7 +793,7 @@ class HydroCoupling:
             twist: FloatArray | None = kin.local_rotation[:, :, 0]
         else:  # bars: the frames of their chords (compiled, as _vertical_frames), from the
             # directions of the state's bar kinematics
-            from floatline.coupling._circle_kernels import vertical_frames
+            vertical_frames = kernel("floatline.coupling._circle_kernels", "vertical_frames")
 
             frame = np.empty((es.n_el, 3, 3))
             vertical_frames(np.ascontiguousarray(state.bar_kinematics.direction), frame)
@@ -794,7 +809,7 @@ class HydroCoupling:
         hydro = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
             es, state, frame, sub_frame, terms, out["end_force"], out["m4"], out["b4"], owner),
             sub_frame=sub_frame, table_z=out["table_z"],
-            wave_velocity=np.einsum("sij,sj->si", sub_frame, out["wave_velocity"]))
+            wave_velocity_global=out["wave_velocity"])
         hydro.surface_slope = out["surface_slope"]
         hydro.time = float(t)
         owner.append(hydro)

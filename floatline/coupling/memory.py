@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from floatline.coupling.compiled import compiled_hook_enabled
+from floatline.fem.engine import kernel
 from floatline.hydro2d.memory import RadiationMemory, recursion_weights
 
 FloatArray = NDArray[np.float64]
@@ -133,7 +134,7 @@ class MemoryStates:
     def _compiled_force(self, z_table: FloatArray, w: FloatArray, t: float
                         ) -> tuple[FloatArray, FloatArray]:
         """:meth:`force` by :func:`floatline.coupling._memory_kernel.memory_force`."""
-        from floatline.coupling._memory_kernel import memory_force
+        memory_force = kernel("floatline.coupling._memory_kernel", "memory_force")
 
         h = self._step(t)
         w = np.ascontiguousarray(w, dtype=float)

@@ -31,6 +31,7 @@ from scipy.sparse.csgraph import reverse_cuthill_mckee
 from scipy.sparse.linalg import splu
 
 from floatline.fem.engine import NUMBA_AVAILABLE as ENGINE_NUMBA
+from floatline.fem.engine import kernel
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -195,7 +196,8 @@ class Assembler:
         """
         out = np.zeros(self.size)
         if self.use_numba:
-            from floatline.fem._fem_kernels import add_scaled, scatter_add
+            add_scaled = kernel("floatline.fem._fem_kernels", "add_scaled")
+            scatter_add = kernel("floatline.fem._fem_kernels", "scatter_add")
 
             # the parts of a group are summed (contiguous, vectorised) and then scattered
             # once: one random-access pass per group instead of one per part (hose-200's
@@ -311,7 +313,7 @@ def matvec(
     """``A x`` for a sum of batched element matrices, without assembling A."""
     out = np.zeros(n_dof)
     if use_numba:
-        from floatline.fem._fem_kernels import element_matvec
+        element_matvec = kernel("floatline.fem._fem_kernels", "element_matvec")
 
         xc = np.ascontiguousarray(x, dtype=float)
         for name, mats in parts:

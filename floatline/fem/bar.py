@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from floatline.fem.engine import NUMBA_AVAILABLE
+from floatline.fem.engine import NUMBA_AVAILABLE, kernel
 
 FloatArray = NDArray[np.float64]
 
@@ -164,7 +164,7 @@ class BarElements:
         """
         eng = self.engine if engine is None else engine
         if eng == "numba":
-            from floatline.fem._fem_kernels import bar_kernel
+            bar_kernel = kernel("floatline.fem._fem_kernels", "bar_kernel")
 
             n = self.n
             direction = np.empty((n, 3))

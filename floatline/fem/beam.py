@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from floatline.fem.engine import NUMBA_AVAILABLE as ENGINE_NUMBA
+from floatline.fem.engine import kernel
 from floatline.fem.properties import BeamSection
 from floatline.fem.rotations import inverse_tangent_operator, log_so3, moment_correction, skew
 from floatline.fem.shape_functions import hermite, hermite_dx, n_u
@@ -253,7 +254,7 @@ class BeamElements:
     def _internal_force_numba(
         self, position: FloatArray, rotation: FloatArray, tangent: bool
     ) -> tuple[BeamKinematics, FloatArray, FloatArray | None]:
-        from floatline.fem._beam_kernel import beam_kernel
+        beam_kernel = kernel("floatline.fem._beam_kernel", "beam_kernel")
 
         c = self.connectivity
         n = self.n

@@ -9,8 +9,10 @@ test the fallback as CI without numba sees it).
 
 from __future__ import annotations
 
+import importlib
 import importlib.util
 import os
+from typing import Any
 
 #: True when the compiled kernels are used.
 NUMBA_AVAILABLE: bool = (
@@ -53,3 +55,17 @@ def kernels_cached() -> bool:
             continue
         return False
     return True
+
+
+_KERNELS: dict[tuple[str, str], Any] = {}
+
+
+def kernel(module: str, name: str) -> Any:
+    """The compiled function ``name`` of ``module``, imported on first use (the kernel
+    modules import numba) and then kept: an ``import`` statement in a function called
+    every iteration costs microseconds each time, this a dictionary look-up."""
+    key = (module, name)
+    found = _KERNELS.get(key)
+    if found is None:
+        found = _KERNELS[key] = getattr(importlib.import_module(module), name)
+    return found

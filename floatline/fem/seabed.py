@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from floatline.fem.engine import NUMBA_AVAILABLE
+from floatline.fem.engine import NUMBA_AVAILABLE, kernel
 
 FloatArray = NDArray[np.float64]
 
@@ -121,8 +121,10 @@ class FlatSeabed:
         offset = np.asarray(self.offset, dtype=float)
         if (offset.ndim == 1 and offset.shape[0] != n) or n == 0:
             return False  # let response() say what is wrong
-        return not bool(np.any(-self.depth + offset - position[:, 2] >= 0.0)) and bool(
-            np.all(np.isfinite(position[:, 2])))
+        pen = (-self.depth + offset) - position[:, 2]
+        # every penetration negative (a NaN makes the maximum NaN, an infinite height the
+        # minimum -inf: both left to response())
+        return bool(pen.max() < 0.0 and pen.min() > -np.inf)
 
     def response(
         self,
@@ -195,7 +197,7 @@ class FlatSeabed:
         reference: FloatArray | None, secant: bool | None, offset: FloatArray,
     ) -> SeabedResponse:
         """:meth:`response` by the compiled loop over the nodes (the same arithmetic)."""
-        from floatline.fem._fem_kernels import seabed_contact
+        seabed_contact = kernel("floatline.fem._fem_kernels", "seabed_contact")
 
         n = position.shape[0]
         static = velocity is None and reference is not None and self.static_slip_distance > 0.0

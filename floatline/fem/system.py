@@ -19,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from floatline.fem.assembly import NUMBA_AVAILABLE, Assembler, SolverKind, matvec, scatter_vector
+from floatline.fem.engine import kernel
 from floatline.fem.extra_terms import Contribution, ElementMatrices, ExtraTerms
 from floatline.fem.loads import Gravity, NodalLoads
 from floatline.fem.rotations import (
@@ -65,6 +66,9 @@ class Evaluation:
     rayleigh: tuple[float, float] = (0.0, 0.0)
     n_structural_mass: int = 0
     n_structural_stiffness: int = 0
+    #: some node touched the seabed: its friction tangent (secant or exact) is in the
+    #: matrices; without contact both tangents are zero and the same
+    seabed_contact: bool = False
 
     @property
     def residual(self) -> FloatArray:
@@ -339,7 +343,7 @@ class FESystem:
             disp[:, :3] = state.position[sn] - st.nodes[sn]
             t_inv = None
             if rotational and NUMBA_AVAILABLE:  # compiled: a few nodes cost no numpy calls
-                from floatline.fem._beam_kernel import spring_rotations
+                spring_rotations = kernel("floatline.fem._beam_kernel", "spring_rotations")
 
                 theta = np.empty((sn.size, 3))
                 t_inv = np.empty((sn.size, 3, 3))
@@ -378,6 +382,7 @@ class FESystem:
                 secant=False if exact_friction else None,
             )
             if resp.touching:  # else all zero: nothing to add, scatter or assemble
+                ev.seabed_contact = True
                 f_ext[self.groups["node"][:, :3].ravel()] += resp.force.ravel()
                 if tangent:
                     k6 = np.zeros((st.n_node, 6, 6))
@@ -459,7 +464,7 @@ class FESystem:
             )
             i1 = kin.frame[:, 0]
             if NUMBA_AVAILABLE:
-                from floatline.fem._fem_kernels import add_gravity_moments
+                add_gravity_moments = kernel("floatline.fem._fem_kernels", "add_gravity_moments")
 
                 add_gravity_moments(np.ascontiguousarray(i1), np.ascontiguousarray(q),
                                     b.length0**2 / 12.0, b.dofs, out)
@@ -491,7 +496,8 @@ class FESystem:
             sq[:, 1, 0], sq[:, 2, 0], sq[:, 2, 1] = q[:, 2], -q[:, 1], q[:, 0]
             self._gravity_c_sq = np.ascontiguousarray((b.length0**2 / 12.0)[:, None, None] * sq)
         if NUMBA_AVAILABLE:
-            from floatline.fem._fem_kernels import gravity_moment_stiffness
+            gravity_moment_stiffness = kernel("floatline.fem._fem_kernels",
+                                              "gravity_moment_stiffness")
 
             k = np.empty((b.n, 12, 12))
             gravity_moment_stiffness(np.ascontiguousarray(i1), kin.length, self._gravity_c_sq, k)

@@ -589,6 +589,7 @@ def run_built(
     of ``built``) is collected, reported once through ``progress.warning`` and stored.
     """
     from floatline.analysis import NewtonOptions, solve_dynamic
+    from floatline.analysis.dynamic import KeptFactorisation
     from floatline.results import ResultsWriter
 
     model = built.model
@@ -703,6 +704,7 @@ def run_built(
                     raise StopRequested
 
             k_done = 0
+            kept = KeptFactorisation()  # modified Newton's choice, over the whole run
             while k_done < n_steps:
                 k1 = min(n_steps, k_done + chunk)
                 events: list[Any] = []
@@ -711,7 +713,7 @@ def run_built(
                         built.system, k1 * dt, dt, state=state, t_start=k_done * dt,
                         scheme=scheme, options=dopts, output_every=1,
                         solve_initial_acceleration=(k_done == 0), callback=callback,
-                        events=events, new_history=(k_done == 0),
+                        events=events, new_history=(k_done == 0), kept=kept,
                     )
                 except StopRequested:
                     stopped = True

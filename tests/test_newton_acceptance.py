@@ -8,6 +8,12 @@ displacement tolerance × the structure's size (the rule's promise, times a fact
 the accumulation of the per-step errors over the steps of the record, which the damping
 of the structure in water keeps from growing), and the rule must actually save
 evaluations.
+
+The wave sums are not reused within a step here (``reuse_kinematics=0``): a reused sum is
+that of a point up to a thousandth of the shortest wave length away, which makes the answer
+depend on the iterates' path at that level (1.2 mm of sway over these 20 s between the
+velocity and the acceleration predictor, both iterated to 1e-12; 1.4e-5 m without the
+reuse), more than the rule's promise this test checks.
 """
 
 from __future__ import annotations
@@ -50,7 +56,7 @@ def _pipe_in_waves(tmp_path) -> tuple[FESystem, object]:
 
     def system(sea: Sea) -> FESystem:
         return FESystem(structure, supports, Gravity(G), extra=HydroCoupling(
-            structure, sea, [props], beam_section_type=types))
+            structure, sea, [props], beam_section_type=types, reuse_kinematics=0.0))
 
     start = solve_static(system(Sea.still_water())).state
     sea = Sea.irregular(jonswap(1.5, 6.0), 60, seed=5, direction=math.pi / 3,

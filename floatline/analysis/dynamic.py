@@ -172,12 +172,13 @@ class TimeHistory:
 
 
 #: Start of the Newton iterations of a step: the last displacement ("displacement"), the
-#: last velocity continued ("velocity", the default: fewest iterations on a 100-element
-#: hose with a moving end), or constant acceleration ("acceleration", which can jump to a
-#: wrong root when unresolved stiff modes carry large accelerations). "displacement" is
-#: the most robust when unresolved modes also carry large velocities.
+#: last velocity continued ("velocity"), constant acceleration ("acceleration", which can
+#: jump to a wrong root when unresolved stiff modes carry large accelerations), or, the
+#: default, "velocity" and "acceleration" step by step by what they cost ("auto",
+#: :class:`StepStart`; a step that fails counts heavily against its predictor).
+#: "displacement" is the most robust when unresolved modes also carry large velocities.
 
-PREDICTORS = ("displacement", "velocity", "acceleration")
+PREDICTORS = ("auto", "displacement", "velocity", "acceleration")
 
 #: The seabed friction's exact tangent is taken once a step's correction is within this
 #: many times the displacement tolerance (NewtonOptions.exact_friction). Measured with the
@@ -187,57 +188,93 @@ PREDICTORS = ("displacement", "velocity", "acceleration")
 FRICTION_SWITCH = 100.0
 
 
+#: The predictors "auto" chooses between (see :class:`StepStart`).
+AUTO_PREDICTORS = ("velocity", "acceleration")
+
+
+@dataclass(frozen=True)
+class Start:
+    """How one step starts: its predictor, and whether its first iteration reuses the kept
+    factorisation (modified Newton) or factorises a fresh tangent."""
+
+    predictor: str
+    keep: bool
+
+
 @dataclass
-class KeptFactorisation:
-    """Whether a step's first iteration reuses the last step's factorised tangent.
+class StepStart:
+    """How each step starts, chosen by what the steps so far cost.
 
-    Modified Newton (Bathe, *Finite Element Procedures*, 8.4) saves the first iteration's
-    tangent and factorisation, but its correction is poorer: on the floating pipe of the
-    ``vs-moordyn`` benchmark, steps started on a fresh tangent took 2.27 evaluations and
-    those on the kept one 2.84; on ``examples/hose.yaml`` 2.85 and 2.97. Which is cheaper
-    depends on the model, so the steps themselves decide: the mean evaluations per step of
-    each start (exponential means, weight :attr:`weight`) priced in evaluations with a
-    tangent,
+    Two choices change how many evaluations a step needs and what each costs, and neither
+    is the better one on every model:
 
-        kept:  c_r + (n_kept - 1) (1 + c_f),    fresh:  n_fresh (1 + c_f),
+    * the predictor: "acceleration" (constant acceleration over the step) starts closer to
+      the solution where the waves drive the line (on the ``vs-moordyn`` pipe with four
+      chains 1336 evaluations against 1635 with "velocity" over 60 s, on a 200 m hose in a
+      200-component sea 2.64 against 2.97 per step), "velocity" where moorings slide on the
+      seabed (the fish-farm ring 5042 against 5380);
+    * modified Newton (Bathe, *Finite Element Procedures*, 8.4): the first iteration on the
+      last step's factorised tangent saves its tangent and factorisation, but its correction
+      is poorer (on the ``vs-moordyn`` pipe alone steps took 2.35 evaluations on a fresh
+      tangent and 2.98 on the kept one; on ``examples/hose.yaml`` 2.97 and 3.01).
 
-    with c_r the cost of an evaluation without the tangent and c_f that of the assembly and
-    factorisation, both relative to an evaluation with the tangent (about 0.85 and 0.25 on
-    the shipped examples). Both starts are tried three times first, and the dearer one again
-    every :attr:`probe_every` steps, so that the choice follows the run (the ramp, the sea).
-    Only counts enter: a run repeats exactly.
+    Each start (predictor × kept or fresh) keeps the mean of its last :attr:`window` steps'
+    evaluations (a start taken only as a probe then follows a change in a few probes),
+    priced in evaluations with a tangent:
+
+        kept:  c_r + (n - 1) (1 + c_f),    fresh:  n (1 + c_f),
+
+    c_r the cost of an evaluation without the tangent and c_f that of the assembly and
+    factorisation, relative to an evaluation with it (about 0.85 and 0.25 on the shipped
+    examples). A step that fails (it is then halved) counts as ``failure_cost`` evaluations
+    more. Every start is tried three times first; then the cheapest is taken, and every
+    :attr:`probe_every` steps one of the others in turn, so that the choice follows the run
+    (the ramp, the sea). Only counts enter: a run repeats exactly.
     """
 
+    predictors: tuple[str, ...] = AUTO_PREDICTORS
+    modified: bool = True
     residual_only_cost: float = 0.85
     factorisation_cost: float = 0.25
-    weight: float = 0.1
+    failure_cost: float = 25.0
+    window: int = 4
     probe_every: int = 25
-    mean_kept: float = 0.0
-    mean_fresh: float = 0.0
-    n_kept: int = 0
-    n_fresh: int = 0
+    recent: dict[Start, list[float]] = field(default_factory=dict)
+    counts: dict[Start, int] = field(default_factory=dict)
+    steps: int = 0
 
-    def keep(self) -> bool:
-        """Reuse the kept factorisation for the next step's first iteration."""
-        if self.n_kept < 3 or self.n_fresh < 3:
-            return self.n_kept <= self.n_fresh
+    def starts(self, can_keep: bool) -> list[Start]:
+        """The starts open to a step (the kept factorisation only where there is one)."""
+        keeps = (False, True) if (self.modified and can_keep) else (False,)
+        return [Start(p, k) for p in self.predictors for k in keeps]
+
+    def price(self, start: Start) -> float:
+        """The mean cost of a step from ``start``, in evaluations with a tangent."""
         f = 1.0 + self.factorisation_cost
-        cheaper = self.residual_only_cost + (self.mean_kept - 1.0) * f < self.mean_fresh * f
-        if (self.n_kept + self.n_fresh) % self.probe_every == 0:
-            return not cheaper
-        return cheaper
+        last = self.recent[start]
+        n = sum(last) / len(last)
+        return self.residual_only_cost + (n - 1.0) * f if start.keep else n * f
 
-    def record(self, kept: bool, evaluations: int) -> None:
-        """A step that started as :meth:`keep` said took ``evaluations``."""
-        w = self.weight
-        if kept:
-            self.mean_kept = (float(evaluations) if self.n_kept == 0
-                              else (1.0 - w) * self.mean_kept + w * evaluations)
-            self.n_kept += 1
-        else:
-            self.mean_fresh = (float(evaluations) if self.n_fresh == 0
-                               else (1.0 - w) * self.mean_fresh + w * evaluations)
-            self.n_fresh += 1
+    def choose(self, can_keep: bool) -> Start:
+        """The next step's start."""
+        open_ = self.starts(can_keep)
+        if len(open_) == 1:
+            return open_[0]
+        untried = [st for st in open_ if self.counts.get(st, 0) < 3]
+        if untried:
+            return min(untried, key=lambda st: self.counts.get(st, 0))
+        ranked = sorted(open_, key=self.price)
+        self.steps += 1
+        if self.steps % self.probe_every == 0:
+            others = ranked[1:]
+            return others[(self.steps // self.probe_every) % len(others)]
+        return ranked[0]
+
+    def record(self, start: Start, evaluations: int, failed: bool = False) -> None:
+        """A step from ``start`` took ``evaluations`` (and failed, if ``failed``)."""
+        n = float(evaluations) + (self.failure_cost if failed else 0.0)
+        self.recent[start] = [*self.recent.get(start, [])[1 - self.window:], n]
+        self.counts[start] = self.counts.get(start, 0) + 1
 
 
 class _Stepper:
@@ -259,8 +296,10 @@ class _Stepper:
         self.factor_exact = False
         #: steps whose exact friction tangent overshot (evaluated again with the secant)
         self.friction_reverts = 0
-        #: modified Newton's choice, step by step
-        self.kept = KeptFactorisation()
+        #: how each step starts (predictor, kept or fresh factorisation), step by step
+        self.start = StepStart(
+            predictors=AUTO_PREDICTORS if predictor == "auto" else (predictor,),
+            modified=options.modified)
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -269,6 +308,18 @@ class _Stepper:
     def step(
         self, state_n: State, g_n: FloatArray, t_n: float, dt: float
     ) -> tuple[bool, State, FloatArray, int, Norms]:
+        can_keep = (self.factor is not None and self.factor_dt == dt
+                    and not self.factor_exact)
+        start = self.start.choose(can_keep)
+        ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
+        self.start.record(start, evaluations, failed=not ok)
+        return ok, s, g, its, norms
+
+    def _iterate(
+        self, state_n: State, g_n: FloatArray, t_n: float, dt: float, start: Start
+    ) -> tuple[bool, State, FloatArray, int, Norms, int]:
+        """The Newton iterations of one step from ``start``; also returns the number of
+        evaluations."""
         sysm = self.system
         free = sysm.free
         a_, b_, c_ = self.scheme.alpha, self.scheme.beta, self.scheme.gamma
@@ -277,9 +328,9 @@ class _Stepper:
         acc_n = state_n.acceleration.reshape(-1).copy()
         t1 = t_n + dt
         s = state_n.copy()
-        if self.predictor == "displacement":
+        if start.predictor == "displacement":
             dd = np.zeros_like(v_n)
-        elif self.predictor == "velocity":
+        elif start.predictor == "velocity":
             dd = np.where(free, dt * v_n, 0.0)
         else:
             dd = np.where(free, dt * v_n + 0.5 * dt * dt * acc_n, 0.0)
@@ -309,7 +360,6 @@ class _Stepper:
         limit = self.opts.max_iterations
         it = 0
         prev: Norms | None = None
-        choice: bool | None = None  # the first iteration's choice (need a fresh tangent)
         evaluations = 0
         while it < limit:
             it += 1
@@ -324,21 +374,13 @@ class _Stepper:
             # diverged with it.
             # (a factorisation with the friction's exact tangent is not kept for the next
             # step: its first iteration would meet a stopping node without the secant)
-            need = (
-                self.factor is None
-                or self.factor_dt != dt
-                or not self.opts.modified
-                or it > 1
-                or self.factor_exact
-            )
-            if it == 1 and not need:  # a choice: the kept factorisation or a fresh one
-                choice = need = not self.kept.keep()
+            need = it > 1 or not start.keep
             evaluations += 1
             try:
                 ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True, tangent=need,
                                    exact_friction=exact_friction)
             except CollapsedElementError:
-                return False, s, g_n, it, norms
+                return False, s, g_n, it, norms, evaluations
             inertia = self._inertia(ev, sa, acc_n)
             g = ev.f_int - ev.f_ext + sysm.damping_force(ev, sv)
             r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
@@ -350,7 +392,7 @@ class _Stepper:
                 # seabed friction): more iterations rather than a halved step
                 limit += self.opts.max_iterations
             if not np.isfinite(res):
-                return False, s, g, it, Norms(res, ref, du_t, du_r)
+                return False, s, g, it, Norms(res, ref, du_t, du_r), evaluations
             if need:
                 parts, scales = sysm.effective_tangent(ev, c_mi, c_c, c_k)
                 try:
@@ -358,7 +400,7 @@ class _Stepper:
                 except SingularMatrixError as exc:
                     self.factor = None
                     log.debug("singular effective tangent at t = %g: %s", t1, exc)
-                    return False, s, g, it, Norms(res, ref, du_t, du_r)
+                    return False, s, g, it, Norms(res, ref, du_t, du_r), evaluations
                 self.factor_dt = dt
                 # a factorisation holds the friction's exact tangent only where a node
                 # touched the bed (without contact the exact and secant tangents are both
@@ -370,15 +412,13 @@ class _Stepper:
             du_t, du_r = correction_norms(delta, free)
             norms = Norms(res, ref, du_t, du_r)
             if not (np.isfinite(du_t) and np.isfinite(du_r)):
-                return False, s, g, it, norms
+                return False, s, g, it, norms, evaluations
             # converged: this (evaluated) iterate has a small residual and the correction
             # it would receive is small; it is accepted as it is, so that g, the state's
             # kinematics and the hook's last evaluation all belong to the accepted state
             if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
                 s.balance = StepBalance(ev.mass, g)
-                if choice is not None:
-                    self.kept.record(not choice, evaluations)
-                return True, s, g, it - 1, norms
+                return True, s, g, it - 1, norms, evaluations
             if delta_exact and res > history[-2]:
                 # the exact tangent's correction overshot: this iterate again, with the
                 # secant; no contraction rate spans the change of tangent
@@ -415,12 +455,10 @@ class _Stepper:
                     parts, scales = sysm.effective_tangent(ev, 0.0, c_ / (b_ * dt), 1.0)
                     corr = (parts, scales, delta)
                 s.balance = StepBalance(ev.mass, g_eval, corr)
-                if choice is not None:
-                    self.kept.record(not choice, evaluations)
-                return True, s, g, it, norms
+                return True, s, g, it, norms, evaluations
             prev = norms
 
-        return False, s, g, it, norms
+        return False, s, g, it, norms, evaluations
 
     def _inertia(self, ev: Evaluation, acc: FloatArray, acc_n: FloatArray) -> FloatArray:
         """``(1 - alpha_m) M a + alpha_m M a_n`` with M of the evaluation ``ev``."""
@@ -489,10 +527,10 @@ def solve_dynamic(
     output_every: int = 1,
     solve_initial_acceleration: bool = True,
     callback: Callable[[State], None] | None = None,
-    predictor: str = "velocity",
+    predictor: str = "auto",
     events: list[StepEvent] | None = None,
     new_history: bool = True,
-    kept: KeptFactorisation | None = None,
+    start: StepStart | None = None,
 ) -> TimeHistory:
     """Integrate from ``t_start`` to ``t_end`` with steps ``dt`` [s].
 
@@ -517,7 +555,8 @@ def solve_dynamic(
     callback : callable or None
         Called with the state after every stored step.
     predictor : str
-        Start of each step's iterations, one of :data:`PREDICTORS`.
+        Start of each step's iterations, one of :data:`PREDICTORS`; "auto" chooses
+        "velocity" or "acceleration" step by step (:class:`StepStart`).
     events : list or None
         A list the step halvings are appended to as they happen (so that the caller has
         them even when a step finally fails); default a new one, in the returned history.
@@ -525,9 +564,9 @@ def solve_dynamic(
         The motion starts at ``t_start`` with no past (the radiation memory begins empty);
         False continues the history of the last run, which ended at ``t_start`` (a run
         computed in pieces).
-    kept : KeptFactorisation or None
-        Modified Newton's record of which first iteration is cheaper (default a new one):
-        a run computed in pieces passes the same one to each.
+    start : StepStart or None
+        The record of which step start is cheaper (default a new one for ``predictor`` and
+        ``options.modified``): a run computed in pieces passes the same one to each.
     """
     if not (np.isfinite(dt) and dt > 0.0):
         raise ValueError(f"dt = {dt!r}: expected a positive time step [s]")
@@ -545,8 +584,8 @@ def solve_dynamic(
     if solve_initial_acceleration:
         initial_acceleration(system, st, t_start)
     stepper = _Stepper(system, scheme, opts, predictor)
-    if kept is not None:
-        stepper.kept = kept
+    if start is not None:
+        stepper.start = start
     ev0 = system.evaluate(st, t_start, 1.0, matrices=True, dynamic=True)
     g = stepper.g_vector(ev0, st)
     n_steps = int(np.ceil((t_end - t_start) / dt - 1e-9))

@@ -589,7 +589,7 @@ def run_built(
     of ``built``) is collected, reported once through ``progress.warning`` and stored.
     """
     from floatline.analysis import NewtonOptions, solve_dynamic
-    from floatline.analysis.dynamic import KeptFactorisation
+    from floatline.analysis.dynamic import AUTO_PREDICTORS, StepStart
     from floatline.results import ResultsWriter
 
     model = built.model
@@ -704,7 +704,10 @@ def run_built(
                     raise StopRequested
 
             k_done = 0
-            kept = KeptFactorisation()  # modified Newton's choice, over the whole run
+            # how the steps start (predictor, kept factorisation), chosen over the whole run
+            start = StepStart(
+                predictors=AUTO_PREDICTORS if dyn.predictor == "auto" else (dyn.predictor,),
+                modified=dyn.modified_newton)
             while k_done < n_steps:
                 k1 = min(n_steps, k_done + chunk)
                 events: list[Any] = []
@@ -713,7 +716,8 @@ def run_built(
                         built.system, k1 * dt, dt, state=state, t_start=k_done * dt,
                         scheme=scheme, options=dopts, output_every=1,
                         solve_initial_acceleration=(k_done == 0), callback=callback,
-                        events=events, new_history=(k_done == 0), kept=kept,
+                        events=events, new_history=(k_done == 0), start=start,
+                        predictor=dyn.predictor,
                     )
                 except StopRequested:
                     stopped = True

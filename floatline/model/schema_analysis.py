@@ -82,8 +82,14 @@ class DynamicSettings(Strict):
     )
     tolerance: Positive = Field(1e-6, description="Relative force tolerance [-].")
     modified_newton: bool = Field(
-        True, description="Reuse the last step's factorised tangent for the first iteration "
-        "of each step."
+        True, description="Let the first iteration of a step reuse the last step's "
+        "factorised tangent where the steps so far say that saves work (modified Newton)."
+    )
+    predictor: Literal["auto", "velocity", "acceleration", "displacement"] = Field(
+        "auto", description="Start of each step's iterations: the last velocity continued, "
+        "constant acceleration, the last position, or `auto`: velocity or acceleration "
+        "step by step, whichever has cost fewer evaluations (docs/fem.md, 'How a step "
+        "starts')."
     )
 
     @model_validator(mode="after")

@@ -29,4 +29,7 @@ def test_clear_of_leaves_bad_input_to_the_response() -> None:
     floating = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
     assert not bed.clear_of(floating)  # one offset for two nodes: response() says so
     assert not bed.clear_of(np.array([[0.0, 0.0, np.nan]]))
+    # an infinite height, above or below: not clear, left to the response as well
+    assert not bed.clear_of(np.array([[0.0, 0.0, np.inf], [1.0, 0.0, 0.0]]))
+    assert not bed.clear_of(np.array([[0.0, 0.0, -np.inf], [1.0, 0.0, 0.0]]))
     assert FlatSeabed(depth=10.0, normal_stiffness=1e5).clear_of(floating)

@@ -55,6 +55,28 @@ def test_the_others_are_probed_in_turn() -> None:
     assert set(probes) == {VK, VF, AF}
 
 
+def test_probes_take_the_other_starts_in_turn_when_their_prices_move() -> None:
+    """A probe's result changes its start's price (here it alternates between 4 and 5
+    evaluations); the probes still go to each of the other starts in turn."""
+    policy = StepStart()
+    probes: list[Start] = []
+    seen = 0
+    for step in range(12 + 9 * policy.probe_every):
+        st = policy.choose(True)
+        if step >= 12 and st != AF:
+            probes.append(st)
+        seen += 1
+        policy.record(st, 2 if st == AF else 4 + seen % 2)
+    assert [probes.count(st) for st in (VK, VF, AK)] == [3, 3, 3]
+
+
+def test_bad_settings_are_refused() -> None:
+    for kwargs in ({"window": 0}, {"probe_every": 0}, {"predictors": ()},
+                   {"predictors": ("auto",)}, {"predictors": ("velocity", "sideways")}):
+        with pytest.raises(ValueError, match=next(iter(kwargs))):
+            StepStart(**kwargs)  # type: ignore[arg-type]
+
+
 def test_a_failed_step_counts_against_its_start() -> None:
     policy = StepStart(predictors=("velocity",))
     for _ in range(3):
@@ -110,3 +132,64 @@ def test_solve_dynamic_takes_a_shared_record() -> None:
     solve_dynamic(sysm, t_end=1.0, dt=0.01, state=h1.state, t_start=0.5, start=record,
                   new_history=False, options=NewtonOptions(modified=True))
     assert sum(record.counts.values()) > n1 > 0
+    with pytest.raises(ValueError, match="modified"):  # a record made for other settings
+        solve_dynamic(sysm, t_end=0.1, dt=0.01, state=s0, start=StepStart(),
+                      options=NewtonOptions(modified=False))
+
+
+@pytest.mark.parametrize(("path", "least_kept"), [
+    ("tests/models/pipe_4_slack_chains.yaml", 1),  # on the bed: mostly the exact tangent
+    ("examples/hose.yaml", 20),  # clear of the bed: the kept factorisation is open
+])
+def test_a_kept_start_is_only_taken_with_a_valid_factorisation(
+        monkeypatch, path: str, least_kept: int) -> None:
+    """A step starts on the kept factorisation only when there is one, for its time step,
+    made without the exact tangent of a bed that a node
+    touched; its first evaluation then goes without the tangent and no factorisation
+    precedes its first solve; a fresh start's first evaluation has the tangent."""
+    from floatline.analysis import dynamic
+    from floatline.fem.assembly import Assembler
+
+    log: list[tuple[str, object]] = []
+    iterate = dynamic._Stepper._iterate
+
+    def watched(self, state_n, g_n, t_n, dt, start):  # type: ignore[no-untyped-def]
+        if start.keep:
+            assert self.opts.modified and self.factor is not None
+            assert self.factor_dt == dt and not self.factor_exact
+        log.append(("step", start))
+        return iterate(self, state_n, g_n, t_n, dt, start)
+
+    evaluate = FESystem.evaluate
+
+    def evaluated(self, *args, **kwargs):  # type: ignore[no-untyped-def]
+        log.append(("evaluate", kwargs.get("tangent", True)))
+        return evaluate(self, *args, **kwargs)
+
+    factorize = Assembler.factorize
+
+    def factorized(self, storage):  # type: ignore[no-untyped-def]
+        log.append(("factorize", None))
+        return factorize(self, storage)
+
+    monkeypatch.setattr(dynamic._Stepper, "_iterate", watched)
+    monkeypatch.setattr(FESystem, "evaluate", evaluated)
+    monkeypatch.setattr(Assembler, "factorize", factorized)
+    model = load_model(path)
+    dyn = model.spec.analysis.dynamic
+    assert dyn is not None
+    dyn.duration = 8.0
+    model.run()
+    starts = [i for i, (kind, _) in enumerate(log) if kind == "step"]
+    kept = fresh = 0
+    for i in starts:
+        start = log[i][1]
+        assert isinstance(start, Start)
+        assert log[i + 1][0] == "evaluate"
+        assert log[i + 1][1] is (not start.keep)
+        if start.keep:
+            kept += 1
+            assert log[i + 2][0] != "factorize"
+        else:
+            fresh += 1
+    assert kept >= least_kept and fresh > 10

@@ -210,13 +210,14 @@ class StepStart:
 
     * the predictor: "acceleration" (constant acceleration over the step) starts closer to
       the solution where the waves drive the line (on the ``vs-moordyn`` pipe with four
-      chains 1336 evaluations against 1635 with "velocity" over 60 s, on a 200 m hose in a
-      200-component sea 2.64 against 2.97 per step), "velocity" where moorings slide on the
-      seabed (the fish-farm ring 5042 against 5380);
+      chains 1336 evaluations against 1635 with "velocity" over 60 s, modified Newton; on
+      ``hose-200``, full Newton, 2.42 against 2.94 per step), "velocity" where moorings
+      slide on the seabed (the fish-farm ring 5042 against 5380, modified Newton);
     * modified Newton (Bathe, *Finite Element Procedures*, 8.4): the first iteration on the
       last step's factorised tangent saves its tangent and factorisation, but its correction
-      is poorer (on the ``vs-moordyn`` pipe alone steps took 2.35 evaluations on a fresh
-      tangent and 2.98 on the kept one; on ``examples/hose.yaml`` 2.97 and 3.01).
+      is poorer (in one run of the ``vs-moordyn`` pipe alone with the velocity predictor,
+      the steps started on a fresh tangent took 2.27 evaluations on average, those on the
+      kept one 2.84).
 
     Each start (predictor × kept or fresh) keeps the mean of its last :attr:`window` steps'
     evaluations (a start taken only as a probe then follows a change in a few probes),
@@ -228,8 +229,9 @@ class StepStart:
     factorisation, relative to an evaluation with it (about 0.85 and 0.25 on the shipped
     examples). A step that fails (it is then halved) counts as ``failure_cost`` evaluations
     more. Every start is tried three times first; then the cheapest is taken, and every
-    :attr:`probe_every` steps one of the others in turn, so that the choice follows the run
-    (the ramp, the sea). Only counts enter: a run repeats exactly.
+    :attr:`probe_every` steps of choice one of the other open starts, in their fixed order,
+    so that the choice follows the run (the ramp, the sea). Only counts enter: a run repeats
+    exactly.
     """
 
     predictors: tuple[str, ...] = AUTO_PREDICTORS
@@ -242,6 +244,16 @@ class StepStart:
     recent: dict[Start, list[float]] = field(default_factory=dict)
     counts: dict[Start, int] = field(default_factory=dict)
     steps: int = 0
+    probes: int = 0
+
+    def __post_init__(self) -> None:
+        for name in ("window", "probe_every"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} = {getattr(self, name)!r}: expected >= 1")
+        bad = [p for p in self.predictors if p not in PREDICTORS or p == "auto"]
+        if not self.predictors or bad:
+            raise ValueError(f"predictors = {self.predictors!r}: expected some of "
+                             f"{PREDICTORS[1:]}")
 
     def starts(self, can_keep: bool) -> list[Start]:
         """The starts open to a step (the kept factorisation only where there is one)."""
@@ -263,17 +275,19 @@ class StepStart:
         untried = [st for st in open_ if self.counts.get(st, 0) < 3]
         if untried:
             return min(untried, key=lambda st: self.counts.get(st, 0))
-        ranked = sorted(open_, key=self.price)
+        best = min(open_, key=self.price)
         self.steps += 1
         if self.steps % self.probe_every == 0:
-            others = ranked[1:]
-            return others[(self.steps // self.probe_every) % len(others)]
-        return ranked[0]
+            others = [st for st in open_ if st != best]
+            self.probes += 1
+            return others[(self.probes - 1) % len(others)]
+        return best
 
     def record(self, start: Start, evaluations: int, failed: bool = False) -> None:
         """A step from ``start`` took ``evaluations`` (and failed, if ``failed``)."""
         n = float(evaluations) + (self.failure_cost if failed else 0.0)
-        self.recent[start] = [*self.recent.get(start, [])[1 - self.window:], n]
+        last = self.recent.get(start, [])
+        self.recent[start] = [*last[max(0, len(last) - self.window + 1):], n]
         self.counts[start] = self.counts.get(start, 0) + 1
 
 
@@ -283,7 +297,6 @@ class _Stepper:
     ) -> None:
         if predictor not in PREDICTORS:
             raise ValueError(f"predictor = {predictor!r}: expected one of {PREDICTORS}")
-        self.predictor = predictor
         self.system = system
         self.scheme = scheme
         self.opts = options
@@ -308,7 +321,7 @@ class _Stepper:
     def step(
         self, state_n: State, g_n: FloatArray, t_n: float, dt: float
     ) -> tuple[bool, State, FloatArray, int, Norms]:
-        can_keep = (self.factor is not None and self.factor_dt == dt
+        can_keep = (self.opts.modified and self.factor is not None and self.factor_dt == dt
                     and not self.factor_exact)
         start = self.start.choose(can_keep)
         ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
@@ -585,6 +598,12 @@ def solve_dynamic(
         initial_acceleration(system, st, t_start)
     stepper = _Stepper(system, scheme, opts, predictor)
     if start is not None:
+        wanted = stepper.start.predictors
+        if start.predictors != wanted or start.modified != opts.modified:
+            raise ValueError(
+                f"start: a record for predictors {start.predictors} and modified = "
+                f"{start.modified}: expected {wanted} and modified = {opts.modified}, as "
+                "predictor and options ask")
         stepper.start = start
     ev0 = system.evaluate(st, t_start, 1.0, matrices=True, dynamic=True)
     g = stepper.g_vector(ev0, st)

@@ -37,8 +37,9 @@ class NewtonOptions:
         full Newton steps converge faster on the usual problems, and the static driver
         retries a failed load step with the line search on before it halves the step.
     modified : bool
-        Modified Newton (dynamic analysis): the first iteration of a time step reuses the
-        previous step's factorised tangent.
+        Modified Newton (dynamic analysis): the first iteration of a time step may reuse
+        the previous step's factorised tangent, where the steps so far say that saves work
+        (:class:`floatline.analysis.dynamic.StepStart`).
     accept_contracting : bool
         Dynamic analysis: accept the corrected iterate without evaluating it when the
         iterations contract fast enough that its error estimate (Deuflhard's; Hairer &
@@ -53,8 +54,9 @@ class NewtonOptions:
         stops or turns, converges only linearly; close to the solution the exact tangent
         converges quadratically. Should a correction from the exact tangent raise the
         residual, that iterate is evaluated again with the secant, which then stays for
-        the rest of the step; and a factorisation with the exact tangent is not kept for
-        the next step's first iteration (``modified``).
+        the rest of the step; and a factorisation with the exact tangent of a bed that some
+        node touched is not kept for the next step's first iteration (``modified``;
+        without contact the exact and secant tangents are both zero).
     """
 
     max_iterations: int = 25

@@ -152,7 +152,7 @@ class HydroState:
     """
 
     def __init__(self, z_rel: FloatArray, area: FloatArray,
-                 compute: Callable[[], dict[str, FloatArray]],
+                 compute: Callable[[HydroState], dict[str, FloatArray]],
                  sub_frame: FloatArray | None = None, table_z: FloatArray | None = None,
                  wave_velocity: FloatArray | None = None,
                  wave_velocity_global: FloatArray | None = None) -> None:
@@ -179,7 +179,7 @@ class HydroState:
 
     @cached_property
     def term_forces(self) -> dict[str, FloatArray]:
-        return self._compute()
+        return self._compute(self)
 
     @property
     def wave_velocity(self) -> FloatArray | None:
@@ -649,24 +649,24 @@ class HydroCoupling:
         d_local = lay.integrate_secant_tangent(coefficients[2])
         rot_t = _block_rotation(frame, load.shape[1] // 3).transpose(0, 2, 1)
         k_z_global, k_roll_local = self._water_plane(es, k_roll, k_z, rot_t, frame)
-        owner: list[HydroState] = []
         hydro = HydroState(z_rel=z_rel, area=area, compute=self._resultants(
-            es, state, frame, sub_frame, terms, end_force, added_mass, potential_damping,
-            owner), sub_frame=sub_frame, table_z=table_z, wave_velocity=wave_velocity)
-        owner.append(hydro)
+            es, state, frame, sub_frame, terms, end_force, added_mass, potential_damping),
+            sub_frame=sub_frame, table_z=table_z, wave_velocity=wave_velocity)
         return ElementTerms(load, np.stack([m_local, c_local, d_local, k_roll_local]),
                             k_z_global, frame, hydro)
 
     def _resultants(
         self, es: _ElementSet, state: State, frame: FloatArray, sub_frame: FloatArray,
         terms: dict[str, FloatArray], end_force: FloatArray, added_mass: FloatArray,
-        potential_damping: FloatArray, owner: list[HydroState],
-    ) -> Callable[[], dict[str, FloatArray]]:
+        potential_damping: FloatArray,
+    ) -> Callable[[HydroState], dict[str, FloatArray]]:
         """The per-term global resultants per element, computed when asked for (output);
-        ``owner`` holds the HydroState they belong to (its memory and entry forces)."""
+        the function takes the HydroState they belong to (its memory and entry forces:
+        passed in rather than held, so that no reference cycle keeps every evaluation's
+        arrays alive until the garbage collector's next pass)."""
         lay = es.layout
 
-        def resultants() -> dict[str, FloatArray]:
+        def resultants(last: HydroState) -> dict[str, FloatArray]:
             dx0 = lay.dx0[:, None]
             out: dict[str, FloatArray] = {}
             sub_frame_t = sub_frame.transpose(0, 2, 1)
@@ -676,8 +676,7 @@ class HydroCoupling:
             out["end_pressure"] = end_force[:, None] * frame[:, 0]
             out["radiation"] = self._radiation_resultant(es, state, sub_frame, added_mass,
                                                          potential_damping)
-            last = owner[0] if owner else None
-            for extra in ((last.memory_force, last.entry_force) if last is not None else ()):
+            for extra in (last.memory_force, last.entry_force):
                 if extra is not None:
                     out["radiation"] = out["radiation"] + np.asarray(
                         lay.summation @ (extra * dx0))
@@ -805,14 +804,12 @@ class HydroCoupling:
         load, _, _, _, k_z_global, out = computed
         terms = {name: out[name] for name in ("froude_krylov", "diffraction", "drag")}
         sub_frame = out["sub_frame"]
-        owner: list[HydroState] = []
         hydro = HydroState(z_rel=out["z_rel"], area=out["area"], compute=self._resultants(
-            es, state, frame, sub_frame, terms, out["end_force"], out["m4"], out["b4"], owner),
+            es, state, frame, sub_frame, terms, out["end_force"], out["m4"], out["b4"]),
             sub_frame=sub_frame, table_z=out["table_z"],
             wave_velocity_global=out["wave_velocity"])
         hydro.surface_slope = out["surface_slope"]
         hydro.time = float(t)
-        owner.append(hydro)
         # the memory's tables have no potential damping (B = 0): none to assemble
         if plan.use_table and not isinstance(plan.props.radiation, MemoryRadiation):
             return ElementTerms(load, out["stacked"], k_z_global, frame, hydro,

@@ -67,7 +67,7 @@ def test_probes_take_the_other_starts_in_turn_when_their_prices_move() -> None:
             probes.append(st)
         seen += 1
         policy.record(st, 2 if st == AF else 4 + seen % 2)
-    assert [probes.count(st) for st in (VK, VF, AK)] == [3, 3, 3]
+    assert probes == [VF, VK, AK] * 3  # the other open starts, in their fixed order
 
 
 def test_bad_settings_are_refused() -> None:
@@ -189,7 +189,7 @@ def test_a_kept_start_is_only_taken_with_a_valid_factorisation(
         assert log[i + 1][1] is (not start.keep)
         if start.keep:
             kept += 1
-            assert log[i + 2][0] != "factorize"
+            assert i + 2 >= len(log) or log[i + 2][0] != "factorize"
         else:
             fresh += 1
     assert kept >= least_kept and fresh > 10

@@ -210,8 +210,8 @@ class StepStart:
 
     * the predictor: "acceleration" (constant acceleration over the step) starts closer to
       the solution where the waves drive the line (on the ``vs-moordyn`` pipe with four
-      chains 1336 evaluations against 1635 with "velocity" over 60 s, modified Newton; on
-      ``hose-200``, full Newton, 2.42 against 2.94 per step), "velocity" where moorings
+      chains 1336 evaluations against 1635 with "velocity" over 60 s; on ``hose-200``
+      2.64 against 2.97 per step; both with modified Newton), "velocity" where moorings
       slide on the seabed (the fish-farm ring 5042 against 5380, modified Newton);
     * modified Newton (Bathe, *Finite Element Procedures*, 8.4): the first iteration on the
       last step's factorised tangent saves its tangent and factorisation, but its correction
@@ -589,6 +589,13 @@ def solve_dynamic(
         raise ValueError(f"output_every = {output_every!r}: expected >= 1")
     scheme = scheme or TimeScheme()
     opts = options or NewtonOptions()
+    if start is not None:  # a record made for these settings (checked before any work)
+        wanted = AUTO_PREDICTORS if predictor == "auto" else (predictor,)
+        if tuple(start.predictors) != wanted or start.modified != opts.modified:
+            raise ValueError(
+                f"start: a record for predictors {tuple(start.predictors)} and modified = "
+                f"{start.modified}: expected {wanted} and modified = {opts.modified}, as "
+                "predictor and options ask")
     st = state.copy() if state is not None else system.initial_state()
     st.balance = None  # the initial state's own balance, if any, is not this run's
     system.apply_prescribed(st, t_start)
@@ -598,12 +605,6 @@ def solve_dynamic(
         initial_acceleration(system, st, t_start)
     stepper = _Stepper(system, scheme, opts, predictor)
     if start is not None:
-        wanted = stepper.start.predictors
-        if start.predictors != wanted or start.modified != opts.modified:
-            raise ValueError(
-                f"start: a record for predictors {start.predictors} and modified = "
-                f"{start.modified}: expected {wanted} and modified = {opts.modified}, as "
-                "predictor and options ask")
         stepper.start = start
     ev0 = system.evaluate(st, t_start, 1.0, matrices=True, dynamic=True)
     g = stepper.g_vector(ev0, st)

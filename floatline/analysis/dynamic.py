@@ -210,9 +210,9 @@ class StepStart:
 
     * the predictor: "acceleration" (constant acceleration over the step) starts closer to
       the solution where the waves drive the line (on the ``vs-moordyn`` pipe with four
-      chains 1336 evaluations against 1635 with "velocity" over 60 s; on ``hose-200``
+      chains 1337 evaluations against 1647 with "velocity" over 60 s; on ``hose-200``
       2.64 against 2.97 per step; both with modified Newton), "velocity" where moorings
-      slide on the seabed (the fish-farm ring 5042 against 5380, modified Newton);
+      slide on the seabed (the fish-farm ring 5049 against 5366, modified Newton);
     * modified Newton (Bathe, *Finite Element Procedures*, 8.4): the first iteration on the
       last step's factorised tangent saves its tangent and factorisation, but its correction
       is poorer (in one run of the ``vs-moordyn`` pipe alone with the velocity predictor,

@@ -246,6 +246,13 @@ class StepStart:
     steps: int = 0
     probes: int = 0
 
+    @classmethod
+    def for_predictor(cls, predictor: str, modified: bool) -> StepStart:
+        """The record for ``predictor`` ("auto": :data:`AUTO_PREDICTORS`) and modified Newton
+        on or off."""
+        return cls(predictors=AUTO_PREDICTORS if predictor == "auto" else (predictor,),
+                   modified=modified)
+
     def __post_init__(self) -> None:
         for name in ("window", "probe_every"):
             if getattr(self, name) < 1:
@@ -310,9 +317,7 @@ class _Stepper:
         #: steps whose exact friction tangent overshot (evaluated again with the secant)
         self.friction_reverts = 0
         #: how each step starts (predictor, kept or fresh factorisation), step by step
-        self.start = StepStart(
-            predictors=AUTO_PREDICTORS if predictor == "auto" else (predictor,),
-            modified=options.modified)
+        self.start = StepStart.for_predictor(predictor, options.modified)
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -321,8 +326,7 @@ class _Stepper:
     def step(
         self, state_n: State, g_n: FloatArray, t_n: float, dt: float
     ) -> tuple[bool, State, FloatArray, int, Norms]:
-        can_keep = (self.opts.modified and self.factor is not None and self.factor_dt == dt
-                    and not self.factor_exact)
+        can_keep = self.factor is not None and self.factor_dt == dt and not self.factor_exact
         start = self.start.choose(can_keep)
         ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
         self.start.record(start, evaluations, failed=not ok)
@@ -590,12 +594,12 @@ def solve_dynamic(
     scheme = scheme or TimeScheme()
     opts = options or NewtonOptions()
     if start is not None:  # a record made for these settings (checked before any work)
-        wanted = AUTO_PREDICTORS if predictor == "auto" else (predictor,)
-        if tuple(start.predictors) != wanted or start.modified != opts.modified:
+        wanted = StepStart.for_predictor(predictor, opts.modified)
+        if tuple(start.predictors) != wanted.predictors or start.modified != wanted.modified:
             raise ValueError(
                 f"start: a record for predictors {tuple(start.predictors)} and modified = "
-                f"{start.modified}: expected {wanted} and modified = {opts.modified}, as "
-                "predictor and options ask")
+                f"{start.modified}: expected {wanted.predictors} and modified = "
+                f"{wanted.modified}, as predictor and options ask")
     st = state.copy() if state is not None else system.initial_state()
     st.balance = None  # the initial state's own balance, if any, is not this run's
     system.apply_prescribed(st, t_start)

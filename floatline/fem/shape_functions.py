@@ -152,23 +152,20 @@ def local_to_global(matrices: ArrayLike, frames: ArrayLike) -> FloatArray:
     """
     a = np.asarray(matrices, dtype=float)
     t = np.asarray(frames, dtype=float)
-    shape = a.shape
-    if (len(shape) < 3 or shape[-1] != shape[-2] or shape[-1] % 3 != 0
-            or t.shape != (shape[-3], 3, 3)):
+    if (a.ndim < 3 or a.shape[-1] != a.shape[-2] or a.shape[-1] % 3 != 0
+            or t.shape != (a.shape[-3], 3, 3)):
         raise ValueError(
             f"matrices {a.shape} and frames {t.shape}: expected (..., n, d, d) with d a "
             "multiple of 3 and (n, 3, 3)"
         )
-    n, d = shape[-3], shape[-1]
+    n, d = a.shape[-3], a.shape[-1]
     if NUMBA_AVAILABLE:
-        flat = a.reshape(-1, d, d)
-        if not flat.flags.c_contiguous:
-            flat = np.ascontiguousarray(flat)
-        out = np.empty(flat.shape)
+        flat = np.ascontiguousarray(a.reshape(-1, d, d))
+        out = np.empty_like(flat)
         if n > 0:  # stacked matrices take their element's frame (index modulo n)
             kernel("floatline.fem._fem_kernels", "rotate_to_global")(
-                flat, t if t.flags.c_contiguous else np.ascontiguousarray(t), out)
-        return out.reshape(shape)
+                flat, np.ascontiguousarray(t), out)
+        return out.reshape(a.shape)
     lam = np.zeros((n, d, d))
     for k in range(d // 3):
         lam[:, 3 * k : 3 * k + 3, 3 * k : 3 * k + 3] = t

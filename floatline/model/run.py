@@ -589,7 +589,7 @@ def run_built(
     of ``built``) is collected, reported once through ``progress.warning`` and stored.
     """
     from floatline.analysis import NewtonOptions, solve_dynamic
-    from floatline.analysis.dynamic import AUTO_PREDICTORS, StepStart
+    from floatline.analysis.dynamic import StepStart
     from floatline.results import ResultsWriter
 
     model = built.model
@@ -705,9 +705,7 @@ def run_built(
 
             k_done = 0
             # how the steps start (predictor, kept factorisation), chosen over the whole run
-            start = StepStart(
-                predictors=AUTO_PREDICTORS if dyn.predictor == "auto" else (dyn.predictor,),
-                modified=dyn.modified_newton)
+            start = StepStart.for_predictor(dyn.predictor, dyn.modified_newton)
             while k_done < n_steps:
                 k1 = min(n_steps, k_done + chunk)
                 events: list[Any] = []

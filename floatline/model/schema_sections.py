@@ -173,7 +173,7 @@ class SubmergenceDragSpec(Strict):
     def _table(self) -> SubmergenceDragSpec:
         s = self.submergence
         if any(b <= a for a, b in zip(s[:-1], s[1:], strict=True)):
-            raise ValueError("expected strictly increasing submergences")
+            raise ValueError(f"submergence = {s}: expected strictly increasing values")
         for name in ("cd_y", "cd_z"):
             if len(getattr(self, name)) != len(s):
                 raise ValueError(f"{name} has {len(getattr(self, name))} values: expected one "

@@ -74,6 +74,8 @@ def test_examples_agree_with_the_numpy_path(example: str, tmp_path, monkeypatch)
     state = solve_static(built.start_system or built.system).state
     rng = np.random.default_rng(1)
     state.velocity[:] = rng.normal(0.0, 0.5, state.velocity.shape)
+    # accelerations too: the immersion tangent's radiation terms act on them
+    state.acceleration[:] = rng.normal(0.0, 0.5, state.acceleration.shape)
     _compare(reference.coupling, built.coupling, state, (0.0, 7.3, 21.1))
 
 
@@ -117,6 +119,7 @@ def test_a_pitched_wavy_pipe_with_current_agrees(radiation: str, end_pressure: b
     state = system.initial_state()
     rng = np.random.default_rng(2)
     state.velocity[:] = rng.normal(0.0, 0.7, state.velocity.shape)
+    state.acceleration[:] = rng.normal(0.0, 0.7, state.acceleration.shape)
     rotation = np.array([[1.0, 0.0, 0.0], [0.0, math.cos(0.4), -math.sin(0.4)],
                          [0.0, math.sin(0.4), math.cos(0.4)]])
     state.rotation[3:7] = rotation @ state.rotation[3:7]  # a twisted stretch

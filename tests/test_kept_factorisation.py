@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from floatline.analysis import NewtonOptions, solve_dynamic
-from floatline.analysis.dynamic import Start, StepStart
+from floatline.analysis.dynamic import Start, StepStart, predicted_increment
 from floatline.fem import FESystem
 from floatline.model import load_model
 from tests.test_analysis_dynamic import _oscillator
@@ -14,8 +14,8 @@ from tests.test_analysis_dynamic import _oscillator
 
 def _choices(cost: dict[Start, int], steps: int, can_keep: bool = True) -> list[Start]:
     """The starts chosen over ``steps`` steps when every step from start s takes
-    ``cost[s]`` evaluations."""
-    policy = StepStart()
+    ``cost[s]`` evaluations (velocity and acceleration predictors)."""
+    policy = StepStart(predictors=("velocity", "acceleration"))
     out = []
     for _ in range(steps):
         st = policy.choose(can_keep)
@@ -26,6 +26,7 @@ def _choices(cost: dict[Start, int], steps: int, can_keep: bool = True) -> list[
 
 VK, VF = Start("velocity", True), Start("velocity", False)
 AK, AF = Start("acceleration", True), Start("acceleration", False)
+JF = Start("jerk", False)
 
 
 def test_every_start_is_tried_three_times_first() -> None:
@@ -48,7 +49,7 @@ def test_the_cheapest_start_by_its_price() -> None:
 
 def test_the_others_are_probed_in_turn() -> None:
     """After the trials, one step in ``probe_every`` goes to another start, in turn."""
-    policy = StepStart()
+    policy = StepStart(predictors=("velocity", "acceleration"))
     late = _choices({VK: 4, VF: 4, AK: 3, AF: 4}, 12 + 6 * policy.probe_every)[12:]
     probes = [st for st in late if st != AK]
     assert len(probes) == 6
@@ -58,7 +59,7 @@ def test_the_others_are_probed_in_turn() -> None:
 def test_probes_take_the_other_starts_in_turn_when_their_prices_move() -> None:
     """A probe's result changes its start's price (here it alternates between 4 and 5
     evaluations); the probes still go to each of the other starts in turn."""
-    policy = StepStart()
+    policy = StepStart(predictors=("velocity", "acceleration"))
     probes: list[Start] = []
     seen = 0
     for step in range(12 + 9 * policy.probe_every):
@@ -90,7 +91,7 @@ def test_a_failed_step_counts_against_its_start() -> None:
 def test_without_a_kept_factorisation_only_fresh_starts() -> None:
     late = _choices({VF: 3, AF: 2}, 40, can_keep=False)
     assert not any(st.keep for st in late)
-    assert StepStart(modified=False).starts(True) == [VF, AF]
+    assert StepStart(modified=False).starts(True) == [VF, AF, JF]
 
 
 def test_a_fixed_predictor_and_full_newton_leave_no_choice() -> None:
@@ -98,7 +99,48 @@ def test_a_fixed_predictor_and_full_newton_leave_no_choice() -> None:
     assert [policy.choose(True) for _ in range(5)] == [VF] * 5
 
 
-@pytest.mark.parametrize("predictor", ["auto", "velocity"])
+def test_the_predictors_are_the_taylor_series_of_the_motion() -> None:
+    """For a cubic motion u = c t³ the "jerk" predictor (acceleration rate by a backward
+    difference, exact for a linear acceleration) gives the increment exactly; "acceleration"
+    misses it by c Δt³, "velocity" by 3 c t Δt² + c Δt³; with no earlier step "jerk" is
+    "acceleration"."""
+    c = np.array([0.3, -1.7])
+    t, dt, dt_last = 2.0, 0.1, 0.05
+    v, a, a_last = 3 * c * t**2, 6 * c * t, 6 * c * (t - dt_last)
+    exact = c * ((t + dt) ** 3 - t**3)
+    np.testing.assert_allclose(predicted_increment("jerk", dt, v, a, a_last, dt_last), exact,
+                               rtol=1e-13)
+    np.testing.assert_allclose(exact - predicted_increment("acceleration", dt, v, a),
+                               c * dt**3, rtol=1e-9)
+    np.testing.assert_allclose(exact - predicted_increment("velocity", dt, v, a),
+                               3 * c * t * dt**2 + c * dt**3, rtol=1e-12)
+    assert np.array_equal(predicted_increment("jerk", dt, v, a),
+                          predicted_increment("acceleration", dt, v, a))
+    assert not np.any(predicted_increment("displacement", dt, v, a))
+
+
+def test_the_record_carries_the_last_acceleration_between_pieces() -> None:
+    """The "jerk" predictor's earlier acceleration travels with the record from one piece of
+    a run to the next; a run with no past (``new_history``) starts without it."""
+    st, sup = _oscillator(400.0, 2.0)
+    sysm = FESystem(st, sup)
+    s0 = sysm.initial_state()
+    s0.position[1, 0] += 1e-3
+    record = StepStart.for_predictor("jerk", modified=False)
+    h1 = solve_dynamic(sysm, t_end=0.5, dt=0.01, state=s0, start=record, predictor="jerk")
+    assert h1.state is not None and record.last_dt == pytest.approx(0.01)
+    # the acceleration at the start of the last step (t = 0.49 s)
+    assert record.last_acceleration is not None
+    np.testing.assert_array_equal(record.last_acceleration, h1.acceleration[-2].reshape(-1))
+    # a new history ignores what the record held: the same steps as with a fresh record
+    record.last_acceleration = np.full(sysm.n_dof, 50.0)
+    runs = [solve_dynamic(sysm, t_end=0.6, dt=0.01, state=h1.state, t_start=0.5,
+                          start=rec, predictor="jerk").position
+            for rec in (record, StepStart.for_predictor("jerk", modified=False))]
+    assert np.array_equal(runs[0], runs[1])
+
+
+@pytest.mark.parametrize("predictor", ["auto", "velocity", "jerk"])
 def test_a_run_repeats_exactly_and_matches_full_newton(predictor: str) -> None:
     """The choice uses evaluation counts only: the same run twice gives the same bits; and
     the converged response is that of full Newton from the velocity predictor: both iterate
@@ -193,3 +235,31 @@ def test_a_kept_start_is_only_taken_with_a_valid_factorisation(
         else:
             fresh += 1
     assert kept >= least_kept and fresh > 10
+
+
+def test_a_failed_extrapolation_is_retried_from_the_velocity(monkeypatch) -> None:
+    """A step that does not converge from a predictor "auto" chose other than the last
+    velocity is taken again from that, at the same Δt, before any halving: here every
+    extrapolating start is made to fail, so the run is the velocity predictor's, to the
+    bit, with no halving and one retry per step that tried another start."""
+    from floatline.analysis import dynamic
+
+    st, sup = _oscillator(400.0, 2.0)
+    sysm = FESystem(st, sup)
+    s0 = sysm.initial_state()
+    s0.position[1, 0] += 1e-3
+    plain = solve_dynamic(sysm, t_end=1.0, dt=0.01, state=s0, predictor="velocity")
+    iterate = dynamic._Stepper._iterate
+    tried: list[str] = []
+
+    def failing(self, state_n, g_n, t_n, dt, start):  # type: ignore[no-untyped-def]
+        tried.append(start.predictor)
+        out = iterate(self, state_n, g_n, t_n, dt, start)
+        return (out if start.predictor == "velocity" else (False, *out[1:]))
+
+    monkeypatch.setattr(dynamic._Stepper, "_iterate", failing)
+    hist = solve_dynamic(sysm, t_end=1.0, dt=0.01, state=s0, predictor="auto")
+    assert not hist.events
+    others = sum(p != "velocity" for p in tried)
+    assert others >= 6 and hist.predictor_retries == others  # the three trials of each
+    assert np.array_equal(hist.position, plain.position)

@@ -158,6 +158,9 @@ class TimeHistory:
     friction_reverts : int
         Iterations whose correction from the seabed friction's exact tangent raised the
         residual and were evaluated again with its secant (NewtonOptions.exact_friction).
+    predictor_retries : int
+        Steps that did not converge from an extrapolating predictor chosen by "auto" and
+        were taken again from the last velocity, at the same Δt, before any halving.
     """
 
     time: FloatArray
@@ -169,16 +172,19 @@ class TimeHistory:
     events: list[StepEvent] = field(default_factory=list)
     state: State | None = None
     friction_reverts: int = 0
+    predictor_retries: int = 0
 
 
-#: Start of the Newton iterations of a step: the last displacement ("displacement"), the
-#: last velocity continued ("velocity"), constant acceleration ("acceleration", which can
-#: jump to a wrong root when unresolved stiff modes carry large accelerations), or, the
-#: default, "velocity" and "acceleration" step by step by what they cost ("auto",
-#: :class:`StepStart`; a step that fails counts heavily against its predictor).
-#: "displacement" is the most robust when unresolved modes also carry large velocities.
+#: Start of the Newton iterations of a step (:func:`predicted_increment`): the last
+#: displacement ("displacement"), the last velocity continued ("velocity"), constant
+#: acceleration ("acceleration", which can jump to a wrong root when unresolved stiff modes
+#: carry large accelerations), the acceleration's rate from the last step added ("jerk"),
+#: or, the default, one of "velocity", "acceleration" and "jerk" step by step by what they
+#: cost ("auto", :class:`StepStart`; a step that fails counts heavily against its
+#: predictor). "displacement" is the most robust when unresolved modes also carry large
+#: velocities.
 
-PREDICTORS = ("auto", "displacement", "velocity", "acceleration")
+PREDICTORS = ("auto", "displacement", "velocity", "acceleration", "jerk")
 
 #: The seabed friction's exact tangent is taken once a step's correction is within this
 #: many times the displacement tolerance (NewtonOptions.exact_friction). Measured with the
@@ -189,7 +195,15 @@ FRICTION_SWITCH = 100.0
 
 
 #: The predictors "auto" chooses between (see :class:`StepStart`).
-AUTO_PREDICTORS = ("velocity", "acceleration")
+AUTO_PREDICTORS = ("velocity", "acceleration", "jerk")
+
+#: ... and on a model with a seabed, where contact and friction make the acceleration jump
+#: (a node that lands, stops or turns): the acceleration's rate from the last step then
+#: extrapolates a jump. On a chain of bars dragged over the bed (stick and slip,
+#: ``tests/test_seabed_friction_tangent.py``) "auto" with "jerk" among its choices ended
+#: 1.7 mm from the run converged to 1e-12, against 0.05 mm without it, for no fewer
+#: iterations.
+AUTO_PREDICTORS_ON_SEABED = ("velocity", "acceleration")
 
 
 @dataclass(frozen=True)
@@ -208,11 +222,12 @@ class StepStart:
     Two choices change how many evaluations a step needs and what each costs, and neither
     is the better one on every model:
 
-    * the predictor: "acceleration" (constant acceleration over the step) starts closer to
-      the solution where the waves drive the line (on the ``vs-moordyn`` pipe with four
-      chains 1337 evaluations against 1647 with "velocity" over 60 s; on ``hose-200``
-      2.64 against 2.97 per step; both with modified Newton), "velocity" where moorings
-      slide on the seabed (the fish-farm ring 5049 against 5366, modified Newton);
+    * the predictor (:func:`predicted_increment`): "acceleration" (constant acceleration
+      over the step) and "jerk" (its rate added) start closer to the solution where the
+      waves drive the line (on the ``vs-moordyn`` pipe with four chains 1336 and 1327
+      evaluations against 1655 with "velocity" over 60 s; on ``examples/hose.yaml``
+      1642 and 1451 against 1765), "velocity" where moorings slide on the seabed (the
+      fish-farm ring 5140 against 5344 and 5457), all with modified Newton;
     * modified Newton (Bathe, *Finite Element Procedures*, 8.4): the first iteration on the
       last step's factorised tangent saves its tangent and factorisation, but its correction
       is poorer (in one run of the ``vs-moordyn`` pipe alone with the velocity predictor,
@@ -245,12 +260,19 @@ class StepStart:
     counts: dict[Start, int] = field(default_factory=dict)
     steps: int = 0
     probes: int = 0
+    #: the acceleration (n_dof,) at the start of the last accepted step and that step's
+    #: Δt: the rate of change of the acceleration for the "jerk" predictor
+    last_acceleration: FloatArray | None = None
+    last_dt: float = 0.0
 
     @classmethod
-    def for_predictor(cls, predictor: str, modified: bool) -> StepStart:
-        """The record for ``predictor`` ("auto": :data:`AUTO_PREDICTORS`) and modified Newton
+    def for_predictor(cls, predictor: str, modified: bool, seabed: bool = False
+                      ) -> StepStart:
+        """The record for ``predictor`` ("auto": :data:`AUTO_PREDICTORS`, or
+        :data:`AUTO_PREDICTORS_ON_SEABED` for a model with a ``seabed``) and modified Newton
         on or off."""
-        return cls(predictors=AUTO_PREDICTORS if predictor == "auto" else (predictor,),
+        auto = AUTO_PREDICTORS_ON_SEABED if seabed else AUTO_PREDICTORS
+        return cls(predictors=auto if predictor == "auto" else (predictor,),
                    modified=modified)
 
     def __post_init__(self) -> None:
@@ -316,8 +338,11 @@ class _Stepper:
         self.factor_exact = False
         #: steps whose exact friction tangent overshot (evaluated again with the secant)
         self.friction_reverts = 0
+        #: steps retried from the last velocity after an extrapolating predictor failed
+        self.predictor_retries = 0
         #: how each step starts (predictor, kept or fresh factorisation), step by step
-        self.start = StepStart.for_predictor(predictor, options.modified)
+        self.start = StepStart.for_predictor(predictor, options.modified,
+                                             seabed=system.seabed is not None)
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -330,6 +355,18 @@ class _Stepper:
         start = self.start.choose(can_keep)
         ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
         self.start.record(start, evaluations, failed=not ok)
+        if not ok and start.predictor != "velocity" and "velocity" in self.start.predictors:
+            # An extrapolation (constant acceleration, or its rate) taken by the choice can
+            # start far off where the acceleration jumps (a node that stops on the bed):
+            # once more from the last velocity, the predictor they extrapolate, before
+            # the step is halved.
+            self.predictor_retries += 1
+            start = Start("velocity", keep=False)
+            ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
+            self.start.record(start, evaluations, failed=not ok)
+        if ok and "jerk" in self.start.predictors:
+            self.start.last_acceleration = state_n.acceleration.reshape(-1).copy()
+            self.start.last_dt = dt
         return ok, s, g, its, norms
 
     def _iterate(
@@ -345,12 +382,9 @@ class _Stepper:
         acc_n = state_n.acceleration.reshape(-1).copy()
         t1 = t_n + dt
         s = state_n.copy()
-        if start.predictor == "displacement":
-            dd = np.zeros_like(v_n)
-        elif start.predictor == "velocity":
-            dd = np.where(free, dt * v_n, 0.0)
-        else:
-            dd = np.where(free, dt * v_n + 0.5 * dt * dt * acc_n, 0.0)
+        dd = np.where(free, predicted_increment(start.predictor, dt, v_n, acc_n,
+                                                self.start.last_acceleration,
+                                                self.start.last_dt), 0.0)
         sysm.apply_increment(s, dd)
         sysm.apply_prescribed(s, t1)
         norms = Norms(np.inf, 0.0, np.inf, np.inf)
@@ -485,6 +519,28 @@ class _Stepper:
         return self.system.matvec(ev.mass, (1.0 - a_m) * acc + a_m * acc_n)
 
 
+def predicted_increment(predictor: str, dt: float, v_n: FloatArray, a_n: FloatArray,
+                        a_last: FloatArray | None = None, dt_last: float = 0.0
+                        ) -> FloatArray:
+    """A step's predicted displacement increment, the Taylor series of the motion:
+
+        "displacement": 0;  "velocity": Δt v_n;  "acceleration": Δt v_n + Δt²/2 a_n;
+        "jerk": Δt v_n + Δt²/2 a_n + Δt³/6 ȧ_n,  ȧ_n = (a_n − a_last)/Δt_last,
+
+    a_last the acceleration at the start of the last accepted step, of length Δt_last (the
+    rate of the acceleration by a backward difference; without it, "jerk" is
+    "acceleration").
+    """
+    if predictor == "displacement":
+        return np.zeros_like(v_n)
+    if predictor == "velocity":
+        return dt * v_n
+    dd = dt * v_n + 0.5 * dt * dt * a_n
+    if predictor == "jerk" and a_last is not None:
+        dd = dd + (a_n - a_last) * (dt**3 / (6.0 * dt_last))
+    return dd
+
+
 def _contraction(prev: Norms | None, now: Norms) -> tuple[float, float, float]:
     """Ratios of this iteration's residual, translation and rotation corrections to the
     last one's: the contraction factors of the iterations (zeros without a last one, so
@@ -573,7 +629,7 @@ def solve_dynamic(
         Called with the state after every stored step.
     predictor : str
         Start of each step's iterations, one of :data:`PREDICTORS`; "auto" chooses
-        "velocity" or "acceleration" step by step (:class:`StepStart`).
+        among :data:`AUTO_PREDICTORS` step by step (:class:`StepStart`).
     events : list or None
         A list the step halvings are appended to as they happen (so that the caller has
         them even when a step finally fails); default a new one, in the returned history.
@@ -594,7 +650,8 @@ def solve_dynamic(
     scheme = scheme or TimeScheme()
     opts = options or NewtonOptions()
     if start is not None:  # a record made for these settings (checked before any work)
-        wanted = StepStart.for_predictor(predictor, opts.modified)
+        wanted = StepStart.for_predictor(predictor, opts.modified,
+                                         seabed=system.seabed is not None)
         if tuple(start.predictors) != wanted.predictors or start.modified != wanted.modified:
             raise ValueError(
                 f"start: a record for predictors {tuple(start.predictors)} and modified = "
@@ -605,6 +662,8 @@ def solve_dynamic(
     system.apply_prescribed(st, t_start)
     if new_history:
         system.start_dynamic(st, t_start)
+        if start is not None:  # no past motion: no earlier acceleration for "jerk"
+            start.last_acceleration = None
     if solve_initial_acceleration:
         initial_acceleration(system, st, t_start)
     stepper = _Stepper(system, scheme, opts, predictor)
@@ -664,4 +723,5 @@ def solve_dynamic(
         events=events,
         state=st,
         friction_reverts=stepper.friction_reverts,
+        predictor_retries=stepper.predictor_retries,
     )

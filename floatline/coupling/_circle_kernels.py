@@ -143,12 +143,15 @@ def circle_immersion(centre: Any, frame: Any, eta: Any, gx: Any, gy: Any, radius
 
 
 @njit(cache=True, nogil=True)
-def _table_row(zt: float, knots: Any, cubics: Any, out: Any) -> None:
-    """The 8 coefficients at Z_rel = zt from the table's cubic pieces (dry row above)."""
+def _table_row(zt: float, knots: Any, cubics: Any, out: Any, slope: Any) -> None:
+    """The 8 coefficients at Z_rel = zt from the table's cubic pieces (dry row above), and
+    their slopes d/dZ_rel (zero outside the knots, as
+    :meth:`floatline.hydro2d.ImmersionTable.derivative`)."""
     n = knots.size
-    if zt >= knots[n - 1]:
+    if zt > knots[n - 1]:
         for k in range(8):
             out[k] = 0.0
+            slope[k] = 0.0
         return
     flat = max(zt, knots[0])
     lo = 0
@@ -162,9 +165,23 @@ def _table_row(zt: float, knots: Any, cubics: Any, out: Any) -> None:
     i = min(lo, n - 2)
     h = knots[i + 1] - knots[i]
     t = (flat - knots[i]) / h
+    dry = zt >= knots[n - 1]
+    below = zt < knots[0]
     for k in range(8):
-        out[k] = cubics[i, 0, k] + t * (cubics[i, 1, k] + t * (cubics[i, 2, k]
-                                                                + t * cubics[i, 3, k]))
+        c0, c1, c2, c3 = cubics[i, 0, k], cubics[i, 1, k], cubics[i, 2, k], cubics[i, 3, k]
+        out[k] = 0.0 if dry else c0 + t * (c1 + t * (c2 + t * c3))
+        slope[k] = 0.0 if below else (c1 + t * (2.0 * c2 + t * 3.0 * c3)) / h
+
+
+@njit(cache=True, nogil=True)
+def _interp_slope(x: float, knots: Any, values: Any) -> float:
+    """Slope of the piecewise-linear interpolant (``np.interp``) at x; zero outside the knots
+    (as :meth:`floatline.loads.drag.SubmergenceDrag.slopes`)."""
+    n = knots.size
+    if not (knots[0] <= x <= knots[n - 1]) or n < 2:
+        return 0.0
+    i = min(np.searchsorted(knots, x, side="right") - 1, n - 2)
+    return (values[i + 1] - values[i]) / (knots[i + 1] - knots[i])
 
 
 @njit(cache=True, nogil=True)
@@ -173,8 +190,9 @@ def loads_and_integrals(
     sub_frame: Any, angle: Any, element: Any, xi: Any, sub_velocity: Any, z_rel: Any, up: Any,
     area: Any, wetted: Any, y_b: Any, z_b: Any, darea: Any, wave_velocity: Any,
     wave_acceleration: Any, current: Any, vec_basis: Any, mat_basis: Any, dof_row: Any,
-    # per element (ends a then b for the end pressures)
-    frame_el: Any, end_area: Any, end_pressure: Any,
+    # per element (ends a then b for the end pressures; the structure's acceleration and
+    # velocity in element axes, local DOF order)
+    frame_el: Any, end_area: Any, end_pressure: Any, acc_local: Any, vel_local: Any,
     # section and model constants
     rho: float, g: float, section_area: float, breadth: float, height: float, cd_x: float,
     cd_y: float, cd_z: float, drag_s: Any, drag_cy: Any, drag_cz: Any, use_table: bool,
@@ -186,7 +204,14 @@ def loads_and_integrals(
     # outputs per sub-element (sub-element frame, for the results)
     fk_out: Any, diff_out: Any, drag_out: Any, m4_out: Any, b4_out: Any,
 ) -> None:
-    """Strip loads of every sub-element and their consistent integration (stage 3)."""
+    """Strip loads of every sub-element and their consistent integration (stage 3).
+
+    ``kz_columns`` receive the immersion tangent: the derivative, with respect to the two
+    nodal Z of each element, of the element's residual terms that depend on the immersion
+    Z_rel — minus the integrated strip load, plus the radiation forces A(Z_rel) v̈ and
+    B(Z_rel) v̇ on the structure's acceleration and velocity (see
+    :meth:`floatline.coupling.HydroCoupling._water_plane`).
+    """
     n_sub = element.size
     n_el = s_local.shape[0]
     d = s_local.shape[1]
@@ -201,7 +226,9 @@ def loads_and_integrals(
             kz_columns[e, a, 0] = 0.0
             kz_columns[e, a, 1] = 0.0
     coef = np.zeros(8)
+    dcoef = np.zeros(8)
     f4 = np.zeros(4)
+    df4 = np.zeros(4)
     m4 = np.zeros((4, 4))
     b4 = np.zeros((4, 4))
     t4 = np.zeros((4, 4))
@@ -245,12 +272,18 @@ def loads_and_integrals(
         fk_z = rho * a_s * gz_
         norm = math.hypot(up[s, 0], up[s, 1])  # |t'|
         # 2D coefficients (roll terms zero for a circle)
+        # and their slopes d/dZ_rel (the table read at Z_rel / |t'|)
+        da_s = darea[s]
         if use_table:
             zt = z_rel[s] / norm if norm > 0.0 else z_rel[s]
-            _table_row(zt, knots, cubics, coef)
+            _table_row(zt, knots, cubics, coef, dcoef)
             a22, a33, b22, b33 = coef[0], coef[1], coef[4], coef[5]
+            chain = 1.0 / norm if norm > 0.0 else 1.0
+            da22, da33 = dcoef[0] * chain, dcoef[1] * chain
+            db22, db33 = dcoef[4] * chain, dcoef[5] * chain
         else:
             a22, a33, b22, b33 = rho_cm_y * a_s, rho_cm_z * a_s, 0.0, 0.0
+            da22, da33, db22, db33 = rho_cm_y * da_s, rho_cm_z * da_s, 0.0, 0.0
         diff_y = a22 * duw[1] + b22 * uw[1]
         diff_z = a33 * duw[2] + b33 * uw[2]
         # Morison drag on u_r = u_c + u_w − v̇ and its tangent
@@ -258,14 +291,22 @@ def loads_and_integrals(
         if drag_s.size > 0:  # C_D(s) at s = −Z_rel/(|t'| h), on the whole section; none dry
             c_y = 0.0
             c_z = 0.0
+            dc_y = 0.0
+            dc_z = 0.0
             if a_s > 0.0:  # a level section plane (vertical member) wet: the deepest
                 sd = -z_rel[s] / (norm * height) if norm > 0.0 else math.inf
                 c_y = 0.5 * rho * np.interp(sd, drag_s, drag_cy) * height
                 c_z = 0.5 * rho * np.interp(sd, drag_s, drag_cz) * breadth
+                if norm > 0.0:  # ds/dZ_rel = −1/(|t'| h)
+                    dc_y = -0.5 * rho * _interp_slope(sd, drag_s, drag_cy) / norm
+                    dc_z = -0.5 * rho * _interp_slope(sd, drag_s, drag_cz) * breadth / (
+                        norm * height)
         else:  # constant C_D on the submerged fraction's dimensions
             fraction = a_s / section_area
             c_y = 0.5 * rho * cd_y * fraction * height
             c_z = 0.5 * rho * cd_z * fraction * breadth
+            dc_y = 0.5 * rho * cd_y * da_s / section_area * height
+            dc_z = 0.5 * rho * cd_z * da_s / section_area * breadth
         urx = uc[0] + uw[0] - vs[0]
         ury = uc[1] + uw[1] - vs[1]
         urz = uc[2] + uw[2] - vs[2]
@@ -286,6 +327,12 @@ def loads_and_integrals(
         f4[1] = fk_y + diff_y + dr_y
         f4[2] = fk_z + diff_z + dr_z
         f4[3] = moment
+        # d f / dZ_rel: buoyancy with Froude–Krylov, diffraction and cross-flow drag (the
+        # moment, zero on a circle, and the axial skin friction are left out)
+        df4[0] = rho * da_s * gx_ if axial_fk else 0.0
+        df4[1] = rho * da_s * gy_ + da22 * duw[1] + db22 * uw[1] + dc_y * speed * ury
+        df4[2] = rho * da_s * gz_ + da33 * duw[2] + db33 * uw[2] + dc_z * speed * urz
+        df4[3] = 0.0
         fk_out[s, 0] = fk_x
         fk_out[s, 1] = fk_y
         fk_out[s, 2] = fk_z
@@ -316,10 +363,16 @@ def loads_and_integrals(
         # from the sub-element frame to the element frame: turn (v, w) by the angle
         cs = math.cos(angle[s])
         sn = math.sin(angle[s])
-        v = f4[1]
-        w = f4[2]
-        f4[1] = cs * v - sn * w
-        f4[2] = sn * v + cs * w
+        for vec in (f4, df4):
+            v = vec[1]
+            w = vec[2]
+            vec[1] = cs * v - sn * w
+            vec[2] = sn * v + cs * w
+        # the slopes of diag(A22, A33) and diag(B22, B33) turned the same way, written out:
+        # R diag(a, b) R^T = [[c² a + s² b, c s (a − b)], [c s (a − b), s² a + c² b]]
+        cc, ss, cs_ = cs * cs, sn * sn, cs * sn
+        dm_vv, dm_ww, dm_vw = cc * da22 + ss * da33, ss * da22 + cc * da33, cs_ * (da22 - da33)
+        db_vv, db_ww, db_vw = cc * db22 + ss * db33, ss * db22 + cc * db33, cs_ * (db22 - db33)
         for mat in (m4, b4, t4):
             for j in range(4):
                 v = mat[1, j]
@@ -331,10 +384,8 @@ def loads_and_integrals(
                 w = mat[i, 2]
                 mat[i, 1] = cs * v - sn * w
                 mat[i, 2] = sn * v + cs * w
-        # consistent integration with the element's displacement functions
-        k_z = -rho * g * darea[s]
-        t23 = frame_el[e, 1, 2]
-        t33 = frame_el[e, 2, 2]
+        # consistent integration with the element's displacement functions; the immersion
+        # tangent on the secant's nodal Z ((1 − ξ, ξ) times d/dZ_rel)
         lin0 = 1.0 - xi[s]
         lin1 = xi[s]
         for a in range(d):
@@ -342,15 +393,19 @@ def loads_and_integrals(
             if ra < 0:
                 continue
             s_local[e, a] += vec_basis[s, a] * f4[ra]
-            if ra == 1 or ra == 2:
-                gz = vec_basis[s, a] * (t23 if ra == 1 else t33) * k_z
-                kz_columns[e, a, 0] += gz * lin0
-                kz_columns[e, a, 1] += gz * lin1
+            col = -vec_basis[s, a] * df4[ra]
+            kz_columns[e, a, 0] += col * lin0
+            kz_columns[e, a, 1] += col * lin1
         # a circle has no roll terms: added mass and damping live on the (v, w) rows only
         for a in range(d):
             ra = dof_row[a]
             if ra < 1 or ra > 2:
                 continue
+            # the radiation slopes on the structure's acceleration and velocity: on the
+            # (v, w) rows, the columns' v and w parts of the turned slopes
+            dm_v, dm_w = (dm_vv, dm_vw) if ra == 1 else (dm_vw, dm_ww)
+            db_v, db_w = (db_vv, db_vw) if ra == 1 else (db_vw, db_ww)
+            col = 0.0
             for b in range(d):
                 rb = dof_row[b]
                 if rb < 1 or rb > 2:
@@ -358,6 +413,12 @@ def loads_and_integrals(
                 p = mat_basis[s, a, b]
                 m_local[e, a, b] += m4[ra, rb] * p
                 c_local[e, a, b] += b4[ra, rb] * p
+                if rb == 1:
+                    col += p * (dm_v * acc_local[e, b] + db_v * vel_local[e, b])
+                else:
+                    col += p * (dm_w * acc_local[e, b] + db_w * vel_local[e, b])
+            kz_columns[e, a, 0] += col * lin0
+            kz_columns[e, a, 1] += col * lin1
         # the drag tangent: the load Σ ∫ N^T f^D dx on the secant velocity
         # (1 − ξ) v_1 + ξ v_2 of the nodal translations (what the drag sees), differentiated
         for a in range(d):

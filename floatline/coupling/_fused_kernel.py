@@ -181,9 +181,28 @@ def _current(z: Any, levels: Any, speed: Any, direction: Any, out: Any) -> None:
 
 
 @njit(cache=True, nogil=True)
+def _element_local(nodal: Any, frame: Any, conn: Any, out: Any) -> None:
+    """Nodal (n_node, 6) values in element axes, local DOF order (n_el, d): T applied to
+    every 3-block (translations, then rotations of each node for d = 12; the translations
+    for d = 6)."""
+    per_node = out.shape[1] // 6  # 3-blocks per node: 2 (beam), 1 (bar)
+    for e in range(conn.shape[0]):
+        for end in range(2):
+            node = conn[e, end]
+            for part in range(per_node):
+                x0 = nodal[node, 3 * part]
+                x1 = nodal[node, 3 * part + 1]
+                x2 = nodal[node, 3 * part + 2]
+                col = 3 * (end * per_node + part)
+                for i in range(3):
+                    out[e, col + i] = (frame[e, i, 0] * x0 + frame[e, i, 1] * x1
+                                       + frame[e, i, 2] * x2)
+
+
+@njit(cache=True, nogil=True)
 def circle_line_terms(
     # the state and the element frames
-    position: Any, velocity: Any, frame: Any, twist: Any, level: bool,
+    position: Any, velocity: Any, acceleration: Any, frame: Any, twist: Any, level: bool,
     # the layout
     conn: Any, element: Any, xi: Any, end_nodes: Any, surface_index: Any,
     vec_basis: Any, mat_basis: Any, dof_row: Any,
@@ -291,11 +310,18 @@ def circle_line_terms(
             wave_vel_out[i, c] = vel[i, c]
         slope_out[i, 0] = gx_at[i]
         slope_out[i, 1] = gy_at[i]
-    # 5. strip loads and their integration
+    # 5. strip loads and their integration, with the structure's acceleration and velocity
+    # in element axes for the immersion tangent of the radiation forces
+    d = dof_row.size
+    acc_local = np.empty((n_el, d))
+    vel_local = np.empty((n_el, d))
+    _element_local(acceleration, frame, conn, acc_local)
+    _element_local(velocity, frame, conn, vel_local)
     loads_and_integrals(
         sub_frame, angle, element, xi, sub_velocity, z_rel[:n_sub], up[:n_sub], area[:n_sub],
         wetted[:n_sub], y_b[:n_sub], z_b[:n_sub], darea[:n_sub], vel[:n_sub], acc[:n_sub],
-        current, vec_basis, mat_basis, dof_row, frame, end_area, pressure, rho, g,
+        current, vec_basis, mat_basis, dof_row, frame, end_area, pressure, acc_local,
+        vel_local, rho, g,
         section_area, breadth, height, cd_x, cd_y, cd_z, drag_s, drag_cy, drag_cz, use_table,
         knots, cubics, rho_cm_y,
         rho_cm_z, not with_end_pressure, with_end_pressure, active, active_el, s_local,

@@ -180,7 +180,7 @@ class CircleLinePlan:
         rb = self.reuse
         tolerance = float(getattr(sea, "tolerance", 0.0))
         kernel("floatline.coupling._fused_kernel", "circle_line_terms")(
-            state.position, state.velocity, frame, np.ascontiguousarray(tw),
+            state.position, state.velocity, state.acceleration, frame, np.ascontiguousarray(tw),
             twist is not None, es.connectivity, lay.element, lay.xi, self.end_nodes,
             self.surface_index, self.vec_basis, self.mat_basis, self.dof_row, float(t),
             tolerance, sums.kx, sums.ky, sums.base, sums.k, sums.a, sums.akx, sums.aky,

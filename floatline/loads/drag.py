@@ -76,6 +76,18 @@ class SubmergenceDrag:
         return (np.interp(s, self.submergence, self.cd_y),
                 np.interp(s, self.submergence, self.cd_z))
 
+    def slopes(self, submergence: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """dC_Dy/ds and dC_Dz/ds of the piecewise-linear interpolation at s; zero outside
+        the table, where :meth:`coefficients` holds its end values [-]."""
+        s = np.asarray(submergence, dtype=float)
+        knots = self.submergence
+        inside = (s >= knots[0]) & (s <= knots[-1])
+        i = np.clip(np.searchsorted(knots, np.where(inside, s, knots[0]), side="right") - 1,
+                    0, knots.size - 2)
+        width = knots[i + 1] - knots[i]
+        return tuple(np.where(inside, (c[i + 1] - c[i]) / width, 0.0)  # type: ignore[return-value]
+                     for c in (self.cd_y, self.cd_z))
+
 
 def submergence(z_rel: ArrayLike, up: FloatArray, height: float) -> FloatArray:
     """s = −Z_rel/(|t'| h) of sections at the immersions ``z_rel`` [m] whose local surface is

@@ -111,10 +111,26 @@ class FrankRadiation:
 
     def coefficients(self, z_rel: FloatArray, immersion: Immersion) -> RadiationCoefficients:
         c = self.table(z_rel)
-        names = ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24")
         return RadiationCoefficients(
-            *(np.asarray(getattr(c, name), dtype=float) for name in names)
+            *(np.asarray(getattr(c, name), dtype=float) for name in _NAMES)
         )
+
+    def coefficient_slopes(self, z_rel: FloatArray, immersion: Immersion,
+                           chain: FloatArray) -> RadiationCoefficients:
+        """d/dZ of the coefficients at the table immersions ``z_rel``, times ``chain``
+        (dz_rel/dZ): the slopes of the table's interpolant (zero outside its knots; zero
+        where the table gives no derivative)."""
+        derivative = getattr(self.table, "derivative", None)
+        if derivative is None:
+            zero = np.zeros_like(np.asarray(z_rel, dtype=float))
+            return RadiationCoefficients(*([zero] * 8))
+        c = derivative(z_rel)
+        return RadiationCoefficients(
+            *(np.asarray(getattr(c, name), dtype=float) * chain for name in _NAMES)
+        )
+
+
+_NAMES = ("a22", "a33", "a44", "a24", "b22", "b33", "b44", "b24")
 
 
 class MemoryRadiation(FrankRadiation):
@@ -180,6 +196,14 @@ class ConstantAddedMass:
             b44=zero,
             b24=zero,
         )
+
+    def coefficient_slopes(self, z_rel: FloatArray, immersion: Immersion,
+                           chain: FloatArray) -> RadiationCoefficients:
+        """d/dZ_rel of the coefficients: ρ C_m dA_S/dZ_rel (``chain`` is not needed)."""
+        darea = np.asarray(immersion.darea_dzrel, dtype=float)
+        zero = np.zeros_like(darea)
+        return RadiationCoefficients(self.rho * darea * self.cm_y, self.rho * darea * self.cm_z,
+                                     zero, zero, zero, zero, zero, zero)
 
 
 @dataclass(frozen=True)

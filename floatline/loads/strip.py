@@ -129,6 +129,14 @@ class SubElementLoads:
     wave_velocity : ndarray (n, 3)
         The wave's velocity (no current) at the buoyancy centre, local frame [m/s]: the u
         of the long-wave diffraction.
+    load_slope : ndarray (n, 4)
+        ∂f/∂Z_rel of (f_x, f_y, f_z, f_θx) through the immersion alone, the wave field held
+        [N/m per m]: ρ (dA_S/dZ_rel) G of the Froude–Krylov force with buoyancy, the slopes
+        of A_ij, B_ij times u̇, u in the diffraction, and of the cross-flow drag's
+        coefficients times |u_rn| u_r; the moment's Froude–Krylov and drag parts and the
+        axial skin friction are not differentiated.
+    radiation_slope : RadiationCoefficients
+        d/dZ_rel of the coefficients in ``radiation``.
     """
 
     z_rel: FloatArray
@@ -149,6 +157,8 @@ class SubElementLoads:
     drag_moment: FloatArray | None = None
     table_immersion: FloatArray | None = None
     wave_velocity: FloatArray | None = None
+    load_slope: FloatArray | None = None
+    radiation_slope: RadiationCoefficients | None = None
 
     @property
     def excitation(self) -> FloatArray:
@@ -398,6 +408,26 @@ def sub_element_loads(
     u_r = u_c + u_w - v_s
     drag, drag_damping = _drag(props, imm, u_r, points)
 
+    # The same loads' slopes in the immersion Z_rel (the table is read at Z_rel / |t'|).
+    norm = np.hypot(points.up[:, 0], points.up[:, 1])
+    chain = np.divide(1.0, norm, out=np.ones_like(norm), where=norm > 0.0)
+    rad_slope = radiation_slopes(props.radiation, points.table_immersion, imm, chain)
+    if axisymmetric:
+        rad_slope = rad_slope.without_roll()
+    darea = np.asarray(imm.darea_dzrel, dtype=float)
+    dc_y, dc_z = _drag_slopes(props, imm, points, norm)
+    speed_n = np.hypot(u_r[:, 1], u_r[:, 2])
+    load_slope = np.zeros((n, 4))
+    load_slope[:, :3] = rho * darea[:, None] * grav
+    if not axial_froude_krylov:
+        load_slope[:, 0] = 0.0
+    load_slope[:, 1] += (rad_slope.a22 * du_w[:, 1] + rad_slope.b22 * u_w[:, 1]
+                         + dc_y * speed_n * u_r[:, 1])
+    load_slope[:, 2] += (rad_slope.a33 * du_w[:, 2] + rad_slope.b33 * u_w[:, 2]
+                         + dc_z * speed_n * u_r[:, 2])
+    if props.moments != "buoyancy_centre":
+        load_slope[:, 3] = rad_slope.a24 * du_w[:, 1] + rad_slope.b24 * u_w[:, 1]
+
     if props.moments == "buoyancy_centre":
         fk_moment = y_b * fk[:, 2] - z_b * fk[:, 1]
         diffraction_moment = y_b * diffraction[:, 2] - z_b * diffraction[:, 1]
@@ -429,7 +459,22 @@ def sub_element_loads(
         drag_moment=drag_moment,
         table_immersion=points.table_immersion,
         wave_velocity=u_w,
+        load_slope=load_slope,
+        radiation_slope=rad_slope,
     )
+
+
+def radiation_slopes(radiation: object, z_table: FloatArray, imm: Immersion,
+                     chain: FloatArray) -> RadiationCoefficients:
+    """d/dZ_rel of a radiation model's coefficients: its ``coefficient_slopes`` where it has
+    one (:class:`~floatline.loads.FrankRadiation`, :class:`~floatline.loads.
+    ConstantAddedMass`), zero otherwise. ``chain`` is dZ_table/dZ_rel (1/|t'|)."""
+    slopes = getattr(radiation, "coefficient_slopes", None)
+    if slopes is None:
+        zero = np.zeros_like(np.asarray(imm.area, dtype=float))
+        return RadiationCoefficients(*([zero] * 8))
+    out: RadiationCoefficients = slopes(z_table, imm, chain)
+    return out
 
 
 def froude_krylov_moment(
@@ -473,6 +518,25 @@ def froude_krylov_moment(
     i_w = np.asarray(imm.roll_stiffness, dtype=float) * inv - area * u_b
     i_w = np.where(norm > 0.0, i_w, 0.0)
     return rho * (area * (y_b * g_z - z_b * g_y) - g_t * i_w)
+
+
+def _drag_slopes(props: HydroProperties, imm: Immersion, points: ImmersedPoints,
+                 norm: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """d/dZ_rel of the cross-flow drag coefficients ½ ρ C_D h_rel of :func:`_drag`: of the
+    submerged fraction A_S/A for constant C_D; of C_D(s), s = −Z_rel/(|t'| h), for
+    submergence-dependent ones (none on a dry section or a level section plane)."""
+    rho = props.rho
+    section = props.section
+    if props.drag_submergence is None:
+        darea = np.asarray(imm.darea_dzrel, dtype=float) / section.area
+        return (0.5 * rho * props.cd_y * section.height * darea,
+                0.5 * rho * props.cd_z * section.breadth * darea)
+    s_y, s_z = props.drag_submergence.slopes(
+        submergence(points.z_rel, points.up, section.height))
+    live = (np.asarray(imm.area, dtype=float) > 0.0) & (norm > 0.0)
+    ds = -np.divide(1.0, norm * section.height, out=np.zeros_like(norm), where=live)
+    return (np.where(live, 0.5 * rho * s_y * section.height * ds, 0.0),
+            np.where(live, 0.5 * rho * s_z * section.breadth * ds, 0.0))
 
 
 def _drag(

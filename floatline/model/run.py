@@ -705,7 +705,8 @@ def run_built(
 
             k_done = 0
             # how the steps start (predictor, kept factorisation), chosen over the whole run
-            start = StepStart.for_predictor(dyn.predictor, dyn.modified_newton)
+            start = StepStart.for_predictor(dyn.predictor, dyn.modified_newton,
+                                            seabed=built.system.seabed is not None)
             while k_done < n_steps:
                 k1 = min(n_steps, k_done + chunk)
                 events: list[Any] = []

@@ -85,11 +85,11 @@ class DynamicSettings(Strict):
         True, description="Let the first iteration of a step reuse the last step's "
         "factorised tangent where the steps so far say that saves work (modified Newton)."
     )
-    predictor: Literal["auto", "velocity", "acceleration", "displacement"] = Field(
+    predictor: Literal["auto", "velocity", "acceleration", "jerk", "displacement"] = Field(
         "auto", description="Start of each step's iterations: the last velocity continued, "
-        "constant acceleration, the last position, or `auto`: velocity or acceleration "
-        "step by step, whichever has cost fewer evaluations (docs/fem.md, 'How a step "
-        "starts')."
+        "constant acceleration, constant acceleration plus its rate from the last step "
+        "(`jerk`), the last position, or `auto`: velocity, acceleration or jerk step by "
+        "step, whichever has cost fewer evaluations (docs/fem.md, 'How a step starts')."
     )
 
     @model_validator(mode="after")

@@ -119,3 +119,44 @@ def test_solver_choice_on_a_line_and_system_assembly():
     sysm = FESystem(st, Supports(21).fix(0))
     assert sysm.assembler.kind == "banded"
     assert sysm.assembler.band == 11
+
+
+def test_matrices_in_element_axes_assemble_and_multiply_as_turned_ones():
+    """FramedMatrices (element axes and frames): the assembly sums the parts that share a
+    frame in element axes and turns the sum once, the mat-vec turns the vector; both equal
+    the same with the matrices turned first (L^T A L by local_to_global), to round-off
+    (1e-13 of the largest entry: the sums are reordered). Two frames for the same elements,
+    a part in global axes beside them, and scales."""
+    from floatline.fem.shape_functions import FramedMatrices, local_to_global
+
+    rng = np.random.default_rng(4)
+    n_node = 12
+    groups = _ring_groups(n_node)
+    cons = np.zeros(6 * n_node, bool)
+    cons[:6] = True
+    frames = [exp_so3(rng.normal(size=(n_node, 3))) for _ in range(2)]
+    local = [rng.normal(size=(n_node, 12, 12)) for _ in range(3)]
+    plain = rng.normal(size=(n_node, 12, 12)) + 12 * np.eye(12)
+    framed_parts = [("beam", FramedMatrices(local[0], frames[0])),
+                    ("beam", FramedMatrices(local[1], frames[0])),
+                    ("beam", FramedMatrices(local[2], frames[1])), ("beam", plain)]
+    turned_parts = [("beam", local_to_global(local[0], frames[0])),
+                    ("beam", local_to_global(local[1], frames[0])),
+                    ("beam", local_to_global(local[2], frames[1])), ("beam", plain)]
+    scales = [2.0, -0.5, 3.0, 1.0]
+    asm = Assembler(6 * n_node, groups, cons, solver="banded")
+    for use_numba in {False, NUMBA_AVAILABLE}:
+        asm.use_numba = use_numba
+        got, ref = asm.assemble(framed_parts, scales), asm.assemble(turned_parts, scales)
+        assert np.abs(got - ref).max() <= 1e-13 * np.abs(ref).max()
+    x = rng.normal(size=6 * n_node)
+    for use_numba in {False, NUMBA_AVAILABLE}:
+        got = matvec(6 * n_node, groups, framed_parts, x, use_numba=use_numba)
+        ref = matvec(6 * n_node, groups, turned_parts, x, use_numba=use_numba)
+        assert np.abs(got - ref).max() <= 1e-13 * np.abs(ref).max()
+    # read as arrays they are the turned matrices
+    m = framed_parts[2][1]
+    assert np.array_equal(np.asarray(m), turned_parts[2][1])
+    assert np.array_equal(m[3], turned_parts[2][1][3]) and m.shape == (n_node, 12, 12)
+    assert np.array_equal(asm.to_csc(framed_parts[:1]).toarray(),
+                          asm.to_csc(turned_parts[:1]).toarray())

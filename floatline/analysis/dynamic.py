@@ -494,7 +494,11 @@ class _Stepper:
                 acc1 = acc0 + c_m * dd
                 np.copyto(sa, acc1, where=free)
                 np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
-                sysm.update_kinematics(s)  # they were the evaluated iterate's
+                # the element kinematics were the evaluated iterate's: computed again when
+                # the state is stored or handed out (FESystem.ensure_kinematics), not for
+                # the next step, whose first evaluation makes its own
+                s.beam = None
+                s.bar = None
                 # g at the accepted state from its (satisfied) equilibrium equation
                 g_eval = g
                 g = np.where(free, (a_ * g_n - self._inertia(ev, sa, acc_n)) / (1.0 + a_), g)
@@ -706,6 +710,7 @@ def solve_dynamic(
         t = t_start + k * dt if k < n_steps else t_end
         st.time = t
         if k % output_every == 0 or k == n_steps:
+            system.ensure_kinematics(st)
             times.append(t)
             pos.append(st.position.copy())
             rot.append(st.rotation.copy())

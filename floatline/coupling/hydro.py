@@ -39,7 +39,7 @@ from floatline.coupling.sea_cache import StepCachedSea
 from floatline.coupling.subelements import SubElementLayout
 from floatline.fem.engine import NUMBA_AVAILABLE, kernel
 from floatline.fem.extra_terms import Contribution, ElementMatrices
-from floatline.fem.shape_functions import local_to_global
+from floatline.fem.shape_functions import ElementArray, FramedMatrices
 from floatline.fem.structure import NDOF, State, Structure
 from floatline.loads import (
     FrankRadiation,
@@ -729,7 +729,7 @@ class HydroCoupling:
         the load-correction stiffness and the drag tangent.
         """
         force = np.zeros(self.structure.n_dof)
-        mats: dict[str, dict[str, FloatArray]] = {
+        mats: dict[str, dict[str, ElementArray]] = {
             "stiffness": {}, "mass": {}, "damping": {}, "damping_tangent": {},
         }
         for es, dofs in zip(self.sets, self._dofs, strict=True):
@@ -768,7 +768,13 @@ class HydroCoupling:
                 for k, name in enumerate(names):
                     if name in ("drag_tangent", "roll_stiffness"):
                         local[k] *= load_factor
-            rotated = dict(zip(names, local_to_global(local, frame), strict=True))
+            # kept in element axes: the assembly and the mat-vecs turn them as needed
+            framed = np.ascontiguousarray(frame)
+            if memory_tangent is not None and tangent:
+                k = names.index("drag_tangent")
+                local = local.copy()
+                local[k] = local[k] + memory_tangent
+            rotated = {name: FramedMatrices(local[k], framed) for k, name in enumerate(names)}
             mats["mass"][es.kind] = rotated["mass"]
             # no potential damping (the simplified model): none, rather than zeros to be
             # assembled and multiplied
@@ -779,12 +785,8 @@ class HydroCoupling:
             k_global = (terms.buoyancy_spring if load_factor == 1.0
                         else load_factor * terms.buoyancy_spring)
             if "roll_stiffness" in rotated:
-                k_global = k_global + rotated["roll_stiffness"]
-            damping_tangent = rotated["drag_tangent"]
-            if memory_tangent is not None:
-                damping_tangent = damping_tangent + local_to_global(memory_tangent[None],
-                                                                    frame)[0]
-            mats["damping_tangent"][es.kind] = damping_tangent
+                k_global = k_global + rotated["roll_stiffness"].global_matrices
+            mats["damping_tangent"][es.kind] = rotated["drag_tangent"]
             mats["stiffness"][es.kind] = k_global
         return Contribution(
             force=force,

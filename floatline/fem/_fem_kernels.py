@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
+import numpy as np
 from numba import njit
 
 
@@ -109,6 +110,35 @@ def element_matvec(a: Any, dofs: Any, x: Any, scale: float, y: Any) -> None:  # 
             for j in range(k):
                 s += a[e, i, j] * x[dofs[e, j]]
             y[dofs[e, i]] += scale * s
+
+
+@njit(cache=True)
+def framed_matvec(a: Any, t: Any, dofs: Any, x: Any, scale: float,
+                  y: Any) -> None:  # pragma: no cover - compiled
+    """``y += scale L_e^T a_e L_e x_e`` for element matrices ``a`` (n, d, d) in element axes,
+    L_e = blockdiag(T_e, ...): the vector turned into element axes and back, not the
+    matrix (2 d 3 multiply-adds for the turns against 2 d² 3 for the matrix)."""
+    n, k = dofs.shape
+    nb = k // 3
+    xl = np.empty(k)
+    yl = np.empty(k)
+    for e in range(n):
+        for b in range(nb):
+            x0 = x[dofs[e, 3 * b]]
+            x1 = x[dofs[e, 3 * b + 1]]
+            x2 = x[dofs[e, 3 * b + 2]]
+            for i in range(3):
+                xl[3 * b + i] = t[e, i, 0] * x0 + t[e, i, 1] * x1 + t[e, i, 2] * x2
+        for i in range(k):
+            s = 0.0
+            for j in range(k):
+                s += a[e, i, j] * xl[j]
+            yl[i] = s
+        for b in range(nb):
+            y0, y1, y2 = yl[3 * b], yl[3 * b + 1], yl[3 * b + 2]
+            for i in range(3):
+                y[dofs[e, 3 * b + i]] += scale * (t[e, 0, i] * y0 + t[e, 1, i] * y1
+                                                  + t[e, 2, i] * y2)
 
 
 @njit(cache=True)

@@ -32,6 +32,7 @@ from scipy.sparse.linalg import splu
 
 from floatline.fem.engine import NUMBA_AVAILABLE as ENGINE_NUMBA
 from floatline.fem.engine import kernel
+from floatline.fem.shape_functions import ElementArray, FramedMatrices
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
@@ -186,7 +187,8 @@ class Assembler:
 
     # ------------------------------------------------------------------ assembly
     def assemble(
-        self, parts: Sequence[tuple[str, FloatArray | None]], scales: Sequence[float] | None = None
+        self, parts: Sequence[tuple[str, ElementArray | None]],
+        scales: Sequence[float] | None = None,
     ) -> FloatArray:
         """Storage array of the sum of the given batched matrices, constraints applied.
 
@@ -202,16 +204,35 @@ class Assembler:
             # the parts of a group are summed (contiguous, vectorised) and then scattered
             # once: one random-access pass per group instead of one per part (hose-200's
             # effective tangent, 7 beam and 2 node parts: 138 against 67 µs)
+            # matrices in element axes are summed per frame there and turned once
             sums: dict[str, FloatArray] = {}
+            framed: dict[tuple[str, int], tuple[FloatArray, FloatArray]] = {}
             for i, (name, mats) in enumerate(parts):
                 if mats is None:
                     continue
-                w = self._flat(name, mats)
                 scale = 1.0 if scales is None else float(scales[i])
+                if isinstance(mats, FramedMatrices):
+                    self._flat(name, mats.local)  # checked as the others
+                    key = (name, id(mats.frame))
+                    entry = framed.get(key)
+                    if entry is None:
+                        framed[key] = entry = (np.zeros(mats.local.shape), mats.frame)
+                    add_scaled(entry[0].reshape(-1), mats.local.reshape(-1), scale)
+                    continue
+                w = self._flat(name, mats)
                 acc = sums.get(name)
                 if acc is None:
                     sums[name] = acc = np.zeros(w.size)
                 add_scaled(acc, w, scale)
+            if framed:
+                rotate = kernel("floatline.fem._fem_kernels", "rotate_to_global")
+                for (name, _), (local, frame) in framed.items():
+                    turned = np.empty_like(local)
+                    rotate(local, frame, turned)
+                    acc = sums.get(name)
+                    if acc is None:
+                        sums[name] = acc = np.zeros(turned.size)
+                    add_scaled(acc, turned.reshape(-1), 1.0)
             for name, acc in sums.items():
                 scatter_add(self._pos[name], acc, self._keep[name], 1.0, out)
         else:
@@ -229,7 +250,7 @@ class Assembler:
             out[dpos] = scale if scale > 0.0 else 1.0
         return out
 
-    def _flat(self, name: str, mats: FloatArray) -> FloatArray:
+    def _flat(self, name: str, mats: ElementArray) -> FloatArray:
         """The batched matrices of group ``name`` as one flat array, checked against it."""
         pos = self._pos.get(name)
         if pos is None:
@@ -263,7 +284,7 @@ class Assembler:
         return Factorization("sparse", lu_sp, 0, 0, self.perm, self.iperm)
 
     def to_csc(
-        self, parts: Sequence[tuple[str, FloatArray | None]], constrained: bool = False
+        self, parts: Sequence[tuple[str, ElementArray | None]], constrained: bool = False
     ) -> sp.csc_matrix:
         """The plain sum as a CSC matrix in original numbering (for eigen analysis).
 
@@ -306,7 +327,7 @@ def gather(vector: FloatArray, dofs: IntArray) -> FloatArray:
 def matvec(
     n_dof: int,
     groups: Mapping[str, IntArray],
-    parts: Sequence[tuple[str, FloatArray | None]],
+    parts: Sequence[tuple[str, ElementArray | None]],
     x: FloatArray,
     use_numba: bool = NUMBA_AVAILABLE,
 ) -> FloatArray:
@@ -317,7 +338,10 @@ def matvec(
 
         xc = np.ascontiguousarray(x, dtype=float)
         for name, mats in parts:
-            if mats is not None:
+            if isinstance(mats, FramedMatrices):
+                kernel("floatline.fem._fem_kernels", "framed_matvec")(
+                    mats.local, mats.frame, groups[name], xc, 1.0, out)
+            elif mats is not None:
                 element_matvec(np.ascontiguousarray(mats), groups[name], xc, 1.0, out)
         return out
     for name, mats in parts:

@@ -26,6 +26,7 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from floatline.fem.shape_functions import ElementArray
 from floatline.fem.structure import State
 
 FloatArray = NDArray[np.float64]
@@ -42,9 +43,9 @@ class ElementMatrices:
     node : (n_node, 6, 6) or None
     """
 
-    beam: FloatArray | None = None
-    bar: FloatArray | None = None
-    node: FloatArray | None = None
+    beam: ElementArray | None = None
+    bar: ElementArray | None = None
+    node: ElementArray | None = None
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,8 @@ coordinates goes to global as ``K_glob = L^T K_loc L`` (:func:`local_to_global`)
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
@@ -170,6 +172,96 @@ def local_to_global(matrices: ArrayLike, frames: ArrayLike) -> FloatArray:
     for k in range(d // 3):
         lam[:, 3 * k : 3 * k + 3, 3 * k : 3 * k + 3] = t
     return np.matmul(np.matmul(lam.transpose(0, 2, 1), a), lam)
+
+
+class FramedMatrices:
+    """Element matrices kept in element axes with their frames: ``L^T A L`` in global axes.
+
+    The assembly (:meth:`floatline.fem.assembly.Assembler.assemble`) sums the scaled
+    matrices that share a frame in element axes and turns the sum once; the mat-vec
+    (:func:`floatline.fem.assembly.matvec`) turns the vector instead of the matrices. Read
+    as an array (``np.asarray``, indexing, ``shape``) they are the global matrices, turned
+    on first use.
+
+    Parameters
+    ----------
+    local : (n, d, d)
+        Element matrices in element axes (d a multiple of 3).
+    frame : (n, 3, 3)
+        Element frames ``T`` (rows i1, i2, i3).
+    """
+
+    __slots__ = ("_global", "frame", "local")
+
+    def __init__(self, local: FloatArray, frame: FloatArray) -> None:
+        self.local = np.ascontiguousarray(local, dtype=float)
+        self.frame = np.ascontiguousarray(frame, dtype=float)
+        if self.local.ndim != 3 or self.frame.shape != (self.local.shape[0], 3, 3):
+            raise ValueError(f"local {self.local.shape} and frame {self.frame.shape}: "
+                             "expected (n, d, d) and (n, 3, 3)")
+        self._global: FloatArray | None = None
+
+    @property
+    def global_matrices(self) -> FloatArray:
+        """``L^T A L`` (n, d, d), computed once."""
+        if self._global is None:
+            self._global = local_to_global(self.local, self.frame)
+        return self._global
+
+    def __array__(self, dtype: Any = None, copy: Any = None) -> FloatArray:
+        out = self.global_matrices
+        return out if dtype is None else out.astype(dtype, copy=False)
+
+    def __getitem__(self, key: Any) -> Any:
+        return self.global_matrices[key]
+
+    def __len__(self) -> int:
+        return int(self.local.shape[0])
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(self.local.shape)
+
+    @property
+    def ndim(self) -> int:
+        return 3
+
+    @property
+    def dtype(self) -> np.dtype[Any]:
+        return self.local.dtype
+
+    def scaled(self, factor: float) -> FramedMatrices:
+        """The same matrices times ``factor``."""
+        return FramedMatrices(factor * self.local, self.frame)
+
+    # read as arrays in arithmetic and comparisons too: the global matrices
+    __hash__ = None  # type: ignore[assignment]
+
+    def __eq__(self, other: object) -> Any:  # type: ignore[override]
+        return self.global_matrices == other
+
+    def __add__(self, other: Any) -> FloatArray:
+        return self.global_matrices + np.asarray(other)
+
+    __radd__ = __add__
+
+    def __sub__(self, other: Any) -> FloatArray:
+        return self.global_matrices - np.asarray(other)
+
+    def __rsub__(self, other: Any) -> FloatArray:
+        return np.asarray(other) - self.global_matrices
+
+    def __mul__(self, other: Any) -> FloatArray:
+        return self.global_matrices * np.asarray(other)
+
+    __rmul__ = __mul__
+
+    def __neg__(self) -> FloatArray:
+        return -self.global_matrices
+
+
+#: element matrices in global axes, or in element axes with their frames
+ElementArray = FloatArray | FramedMatrices
 
 
 def local_vector_to_global(vectors: ArrayLike, frames: ArrayLike) -> FloatArray:

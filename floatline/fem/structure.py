@@ -17,6 +17,7 @@ from floatline.fem.bar import BarElements, BarKinematics
 from floatline.fem.beam import BeamElements, BeamKinematics
 from floatline.fem.properties import BeamSection
 from floatline.fem.rotations import log_so3
+from floatline.fem.shape_functions import ElementArray
 
 FloatArray = NDArray[np.float64]
 
@@ -194,9 +195,9 @@ class StepBalance:
     beyond the water-plane springs): first order in δ, with a small factor.
     """
 
-    mass: list[tuple[str, FloatArray | None]]
+    mass: list[tuple[str, ElementArray | None]]
     g: FloatArray
-    correction: tuple[list[tuple[str, FloatArray | None]], list[float], FloatArray] | None = None
+    correction: tuple[list[tuple[str, ElementArray | None]], list[float], FloatArray] | None = None
 
     def forces(self, system: Any, acceleration: FloatArray) -> FloatArray:
         """``M a + g`` (n_dof,) for the accelerations ``acceleration`` (n_node, 6)."""

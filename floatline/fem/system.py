@@ -29,12 +29,12 @@ from floatline.fem.rotations import (
     log_so3,
 )
 from floatline.fem.seabed import FlatSeabed
-from floatline.fem.shape_functions import local_to_global
+from floatline.fem.shape_functions import ElementArray, FramedMatrices
 from floatline.fem.structure import State, Structure
 from floatline.fem.supports import Supports, motion_kinematics
 
 FloatArray = NDArray[np.float64]
-Parts = list[tuple[str, FloatArray | None]]
+Parts = list[tuple[str, ElementArray | None]]
 
 
 def _takes_keyword(func: object, name: str) -> bool:
@@ -222,6 +222,14 @@ class FESystem:
         if st.bars is not None:
             state.bar = st.bars.kinematics(state.position)
 
+    def ensure_kinematics(self, state: State) -> None:
+        """:meth:`update_kinematics` where the state has none (a step accepted on its last
+        correction leaves them out)."""
+        st = self.structure
+        if (st.beams is not None and state.beam is None) or (
+                st.bars is not None and state.bar is None):
+            self.update_kinematics(state)
+
     def apply_prescribed(
         self, state: State, t: float, scale: float = 1.0, kinematics: bool = True
     ) -> None:
@@ -316,7 +324,7 @@ class FESystem:
             if matrices:
                 assert self.beam_mass_local is not None
                 if need_mass:
-                    ev.mass.append(("beam", local_to_global(self.beam_mass_local, kin.frame)))
+                    ev.mass.append(("beam", FramedMatrices(self.beam_mass_local, kin.frame)))
         if st.bars is not None:
             kin_b, fr, kr = st.bars.internal_force(state.position, tangent=need_k)
             state.bar = kin_b

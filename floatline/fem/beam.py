@@ -68,6 +68,9 @@ class BeamKinematics:
         In the local DOF order of :mod:`floatline.fem.shape_functions` the deformational
         displacements are ``u2 - u1 = extension``, ``v = w = 0`` at both ends, and
         ``(thx, thy, thz)`` of each end from here.
+    end_forces : (n_el, 7) or None
+        The local end forces of these deformations (:meth:`BeamElements.local_forces`)
+        where the compiled kernel computed them with the kinematics.
     """
 
     frame: FloatArray
@@ -75,6 +78,7 @@ class BeamKinematics:
     length0: FloatArray
     extension: FloatArray
     local_rotation: FloatArray
+    end_forces: FloatArray | None = None
 
     def local_dofs(self) -> FloatArray:
         """The 12 local deformational DOF (n_el, 12), node 1 at rest at the local origin."""
@@ -225,7 +229,10 @@ class BeamElements:
 
     # ------------------------------------------------------------------ forces, tangent
     def local_forces(self, kin: BeamKinematics) -> FloatArray:
-        """Local end forces (n_el, 7): axial force N [N] and end moments m1, m2 [N m]."""
+        """Local end forces (n_el, 7): axial force N [N] and end moments m1, m2 [N m]
+        (those the compiled kernel computed with ``kin``, where it has them)."""
+        if kin.end_forces is not None and kin.length0 is self.length0:
+            return kin.end_forces
         pl = np.concatenate([kin.extension[:, None], kin.local_rotation.reshape(-1, 6)], 1)
         return np.einsum("nij,nj->ni", self.k_local, pl)
 
@@ -285,6 +292,7 @@ class BeamElements:
             length0=self.length0,
             extension=length - self.length0,
             local_rotation=theta,
+            end_forces=fl,
         )
         return kin, fg, (k if tangent else None)
 

@@ -51,8 +51,14 @@ def surface_normal(sea: SeaState, x: FloatArray, y: FloatArray, t: float) -> Flo
 
 def normal_from_slope(deta_dx: FloatArray, deta_dy: FloatArray) -> FloatArray:
     """Unit normal (−∂η/∂X, −∂η/∂Y, 1)/|·| of a surface with slope ∇η [-], (n, 3)."""
-    normal = np.stack([-deta_dx, -deta_dy, np.ones_like(deta_dx)], axis=-1)
-    return normal / np.linalg.norm(normal, axis=-1, keepdims=True)
+    gx = np.asarray(deta_dx, dtype=float)
+    gy = np.asarray(deta_dy, dtype=float)
+    inv = 1.0 / np.sqrt(1.0 + gx * gx + gy * gy)
+    normal = np.empty(gx.shape + (3,))
+    normal[..., 0] = -gx * inv
+    normal[..., 1] = -gy * inv
+    normal[..., 2] = inv
+    return normal
 
 
 def inclination_to_surface(frame: FloatArray, normal: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -96,13 +102,20 @@ class ValidityMonitor:
         immersion and coefficients do not depend on their roll (circles): only their pitch
         is checked.
         """
-        if not np.any(wet):
+        if not wet.any():
             return []
         if normal is None:
             assert centre is not None
             normal = surface_normal(sea, centre[:, 0], centre[:, 1], t)
-        pitch, roll = inclination_to_surface(frame, normal)
         limit = np.deg2rad(self.max_inclination_deg)
+        if roll_matters is not None and not roll_matters.any():
+            # pitch only (round sections): |i1 · n| against sin(limit), the angles for the
+            # elements found alone
+            i1 = frame[:, 0, :]
+            i1n = i1[:, 0] * normal[:, 0] + i1[:, 1] * normal[:, 1] + i1[:, 2] * normal[:, 2]
+            if not (wet & (np.abs(i1n) > math.sin(limit))).any():
+                return []
+        pitch, roll = inclination_to_surface(frame, normal)
         # A roll of 180° is a section upside down: fold roll to the nearest of 0 and ±180° only
         # for symmetric use would hide it, so the plain angle is kept.
         rolled = np.abs(roll) > limit

@@ -212,3 +212,30 @@ def test_seabed_offset_per_node_lifts_each_contact_point() -> None:
         FlatSeabed(depth=10.0, normal_stiffness=1e4, offset=np.array([0.1, -0.2]))
     with pytest.raises(ValueError, match="3 values for 2 nodes"):
         bed.response(pos[:2], None, np.ones(2))
+
+
+def test_compiled_springs_equal_the_numpy_ones(monkeypatch):
+    """The compiled springs to ground (translational and rotational, θ = log R and its
+    tangent k T_s^{-1}(θ)) against the numpy path, at a displaced and turned state: to
+    round-off (1e-12 of the largest entry)."""
+    import floatline.fem.system as system_module
+    from floatline.fem import exp_so3
+
+    x = line_nodes([0, 0, 0], [4.0, 1.0, 0.5], 4)
+    st = Structure.build(x, chain(5), BeamSection.from_stiffness(30.0, 1e4, 50.0, 80.0, 40.0))
+    sup = (Supports(5).spring(0, [10.0, 20.0, 30.0, 1.0, 2.0, 3.0])
+           .spring(3, [5.0, 0.0, 7.0, 0.0, 0.0, 4.0]).spring(4, [1.0, 2.0, 3.0, 0, 0, 0]))
+    sysm = FESystem(st, sup)
+    rng = np.random.default_rng(11)
+    s = sysm.initial_state()
+    s.position += rng.normal(size=s.position.shape) * 0.1
+    s.rotation = exp_so3(rng.normal(size=(5, 3)) * 0.7)
+    out = {}
+    for compiled in (True, False):
+        monkeypatch.setattr(system_module, "NUMBA_AVAILABLE", compiled)
+        ev = sysm.evaluate(s.copy(), 0.0)
+        nodes = [m for name, m in ev.stiffness if name == "node"]
+        out[compiled] = (ev.f_int, np.asarray(nodes[0]))
+    for a, b in zip(out[True], out[False], strict=True):
+        assert np.abs(a - b).max() <= 1e-12 * np.abs(b).max()
+    assert np.any(out[True][1][0, 3:, 3:] != np.diag(np.diag(out[True][1][0, 3:, 3:])))

@@ -480,3 +480,29 @@ def spring_rotations(rot: Any, nodes: Any, theta: Any, t_inv: Any) -> None:  # p
     for k in range(nodes.size):
         _log3(rot[nodes[k]], theta[k])
         _tinv(theta[k], t_inv[k])
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def spring_terms(pos: Any, rot: Any, nodes0: Any, nodes: Any, k: Any, rotational: bool,
+                 tangent: bool, f_int: Any, k_out: Any) -> None:  # pragma: no cover
+    """Linear springs to ground of the nodes ``nodes``: ``f_int += k d`` with d the
+    translations from the initial positions and θ = log(R) (``rotational``); with
+    ``tangent``, their rows of ``k_out`` (n_node, 6, 6, holding the translational
+    springs' diagonals) get the moment's k T_s^{-1}(θ) (d θ/d(spin), as the numpy path of
+    :meth:`floatline.fem.system.FESystem.evaluate`). ``f_int`` (n_node, 6)."""
+    th = np.zeros(3)
+    ti = np.empty((3, 3))
+    for m in range(nodes.size):
+        i = nodes[m]
+        for c in range(3):
+            f_int[i, c] += k[m, c] * (pos[i, c] - nodes0[i, c])
+        if not rotational:
+            continue
+        _log3(rot[i], th)
+        for c in range(3):
+            f_int[i, 3 + c] += k[m, 3 + c] * th[c]
+        if tangent:
+            _tinv(th, ti)
+            for a in range(3):
+                for b in range(3):
+                    k_out[i, 3 + a, 3 + b] = k[m, 3 + a] * ti[a, b]

@@ -344,31 +344,7 @@ class FESystem:
             ev.n_structural_stiffness = len(ev.stiffness)
         # springs to ground
         if self.has_springs:
-            sn = self.spring_nodes
-            k_sn = self._spring_k
-            rotational = self._rotational_springs
-            disp = np.zeros((sn.size, 6))
-            disp[:, :3] = state.position[sn] - st.nodes[sn]
-            t_inv = None
-            if rotational and NUMBA_AVAILABLE:  # compiled: a few nodes cost no numpy calls
-                spring_rotations = kernel("floatline.fem._beam_kernel", "spring_rotations")
-
-                theta = np.empty((sn.size, 3))
-                t_inv = np.empty((sn.size, 3, 3))
-                spring_rotations(state.rotation, sn, theta, t_inv)
-                disp[:, 3:] = theta
-            elif rotational:  # translational springs only: no rotation logarithm needed
-                disp[:, 3:] = log_so3(state.rotation[sn])
-            f_int.reshape(-1, 6)[sn] += k_sn * disp
-            if tangent:
-                ks = self.spring_matrix
-                if rotational:
-                    # the moment k theta with theta = log(R): d theta/d(spin) = T_s^{-1}(theta)
-                    if t_inv is None:
-                        t_inv = inverse_tangent_operator(disp[:, 3:])
-                    ks = ks.copy()
-                    ks[sn, 3:, 3:] = k_sn[:, 3:, None] * t_inv
-                ev.stiffness.append(("node", ks))
+            self._spring_terms(state, f_int, ev, tangent)
 
         # gravity and point loads
         if self.gravity is not None:
@@ -408,6 +384,35 @@ class FESystem:
                 contrib = hook.evaluate(state, t, load_factor=lf)
             self._add_contribution(ev, contrib, matrices, tangent)
         return ev
+
+    def _spring_terms(self, state: State, f_int: FloatArray, ev: Evaluation,
+                      tangent: bool) -> None:
+        """Linear springs to ground: ``k d`` on the translations from the initial positions
+        and, for rotational springs, ``k θ`` with θ = log(R), whose tangent is
+        k T_s^{-1}(θ) (dθ/d(spin)); added to ``f_int`` and, with ``tangent``, to
+        ``ev.stiffness``."""
+        st = self.structure
+        sn = self.spring_nodes
+        k_sn = self._spring_k
+        rotational = self._rotational_springs
+        ks = self.spring_matrix
+        if NUMBA_AVAILABLE:  # compiled: a few nodes cost no numpy calls
+            if tangent and rotational:
+                ks = ks.copy()  # the rotational rows of the spring nodes are the state's
+            kernel("floatline.fem._beam_kernel", "spring_terms")(
+                state.position, state.rotation, st.nodes, sn, k_sn, rotational, tangent,
+                f_int.reshape(-1, 6), ks)
+        else:
+            disp = np.zeros((sn.size, 6))
+            disp[:, :3] = state.position[sn] - st.nodes[sn]
+            if rotational:
+                disp[:, 3:] = log_so3(state.rotation[sn])
+            f_int.reshape(-1, 6)[sn] += k_sn * disp
+            if tangent and rotational:
+                ks = ks.copy()
+                ks[sn, 3:, 3:] = k_sn[:, 3:, None] * inverse_tangent_operator(disp[:, 3:])
+        if tangent:
+            ev.stiffness.append(("node", ks))
 
     def _add_contribution(
         self, ev: Evaluation, c: Contribution, matrices: bool, tangent: bool = True

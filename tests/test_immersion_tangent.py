@@ -64,14 +64,17 @@ def _residual_terms(coupling: HydroCoupling, structure: Structure, state: State,
 @pytest.mark.parametrize("radiation", ["full", "simplified"])
 @pytest.mark.parametrize("drag", ["constant", "submergence"])
 @pytest.mark.parametrize("sea_kind", ["current", "waves"])
+@pytest.mark.parametrize("rolled", [False, True])
 def test_immersion_tangent_is_the_heave_derivative(
-    compiled: bool, radiation: str, drag: str, sea_kind: str, frank_table: ImmersionTable,
-    monkeypatch: pytest.MonkeyPatch,
+    compiled: bool, radiation: str, drag: str, sea_kind: str, rolled: bool,
+    frank_table: ImmersionTable, monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     """A pitched line through the surface (dry, awash and submerged sub-elements), bent and
     moving with random velocities and accelerations, in a current alone or in a regular
     wave with the current (the wave sums held within the coupling's reuse tolerance, as
-    within a time step, so that the difference quotient sees the immersion alone)."""
+    within a time step, so that the difference quotient sees the immersion alone); its
+    nodes at rest or turned 0.7 rad about the line (the element frames rolled: the slopes
+    turned from the sub-elements' level frames to the elements')."""
     monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "1" if compiled else "0")
     section = Circle(0.5)
     nodes = line_nodes([0.0, 0.0, 0.3], [10.0, 0.0, -0.5], N_EL)
@@ -99,6 +102,9 @@ def test_immersion_tangent_is_the_heave_derivative(
     system = FESystem(structure, extra=coupling)
     rng = np.random.default_rng(5)
     state = State.initial(structure)
+    if rolled:
+        c, s_ = math.cos(0.7), math.sin(0.7)
+        state.rotation[:] = np.array([[1.0, 0.0, 0.0], [0.0, c, -s_], [0.0, s_, c]])
     state.velocity[:] = 0.5 * rng.normal(size=state.velocity.shape)
     state.acceleration[:] = 0.8 * rng.normal(size=state.acceleration.shape)
     t = 2.7

@@ -92,6 +92,10 @@ def test_without_a_kept_factorisation_only_fresh_starts() -> None:
     late = _choices({VF: 3, AF: 2}, 40, can_keep=False)
     assert not any(st.keep for st in late)
     assert StepStart(modified=False).starts(True) == [VF, AF, JF]
+    # after a step that touched the bed, no "jerk" (unless it is the only predictor)
+    assert StepStart(modified=False, last_contact=True).starts(True) == [VF, AF]
+    assert StepStart(predictors=("jerk",), modified=False,
+                     last_contact=True).starts(True) == [JF]
 
 
 def test_a_fixed_predictor_and_full_newton_leave_no_choice() -> None:
@@ -263,3 +267,25 @@ def test_a_failed_extrapolation_is_retried_from_the_velocity(monkeypatch) -> Non
     others = sum(p != "velocity" for p in tried)
     assert others >= 6 and hist.predictor_retries == others  # the three trials of each
     assert np.array_equal(hist.position, plain.position)
+
+
+def test_a_step_on_the_bed_closes_jerk_for_the_next() -> None:
+    """The stepper records whether a step's evaluations touched the seabed; "auto" then
+    leaves "jerk" out of the next step's choice (the chain of the seabed-friction tests
+    lies on the bed throughout: jerk is never taken)."""
+    from floatline.analysis import dynamic
+    from tests.test_seabed_friction_tangent import _dragged_line
+
+    taken: list[str] = []
+    iterate = dynamic._Stepper._iterate
+
+    def watched(self, state_n, g_n, t_n, dt, start):  # type: ignore[no-untyped-def]
+        taken.append(start.predictor)
+        return iterate(self, state_n, g_n, t_n, dt, start)
+
+    import pytest as _pytest
+
+    with _pytest.MonkeyPatch.context() as mp:
+        mp.setattr(dynamic._Stepper, "_iterate", watched)
+        _dragged_line(NewtonOptions(modified=True))
+    assert taken and "jerk" not in taken[3:]  # the first step knows no contact yet

@@ -197,13 +197,12 @@ FRICTION_SWITCH = 100.0
 #: The predictors "auto" chooses between (see :class:`StepStart`).
 AUTO_PREDICTORS = ("velocity", "acceleration", "jerk")
 
-#: ... and on a model with a seabed, where contact and friction make the acceleration jump
-#: (a node that lands, stops or turns): the acceleration's rate from the last step then
-#: extrapolates a jump. On a chain of bars dragged over the bed (stick and slip,
-#: ``tests/test_seabed_friction_tangent.py``) "auto" with "jerk" among its choices ended
-#: 1.7 mm from the run converged to 1e-12, against 0.05 mm without it, for no fewer
-#: iterations.
-AUTO_PREDICTORS_ON_SEABED = ("velocity", "acceleration")
+#: ... but "jerk" only after a step in which no node touched the seabed: contact and
+#: friction make the acceleration jump (a node that lands, stops or turns), and the
+#: acceleration's rate from the last step then extrapolates a jump. On a chain of bars
+#: dragged over the bed (stick and slip, ``tests/test_seabed_friction_tangent.py``) "auto"
+#: with "jerk" open on every step ended 1.7 mm from the run converged to 1e-12, against
+#: 0.05 mm without it, for no fewer iterations.
 
 
 @dataclass(frozen=True)
@@ -227,7 +226,8 @@ class StepStart:
       waves drive the line (on the ``vs-moordyn`` pipe with four chains 1336 and 1327
       evaluations against 1655 with "velocity" over 60 s; on ``examples/hose.yaml``
       1642 and 1451 against 1765), "velocity" where moorings slide on the seabed (the
-      fish-farm ring 5140 against 5344 and 5457), all with modified Newton;
+      fish-farm ring 5140 against 5344 and 5457), all with modified Newton; "jerk" is open
+      only after a step in which no node touched the seabed (:attr:`last_contact`);
     * modified Newton (Bathe, *Finite Element Procedures*, 8.4): the first iteration on the
       last step's factorised tangent saves its tangent and factorisation, but its correction
       is poorer (in one run of the ``vs-moordyn`` pipe alone with the velocity predictor,
@@ -264,15 +264,16 @@ class StepStart:
     #: Δt: the rate of change of the acceleration for the "jerk" predictor
     last_acceleration: FloatArray | None = None
     last_dt: float = 0.0
+    #: some node touched the seabed in the last accepted step
+    last_contact: bool = False
+    #: steps retried from the last velocity after the chosen start failed
+    retries: int = 0
 
     @classmethod
-    def for_predictor(cls, predictor: str, modified: bool, seabed: bool = False
-                      ) -> StepStart:
-        """The record for ``predictor`` ("auto": :data:`AUTO_PREDICTORS`, or
-        :data:`AUTO_PREDICTORS_ON_SEABED` for a model with a ``seabed``) and modified Newton
+    def for_predictor(cls, predictor: str, modified: bool) -> StepStart:
+        """The record for ``predictor`` ("auto": :data:`AUTO_PREDICTORS`) and modified Newton
         on or off."""
-        auto = AUTO_PREDICTORS_ON_SEABED if seabed else AUTO_PREDICTORS
-        return cls(predictors=auto if predictor == "auto" else (predictor,),
+        return cls(predictors=AUTO_PREDICTORS if predictor == "auto" else (predictor,),
                    modified=modified)
 
     def __post_init__(self) -> None:
@@ -285,9 +286,13 @@ class StepStart:
                              f"{PREDICTORS[1:]}")
 
     def starts(self, can_keep: bool) -> list[Start]:
-        """The starts open to a step (the kept factorisation only where there is one)."""
+        """The starts open to a step (the kept factorisation only where there is one;
+        "jerk" among others only after a step clear of the seabed, :attr:`last_contact`)."""
         keeps = (False, True) if (self.modified and can_keep) else (False,)
-        return [Start(p, k) for p in self.predictors for k in keeps]
+        predictors = self.predictors
+        if self.last_contact and len(predictors) > 1:
+            predictors = tuple(p for p in predictors if p != "jerk")
+        return [Start(p, k) for p in predictors for k in keeps]
 
     def price(self, start: Start) -> float:
         """The mean cost of a step from ``start``, in evaluations with a tangent."""
@@ -341,8 +346,9 @@ class _Stepper:
         #: steps retried from the last velocity after an extrapolating predictor failed
         self.predictor_retries = 0
         #: how each step starts (predictor, kept or fresh factorisation), step by step
-        self.start = StepStart.for_predictor(predictor, options.modified,
-                                             seabed=system.seabed is not None)
+        self.start = StepStart.for_predictor(predictor, options.modified)
+        #: some evaluation of the step being iterated touched the seabed
+        self.step_contact = False
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -361,9 +367,12 @@ class _Stepper:
             # once more from the last velocity, the predictor they extrapolate, before
             # the step is halved.
             self.predictor_retries += 1
+            self.start.retries += 1
             start = Start("velocity", keep=False)
             ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
             self.start.record(start, evaluations, failed=not ok)
+        if ok:
+            self.start.last_contact = self.step_contact
         if ok and "jerk" in self.start.predictors:
             self.start.last_acceleration = state_n.acceleration.reshape(-1).copy()
             self.start.last_dt = dt
@@ -412,11 +421,19 @@ class _Stepper:
         it = 0
         prev: Norms | None = None
         evaluations = 0
+        self.step_contact = False
+        # the inertia's weights for the added-mass slopes of the immersion tangent, which
+        # the effective tangent multiplies by (1 + alpha) with the stiffness
+        w_now, w_last = (1.0 - a_m) / (1.0 + a_), a_m / (1.0 + a_)
+        acc_last = acc_n.reshape(sa.shape[0] // 6, 6) if sa.size else None
         while it < limit:
             it += 1
             acc1 = acc0 + c_m * dd
             np.copyto(sa, acc1, where=free)
             np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
+            s.slope_acceleration = w_now * s.acceleration
+            if w_last != 0.0 and acc_last is not None:
+                s.slope_acceleration += w_last * acc_last
             # Modified Newton reuses the last step's factorisation for the first iteration of
             # a step only (``modified``); that iteration then evaluates the residual alone.
             # Keeping the step's first tangent for the later iterations (which would then
@@ -432,6 +449,7 @@ class _Stepper:
                                    exact_friction=exact_friction)
             except CollapsedElementError:
                 return False, s, g_n, it, norms, evaluations
+            self.step_contact = self.step_contact or ev.seabed_contact
             inertia = self._inertia(ev, sa, acc_n)
             g = ev.f_int - ev.f_ext + sysm.damping_force(ev, sv)
             r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
@@ -654,8 +672,7 @@ def solve_dynamic(
     scheme = scheme or TimeScheme()
     opts = options or NewtonOptions()
     if start is not None:  # a record made for these settings (checked before any work)
-        wanted = StepStart.for_predictor(predictor, opts.modified,
-                                         seabed=system.seabed is not None)
+        wanted = StepStart.for_predictor(predictor, opts.modified)
         if tuple(start.predictors) != wanted.predictors or start.modified != wanted.modified:
             raise ValueError(
                 f"start: a record for predictors {tuple(start.predictors)} and modified = "
@@ -668,6 +685,7 @@ def solve_dynamic(
         system.start_dynamic(st, t_start)
         if start is not None:  # no past motion: no earlier acceleration for "jerk"
             start.last_acceleration = None
+            start.last_contact = False
     if solve_initial_acceleration:
         initial_acceleration(system, st, t_start)
     stepper = _Stepper(system, scheme, opts, predictor)

@@ -851,7 +851,11 @@ class HydroCoupling:
         immersion, r̈ and ṙ the element's accelerations and velocities. The sub-element
         centre moves with the secant (∂Z_rel/∂Z_k linear in the nodal Z) but the loads go
         to all element DOF through the Hermitian functions, end moments included, so the
-        matrix is not symmetric. In still water and at rest this is the buoyancy spring
+        matrix is not symmetric. Not differentiated: the wave field along the motion, the
+        turn of the element frame, the axial skin friction, the moment's Froude–Krylov and
+        drag parts, the end pressures, the water-entry and the memory forces. In a time
+        step r̈ is ``State.slope_acceleration`` (the inertia's weights of the step's
+        equation). In still water and at rest this is the buoyancy spring
         ρ g dA_S/dZ_rel alone; in waves and in motion the slopes of the other terms make
         Newton's iterations converge faster (their linear rate on a 200 m hose in irregular
         waves fell from 0.010 to 0.0016, the spectral radius of A_eff⁻¹(A_eff − J) against
@@ -1021,7 +1025,8 @@ class _ImmersionSlopes:
     def element_local(self, es: _ElementSet, d: int) -> tuple[FloatArray, FloatArray]:
         """The element's nodal accelerations and velocities in element axes (n_el, d)."""
         dofs = es.global_dofs()
-        acc = self.state.acceleration.reshape(-1)[dofs]
+        nodal = getattr(self.state, "slope_acceleration", None)
+        acc = (self.state.acceleration if nodal is None else nodal).reshape(-1)[dofs]
         vel = self.state.velocity.reshape(-1)[dofs]
         rot = self.rot_t.transpose(0, 2, 1)  # local = blockdiag(T) global
         return (rot @ acc[:, :, None])[:, :, 0], (rot @ vel[:, :, None])[:, :, 0]

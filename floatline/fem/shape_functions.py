@@ -210,6 +210,8 @@ class FramedMatrices:
 
     def __array__(self, dtype: Any = None, copy: Any = None) -> FloatArray:
         out = self.global_matrices
+        if copy:  # a copy the caller may change without changing these matrices
+            return np.array(out, dtype=dtype, copy=True)
         return out if dtype is None else out.astype(dtype, copy=False)
 
     def __getitem__(self, key: Any) -> Any:

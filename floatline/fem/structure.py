@@ -234,6 +234,12 @@ class State:
         Set by the time stepping on the state it accepts: the terms of the step's
         equilibrium equation, from which the support reactions follow without another
         evaluation. Void (None) once the state is moved.
+    slope_acceleration : (n_node, 6) or None
+        Set by the time stepping on its iterates: the acceleration that the slopes of
+        added mass with the immersion multiply in the immersion tangent,
+        ``((1 − α_m) a + α_m a_n) / (1 + α_f)``, so that the effective tangent's
+        ``(1 + α_f)`` on the stiffness leaves the inertia term its own weight; None: the
+        state's acceleration.
     """
 
     position: FloatArray
@@ -244,6 +250,7 @@ class State:
     beam: BeamKinematics | None = None
     bar: BarKinematics | None = None
     balance: StepBalance | None = None
+    slope_acceleration: FloatArray | None = None
 
     @classmethod
     def initial(cls, structure: Structure) -> State:

@@ -266,7 +266,11 @@ class FESystem:
                 start(state, t)
 
     def accept_step(self, state: State, t: float) -> None:
-        """The time integration accepted ``state`` at ``t`` (hooks with a history advance)."""
+        """The time integration accepted ``state`` at ``t`` (hooks with a history advance).
+
+        A state accepted on its last correction comes without element kinematics
+        (``state.beam``, ``state.bar`` None): a hook that needs them calls
+        :meth:`ensure_kinematics`."""
         for hook in self.extras:
             accept = getattr(hook, "accept_step", None)
             if accept is not None:

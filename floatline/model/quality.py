@@ -66,6 +66,9 @@ class RunQuality:
     halved_step_times: set[int] = field(default_factory=set, repr=False)
     jumps: list[tuple[float, str]] = field(default_factory=list)
     not_converged: int = 0
+    #: steps that failed from the start "auto" chose and were taken again from the last
+    #: velocity at the same Δt (converged then: not halvings, but counted)
+    predictor_retries: int = 0
     interrupted: bool = False
     _last: tuple[float, FloatArray, FloatArray | None] | None = field(default=None, repr=False)
 
@@ -131,6 +134,7 @@ class RunQuality:
         return {
             "quality.time_steps": self.steps,
             "quality.step_halvings": self.halvings,
+            "quality.predictor_retries": self.predictor_retries,
             "quality.halved_steps": self.halved_steps,
             "quality.halved_fraction": self.halved_fraction,
             "quality.max_halved_fraction": MAX_HALVED_FRACTION,

@@ -705,8 +705,7 @@ def run_built(
 
             k_done = 0
             # how the steps start (predictor, kept factorisation), chosen over the whole run
-            start = StepStart.for_predictor(dyn.predictor, dyn.modified_newton,
-                                            seabed=built.system.seabed is not None)
+            start = StepStart.for_predictor(dyn.predictor, dyn.modified_newton)
             while k_done < n_steps:
                 k1 = min(n_steps, k_done + chunk)
                 events: list[Any] = []
@@ -722,16 +721,19 @@ def run_built(
                     stopped = True
                     quality.add_events(events)
                     quality.steps = k
+                    quality.predictor_retries = start.retries
                     break
                 except ConvergenceError:
                     quality.add_events(events)
                     quality.steps = k + 1
                     quality.not_converged = 1
+                    quality.predictor_retries = start.retries
                     raise
                 assert hist.state is not None
                 state = hist.state
                 quality.add_events(events)
                 quality.steps = k1
+                quality.predictor_retries = start.retries
                 if events:
                     prog.message(f"t = {k_done * dt:.4g} ... {k1 * dt:.4g} s: "
                                  f"{len(events)} step halvings (now "

@@ -88,8 +88,9 @@ class DynamicSettings(Strict):
     predictor: Literal["auto", "velocity", "acceleration", "jerk", "displacement"] = Field(
         "auto", description="Start of each step's iterations: the last velocity continued, "
         "constant acceleration, constant acceleration plus its rate from the last step "
-        "(`jerk`), the last position, or `auto`: velocity, acceleration or jerk step by "
-        "step, whichever has cost fewer evaluations (docs/fem.md, 'How a step starts')."
+        "(`jerk`), the last position, or `auto`: velocity, acceleration or jerk (jerk only "
+        "after a step clear of the seabed) step by step, whichever has cost fewer "
+        "evaluations (docs/fem.md, 'How a step starts')."
     )
 
     @model_validator(mode="after")

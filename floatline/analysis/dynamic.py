@@ -224,9 +224,9 @@ class StepStart:
     * the predictor (:func:`predicted_increment`): "acceleration" (constant acceleration
       over the step) and "jerk" (its rate added) start closer to the solution where the
       waves drive the line (on the ``vs-moordyn`` pipe with four chains 1336 and 1327
-      evaluations against 1655 with "velocity" over 60 s; on ``examples/hose.yaml``
+      evaluations against 1704 with "velocity" over 60 s; on ``examples/hose.yaml``
       1642 and 1451 against 1765), "velocity" where moorings slide on the seabed (the
-      fish-farm ring 5140 against 5344 and 5457), all with modified Newton; "jerk" is open
+      fish-farm ring 5142 against 5345 and 5457), all with modified Newton; "jerk" is open
       only after a step in which no node touched the seabed (:attr:`last_contact`);
     * modified Newton (Bathe, *Finite Element Procedures*, 8.4): the first iteration on the
       last step's factorised tangent saves its tangent and factorisation, but its correction

@@ -269,7 +269,7 @@ def test_a_failed_extrapolation_is_retried_from_the_velocity(monkeypatch) -> Non
     assert np.array_equal(hist.position, plain.position)
 
 
-def test_a_step_on_the_bed_closes_jerk_for_the_next() -> None:
+def test_a_step_on_the_bed_closes_jerk_for_the_next(monkeypatch) -> None:
     """The stepper records whether a step's evaluations touched the seabed; "auto" then
     leaves "jerk" out of the next step's choice (the chain of the seabed-friction tests
     lies on the bed throughout: jerk is never taken)."""
@@ -283,9 +283,6 @@ def test_a_step_on_the_bed_closes_jerk_for_the_next() -> None:
         taken.append(start.predictor)
         return iterate(self, state_n, g_n, t_n, dt, start)
 
-    import pytest as _pytest
-
-    with _pytest.MonkeyPatch.context() as mp:
-        mp.setattr(dynamic._Stepper, "_iterate", watched)
-        _dragged_line(NewtonOptions(modified=True))
+    monkeypatch.setattr(dynamic._Stepper, "_iterate", watched)
+    _dragged_line(NewtonOptions(modified=True))
     assert taken and "jerk" not in taken[3:]  # the first step knows no contact yet

@@ -343,8 +343,6 @@ class _Stepper:
         self.factor_exact = False
         #: steps whose exact friction tangent overshot (evaluated again with the secant)
         self.friction_reverts = 0
-        #: steps retried from the last velocity after an extrapolating predictor failed
-        self.predictor_retries = 0
         #: how each step starts (predictor, kept or fresh factorisation), step by step
         self.start = StepStart.for_predictor(predictor, options.modified)
         #: some evaluation of the step being iterated touched the seabed
@@ -366,7 +364,6 @@ class _Stepper:
             # start far off where the acceleration jumps (a node that stops on the bed):
             # once more from the last velocity, the predictor they extrapolate, before
             # the step is halved.
-            self.predictor_retries += 1
             self.start.retries += 1
             start = Start("velocity", keep=False)
             ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
@@ -425,15 +422,13 @@ class _Stepper:
         # the inertia's weights for the added-mass slopes of the immersion tangent, which
         # the effective tangent multiplies by (1 + alpha) with the stiffness
         w_now, w_last = (1.0 - a_m) / (1.0 + a_), a_m / (1.0 + a_)
-        acc_last = acc_n.reshape(sa.shape[0] // 6, 6) if sa.size else None
         while it < limit:
             it += 1
             acc1 = acc0 + c_m * dd
             np.copyto(sa, acc1, where=free)
             np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
-            s.slope_acceleration = w_now * s.acceleration
-            if w_last != 0.0 and acc_last is not None:
-                s.slope_acceleration += w_last * acc_last
+            if w_now != 1.0 or w_last != 0.0:  # Newmark: the iterate's own
+                s.slope_acceleration = w_now * s.acceleration + w_last * state_n.acceleration
             # Modified Newton reuses the last step's factorisation for the first iteration of
             # a step only (``modified``); that iteration then evaluates the residual alone.
             # Keeping the step's first tangent for the later iterations (which would then
@@ -691,6 +686,7 @@ def solve_dynamic(
     stepper = _Stepper(system, scheme, opts, predictor)
     if start is not None:
         stepper.start = start
+    retries_before = stepper.start.retries
     ev0 = system.evaluate(st, t_start, 1.0, matrices=True, dynamic=True)
     g = stepper.g_vector(ev0, st)
     n_steps = int(np.ceil((t_end - t_start) / dt - 1e-9))
@@ -746,5 +742,5 @@ def solve_dynamic(
         events=events,
         state=st,
         friction_reverts=stepper.friction_reverts,
-        predictor_retries=stepper.predictor_retries,
+        predictor_retries=stepper.start.retries - retries_before,
     )

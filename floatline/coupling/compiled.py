@@ -29,13 +29,6 @@ FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int64]
 
 
-def _slope_acceleration(state: Any) -> FloatArray:
-    """The acceleration the immersion tangent's added-mass slopes multiply
-    (``State.slope_acceleration``, else the state's own)."""
-    acc = getattr(state, "slope_acceleration", None)
-    return np.ascontiguousarray(state.acceleration if acc is None else acc)
-
-
 def compiled_hook_enabled() -> bool:
     """numba is there and ``FLOATLINE_COMPILED_HOOK`` is not ``0``."""
     return NUMBA_AVAILABLE and os.environ.get("FLOATLINE_COMPILED_HOOK", "1") != "0"
@@ -187,7 +180,7 @@ class CircleLinePlan:
         rb = self.reuse
         tolerance = float(getattr(sea, "tolerance", 0.0))
         kernel("floatline.coupling._fused_kernel", "circle_line_terms")(
-            state.position, state.velocity, _slope_acceleration(state), frame,
+            state.position, state.velocity, state.inertia_acceleration, frame,
             np.ascontiguousarray(tw),
             twist is not None, es.connectivity, lay.element, lay.xi, self.end_nodes,
             self.surface_index, self.vec_basis, self.mat_basis, self.dof_row, float(t),

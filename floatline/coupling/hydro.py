@@ -1025,8 +1025,7 @@ class _ImmersionSlopes:
     def element_local(self, es: _ElementSet, d: int) -> tuple[FloatArray, FloatArray]:
         """The element's nodal accelerations and velocities in element axes (n_el, d)."""
         dofs = es.global_dofs()
-        nodal = getattr(self.state, "slope_acceleration", None)
-        acc = (self.state.acceleration if nodal is None else nodal).reshape(-1)[dofs]
+        acc = self.state.inertia_acceleration.reshape(-1)[dofs]
         vel = self.state.velocity.reshape(-1)[dofs]
         rot = self.rot_t.transpose(0, 2, 1)  # local = blockdiag(T) global
         return (rot @ acc[:, :, None])[:, :, 0], (rot @ vel[:, :, None])[:, :, 0]

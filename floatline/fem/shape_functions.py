@@ -232,34 +232,11 @@ class FramedMatrices:
     def dtype(self) -> np.dtype[Any]:
         return self.local.dtype
 
-    def scaled(self, factor: float) -> FramedMatrices:
-        """The same matrices times ``factor``."""
-        return FramedMatrices(factor * self.local, self.frame)
-
-    # read as arrays in arithmetic and comparisons too: the global matrices
+    # compared as arrays too: the global matrices
     __hash__ = None  # type: ignore[assignment]
 
     def __eq__(self, other: object) -> Any:  # type: ignore[override]
         return self.global_matrices == other
-
-    def __add__(self, other: Any) -> FloatArray:
-        return self.global_matrices + np.asarray(other)
-
-    __radd__ = __add__
-
-    def __sub__(self, other: Any) -> FloatArray:
-        return self.global_matrices - np.asarray(other)
-
-    def __rsub__(self, other: Any) -> FloatArray:
-        return np.asarray(other) - self.global_matrices
-
-    def __mul__(self, other: Any) -> FloatArray:
-        return self.global_matrices * np.asarray(other)
-
-    __rmul__ = __mul__
-
-    def __neg__(self) -> FloatArray:
-        return -self.global_matrices
 
 
 #: element matrices in global axes, or in element axes with their frames

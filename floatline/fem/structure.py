@@ -281,6 +281,11 @@ class State:
         return np.concatenate([self.position - structure.nodes, log_so3(self.rotation)], axis=1)
 
     @property
+    def inertia_acceleration(self) -> FloatArray:
+        """``slope_acceleration`` where the time stepping set it, else ``acceleration``."""
+        return self.acceleration if self.slope_acceleration is None else self.slope_acceleration
+
+    @property
     def beam_kinematics(self) -> BeamKinematics:
         if self.beam is None:
             raise ValueError("state.beam is None: the state has not been evaluated with beams")

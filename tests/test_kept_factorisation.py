@@ -185,7 +185,9 @@ def test_solve_dynamic_takes_a_shared_record() -> None:
 
 @pytest.mark.parametrize(("path", "least_kept"), [
     ("tests/models/pipe_4_slack_chains.yaml", 1),  # on the bed: mostly the exact tangent
-    ("examples/hose.yaml", 20),  # clear of the bed: the kept factorisation is open
+    # clear of the bed: the kept factorisation is open (taken on 10 of the 80 steps: a fresh
+    # start's later iteration is mostly lazy, which makes fresh starts as cheap)
+    ("examples/hose.yaml", 5),
 ])
 def test_a_kept_start_is_only_taken_with_a_valid_factorisation(
         monkeypatch, path: str, least_kept: int) -> None:

@@ -194,6 +194,32 @@ PREDICTORS = ("auto", "displacement", "velocity", "acceleration", "jerk")
 FRICTION_SWITCH = 100.0
 
 
+#: An iteration is lazy (NewtonOptions.lazy_tangent: the residual alone, the correction
+#: from the step's last factorisation) only after a correction within this many times the
+#: displacement tolerance. A step's first correction is 140 (median) and at most 1900 times
+#: the tolerance where the next iterate converges, over 60 s of the ``vs-moordyn`` pipe
+#: with and without chains; the counts of evaluations were the same from 1e3 to 1e6.
+#: Nor after an evaluation in which a node touched the seabed: the friction's tangent
+#: changes by orders of magnitude as a node's sliding speed passes the slip velocity, and
+#: the correction from the last iterate's factorisation then misjudges the error left. On
+#: the chain dragged over the bed (``tests/test_seabed_friction_tangent.py``) lazy
+#: iterations there ended 0.6 to 0.9 mm from the run converged to 1e-12, against 0.02 to
+#: 0.16 mm without them, and one step of the modified-Newton run with the secant was halved.
+LAZY_SWITCH = 1.0e4
+
+
+def lazy_class(size: float) -> int | None:
+    """The decade of a correction ``size`` (in displacement tolerances) whose lazy
+    iterations :class:`StepStart` records apart: 0 below 10, 1 below 100, 2 below 1000, 3 up
+    to :data:`LAZY_SWITCH`; None above it. How often a lazy iteration ends the step depends
+    on this size, and differently from model to model: over 30 s of the fish-farm ring 64 %
+    of them did after a correction below 3 tolerances, 2 % after one of 300 to 1000; on the
+    ``vs-moordyn`` pipe with chains 100 % after 100 to 300."""
+    if not size <= LAZY_SWITCH:
+        return None
+    return min(3, max(0, int(math.floor(math.log10(max(size, 1.0))))))
+
+
 #: The predictors "auto" chooses between (see :class:`StepStart`).
 AUTO_PREDICTORS = ("velocity", "acceleration", "jerk")
 
@@ -234,19 +260,30 @@ class StepStart:
       the steps started on a fresh tangent took 2.27 evaluations on average, those on the
       kept one 2.84).
 
-    Each start (predictor × kept or fresh) keeps the mean of its last :attr:`window` steps'
-    evaluations (a start taken only as a probe then follows a change in a few probes),
-    priced in evaluations with a tangent:
+    Each start (predictor × kept or fresh) keeps the mean cost of its last :attr:`window`
+    steps (a start taken only as a probe then follows a change in a few probes), priced in
+    evaluations with a tangent:
 
-        kept:  c_r + (n - 1) (1 + c_f),    fresh:  n (1 + c_f),
+        n_t (1 + c_f) + (n - n_t) c_r,
 
-    c_r the cost of an evaluation without the tangent and c_f that of the assembly and
+    for n evaluations of which n_t with a tangent (and its assembly and factorisation), c_r
+    the cost of an evaluation without the tangent and c_f that of the assembly and
     factorisation, relative to an evaluation with it (about 0.85 and 0.25 on the shipped
     examples). A step that fails (it is then halved) counts as ``failure_cost`` evaluations
-    more. Every start is tried three times first; then the cheapest is taken, and every
+    more.
+
+    Every start is tried three times first; then the cheapest is taken, and every
     :attr:`probe_every` steps of choice one of the other open starts, in their fixed order,
     so that the choice follows the run (the ramp, the sea). Only counts enter: a run repeats
     exactly.
+
+    A third choice is made iteration by iteration: the lazy iteration
+    (NewtonOptions.lazy_tangent). One that ends the step saves ``1 - c_r + c_f``, one that
+    does not costs ``c_r`` (the iterate is evaluated again with its tangent): it pays while
+    more than ``c_r / (1 + c_f)`` of them end the step (0.68). The outcomes of the last
+    :attr:`window` are kept per size class of the correction before (:func:`lazy_class`,
+    :meth:`lazy_open`); a class whose last one failed and whose share is below that is taken
+    only every :attr:`probe_every` chances, so that it comes back when the run changes.
     """
 
     predictors: tuple[str, ...] = AUTO_PREDICTORS
@@ -268,6 +305,11 @@ class StepStart:
     last_contact: bool = False
     #: steps retried from the last velocity after the chosen start failed
     retries: int = 0
+    #: per size class of the correction before (:func:`lazy_class`): whether the last lazy
+    #: iterations ended the step, and the chances of one left untaken since the last, while
+    #: they do not pay
+    lazy_outcomes: dict[int, list[bool]] = field(default_factory=dict)
+    lazy_skipped: dict[int, int] = field(default_factory=dict)
 
     @classmethod
     def for_predictor(cls, predictor: str, modified: bool) -> StepStart:
@@ -296,10 +338,28 @@ class StepStart:
 
     def price(self, start: Start) -> float:
         """The mean cost of a step from ``start``, in evaluations with a tangent."""
-        f = 1.0 + self.factorisation_cost
         last = self.recent[start]
-        n = sum(last) / len(last)
-        return self.residual_only_cost + (n - 1.0) * f if start.keep else n * f
+        return sum(last) / len(last)
+
+    def lazy_open(self, size: int) -> bool:
+        """A lazy iteration may be taken now after a correction of size class ``size``
+        (:func:`lazy_class`): in that class it has been tried fewer than three times, or
+        the last one ended the step, or enough of the last :attr:`window` did to pay, or
+        this is the :attr:`probe_every`-th chance since the last one."""
+        last = self.lazy_outcomes.setdefault(size, [])
+        if len(last) < 3 or last[-1]:
+            return True
+        c_r = self.residual_only_cost
+        if sum(last) >= len(last) * c_r / (1.0 + self.factorisation_cost):
+            return True
+        skipped = self.lazy_skipped.get(size, 0) + 1
+        self.lazy_skipped[size] = 0 if skipped >= self.probe_every else skipped
+        return skipped >= self.probe_every
+
+    def record_lazy(self, size: int, passed: bool) -> None:
+        """A lazy iteration after a correction of class ``size`` ended the step or not."""
+        last = self.lazy_outcomes.get(size, [])
+        self.lazy_outcomes[size] = [*last[max(0, len(last) - self.window + 1):], passed]
 
     def choose(self, can_keep: bool) -> Start:
         """The next step's start."""
@@ -317,9 +377,15 @@ class StepStart:
             return others[(self.probes - 1) % len(others)]
         return best
 
-    def record(self, start: Start, evaluations: int, failed: bool = False) -> None:
-        """A step from ``start`` took ``evaluations`` (and failed, if ``failed``)."""
-        n = float(evaluations) + (self.failure_cost if failed else 0.0)
+    def record(self, start: Start, evaluations: int, failed: bool = False,
+               tangents: int | None = None) -> None:
+        """A step from ``start`` took ``evaluations``, ``tangents`` of them with a tangent
+        (default: all but a kept start's first), and failed, if ``failed``."""
+        if tangents is None:
+            tangents = evaluations - 1 if start.keep else evaluations
+        n = (tangents * (1.0 + self.factorisation_cost)
+             + (evaluations - tangents) * self.residual_only_cost
+             + (self.failure_cost if failed else 0.0))
         last = self.recent.get(start, [])
         self.recent[start] = [*last[max(0, len(last) - self.window + 1):], n]
         self.counts[start] = self.counts.get(start, 0) + 1
@@ -347,6 +413,11 @@ class _Stepper:
         self.start = StepStart.for_predictor(predictor, options.modified)
         #: some evaluation of the step being iterated touched the seabed
         self.step_contact = False
+        #: evaluations of the step being iterated that had a tangent (and a factorisation)
+        self.step_tangents = 0
+        #: lazy convergence tests taken, and those that passed
+        self.lazy_tests = 0
+        self.lazy_passed = 0
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -358,7 +429,7 @@ class _Stepper:
         can_keep = self.factor is not None and self.factor_dt == dt and not self.factor_exact
         start = self.start.choose(can_keep)
         ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
-        self.start.record(start, evaluations, failed=not ok)
+        self.start.record(start, evaluations, failed=not ok, tangents=self.step_tangents)
         if not ok and start.predictor != "velocity" and "velocity" in self.start.predictors:
             # An extrapolation (constant acceleration, or its rate) taken by the choice can
             # start far off where the acceleration jumps (a node that stops on the bed):
@@ -367,7 +438,7 @@ class _Stepper:
             self.start.retries += 1
             start = Start("velocity", keep=False)
             ok, s, g, its, norms, evaluations = self._iterate(state_n, g_n, t_n, dt, start)
-            self.start.record(start, evaluations, failed=not ok)
+            self.start.record(start, evaluations, failed=not ok, tangents=self.step_tangents)
         if ok:
             self.start.last_contact = self.step_contact
         if ok and "jerk" in self.start.predictors:
@@ -419,6 +490,13 @@ class _Stepper:
         prev: Norms | None = None
         evaluations = 0
         self.step_contact = False
+        self.step_tangents = 0
+        # this iteration evaluates the residual alone and takes its correction from the
+        # step's last factorisation, to be accepted on it or taken again with its tangent
+        # (NewtonOptions.lazy_tangent)
+        lazy = False
+        lazy_size = 0  # the size class of the correction before it (lazy_class)
+        tangent_ev: Evaluation | None = None  # the step's last evaluation with a tangent
         # the inertia's weights for the added-mass slopes of the immersion tangent, which
         # the effective tangent multiplies by (1 + alpha) with the stiffness
         w_now, w_last = (1.0 - a_m) / (1.0 + a_), a_m / (1.0 + a_)
@@ -431,14 +509,15 @@ class _Stepper:
                 s.slope_acceleration = w_now * s.acceleration + w_last * state_n.acceleration
             # Modified Newton reuses the last step's factorisation for the first iteration of
             # a step only (``modified``); that iteration then evaluates the residual alone.
-            # Keeping the step's first tangent for the later iterations (which would then
-            # evaluate the residual only) was tried: it saved 3 % of the CPU time on
-            # hose-200 (3.42 against 3.51 s for 60 s), and a pipe on four slack chains
-            # diverged with it.
+            # Keeping the step's first tangent for the later corrections was tried: it saved
+            # 3 % of the CPU time on hose-200 (3.42 against 3.51 s for 60 s), and a pipe on
+            # four slack chains diverged with it. A lazy iteration moves the iterate only
+            # when that ends the step.
             # (a factorisation with the friction's exact tangent is not kept for the next
             # step: its first iteration would meet a stopping node without the secant)
-            need = it > 1 or not start.keep
+            need = not (start.keep if it == 1 else lazy)
             evaluations += 1
+            self.step_tangents += need
             try:
                 ev = sysm.evaluate(s, t1, 1.0, matrices=True, dynamic=True, tangent=need,
                                    exact_friction=exact_friction)
@@ -458,6 +537,7 @@ class _Stepper:
             if not np.isfinite(res):
                 return False, s, g, it, Norms(res, ref, du_t, du_r), evaluations
             if need:
+                tangent_ev = ev
                 parts, scales = sysm.effective_tangent(ev, c_mi, c_c, c_k)
                 try:
                     self.factor = sysm.assembler.factorize(sysm.assembler.assemble(parts, scales))
@@ -480,9 +560,24 @@ class _Stepper:
             # converged: this (evaluated) iterate has a small residual and the correction
             # it would receive is small; it is accepted as it is, so that g, the state's
             # kinematics and the hook's last evaluation all belong to the accepted state
-            if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
+            if (norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale)
+                    and not (lazy and ev.seabed_contact)):
+                if lazy:
+                    self._lazy_outcome(lazy_size, True)
                 s.balance = StepBalance(ev.mass, g)
                 return True, s, g, it - 1, norms, evaluations
+            if lazy and (ev.seabed_contact or not (
+                    self.opts.accept_contracting and norms.converged_after_correction(
+                        _contraction(prev, norms), self.opts, sysm.length_scale,
+                        sysm.rotation_scale))):
+                # neither converged nor to be accepted after this correction (or a node
+                # touched the bed since the factorisation): this iterate again, with its
+                # tangent; the step goes on as it would have without the lazy iteration
+                self._lazy_outcome(lazy_size, False)
+                lazy = False
+                it -= 1
+                history.pop()
+                continue
             if delta_exact and res > history[-2]:
                 # the exact tangent's correction overshot: this iterate again, with the
                 # secant; no contraction rate spans the change of tangent
@@ -517,16 +612,36 @@ class _Stepper:
                 g = np.where(free, (a_ * g_n - self._inertia(ev, sa, acc_n)) / (1.0 + a_), g)
                 self.accepted_corrected += 1
                 # the reactions' balance: the evaluated iterate's g plus its change over the
-                # correction, (c_v C_t + K) δ (M a is taken at the corrected accelerations)
+                # correction, (c_v C_t + K) δ (M a is taken at the corrected accelerations),
+                # with the step's last tangent (a lazy iteration's is that of the iterate
+                # before)
                 corr = None
-                if need:
-                    parts, scales = sysm.effective_tangent(ev, 0.0, c_ / (b_ * dt), 1.0)
+                if lazy:
+                    self._lazy_outcome(lazy_size, True)
+                if tangent_ev is not None:
+                    parts, scales = sysm.effective_tangent(tangent_ev, 0.0, c_ / (b_ * dt), 1.0)
                     corr = (parts, scales, delta)
                 s.balance = StepBalance(ev.mass, g_eval, corr)
                 return True, s, g, it, norms, evaluations
             prev = norms
+            # a lazy iteration after a correction from a tangent of this step (not after a
+            # kept factorisation's), close to the solution, clear of the seabed, while they
+            # pay
+            lazy = False
+            if self.opts.lazy_tangent and need and not ev.seabed_contact:
+                size = max(du_t / (self.opts.displacement_tolerance * sysm.length_scale),
+                           du_r / (self.opts.displacement_tolerance * sysm.rotation_scale))
+                size_class = lazy_class(size)
+                if size_class is not None:
+                    lazy_size = size_class
+                    lazy = self.start.lazy_open(size_class)
 
         return False, s, g, it, norms, evaluations
+
+    def _lazy_outcome(self, size: int, passed: bool) -> None:
+        self.lazy_tests += 1
+        self.lazy_passed += passed
+        self.start.record_lazy(size, passed)
 
     def _inertia(self, ev: Evaluation, acc: FloatArray, acc_n: FloatArray) -> FloatArray:
         """``(1 - alpha_m) M a + alpha_m M a_n`` with M of the evaluation ``ev``."""
@@ -617,6 +732,7 @@ def solve_dynamic(
     output_every: int = 1,
     solve_initial_acceleration: bool = True,
     callback: Callable[[State], None] | None = None,
+    on_step: Callable[[State], None] | None = None,
     predictor: str = "auto",
     events: list[StepEvent] | None = None,
     new_history: bool = True,
@@ -644,6 +760,10 @@ def solve_dynamic(
         Start from the acceleration in equilibrium with the initial state.
     callback : callable or None
         Called with the state after every stored step.
+    on_step : callable or None
+        Called with the state after every step, stored or not (before ``callback``). The
+        state may come without its element kinematics (a step accepted on its last
+        correction): :meth:`FESystem.ensure_kinematics` gives them where they are needed.
     predictor : str
         Start of each step's iterations, one of :data:`PREDICTORS`; "auto" chooses
         among :data:`AUTO_PREDICTORS` step by step (:class:`StepStart`).
@@ -723,6 +843,8 @@ def solve_dynamic(
         st, g = advance(st, g, t, h, 0)
         t = t_start + k * dt if k < n_steps else t_end
         st.time = t
+        if on_step is not None:
+            on_step(st)
         if k % output_every == 0 or k == n_steps:
             system.ensure_kinematics(st)
             times.append(t)

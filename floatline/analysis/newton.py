@@ -45,6 +45,17 @@ class NewtonOptions:
         iterations contract fast enough that its error estimate (Deuflhard's; Hairer &
         Wanner's stopping rule for simplified Newton) is within the tolerances, see
         :meth:`Norms.converged_after_correction`.
+    lazy_tangent : bool
+        Dynamic analysis: an iteration that follows a correction within
+        :data:`floatline.analysis.dynamic.LAZY_SWITCH` times the displacement tolerance
+        evaluates the residual alone and tests convergence with the correction from the
+        factorisation of the last iteration: the iterate is accepted if it has converged,
+        or after this correction if the iterations contract fast enough
+        (``accept_contracting``, the stopping rule of simplified Newton, whose matrix is
+        that factorisation). Otherwise it is evaluated again with its tangent and the step
+        goes on as without the option. Not after an evaluation that touched the seabed
+        (friction's tangent changes too fast); used while such iterations mostly end the
+        step (:class:`floatline.analysis.dynamic.StepStart`).
     exact_friction : bool
         Dynamic analysis: once a correction is within
         :data:`floatline.analysis.dynamic.FRICTION_SWITCH` times the displacement
@@ -65,6 +76,7 @@ class NewtonOptions:
     line_search: bool = False
     modified: bool = False
     accept_contracting: bool = True
+    lazy_tangent: bool = True
     exact_friction: bool = True
 
     def __post_init__(self) -> None:

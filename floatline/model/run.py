@@ -81,12 +81,17 @@ class Extremes:
                s: FloatArray | None = None) -> None:
         """Fold the values ``a`` (at arc lengths ``s``) of one step into the extremes."""
         a = np.asarray(a, dtype=float).reshape(-1)
-        ok = np.isfinite(a)
-        if not ok.any():
+        if a.size == 0:
             return
-        idx = np.flatnonzero(ok)
-        i_lo = int(idx[np.argmin(a[idx])])
-        i_hi = int(idx[np.argmax(a[idx])])
+        # argmin and argmax point at a NaN if there is one: finite ends mean all finite
+        i_lo, i_hi = int(np.argmin(a)), int(np.argmax(a))
+        if not (math.isfinite(a[i_lo]) and math.isfinite(a[i_hi])):
+            ok = np.isfinite(a)
+            if not ok.any():
+                return
+            idx = np.flatnonzero(ok)
+            i_lo = int(idx[np.argmin(a[idx])])
+            i_hi = int(idx[np.argmax(a[idx])])
         at = (lambda i: float(s[i])) if s is not None else (lambda i: math.nan)
         lo, hi = float(a[i_lo]), float(a[i_hi])
         cur = self.values.get((name, where))
@@ -674,7 +679,8 @@ def run_built(
             every = max(1, int(round((dyn.output_interval or dt) / dt)))
             scheme = time_scheme(dyn)
             dopts = NewtonOptions(max_iterations=dyn.max_iterations,
-                                  force_tolerance=dyn.tolerance, modified=dyn.modified_newton)
+                                  force_tolerance=dyn.tolerance, modified=dyn.modified_newton,
+                                  lazy_tangent=dyn.lazy_tangent)
             per_step = built.structure.n_node * 8 * 24 + 64
             chunk = int(np.clip(CHUNK_BYTES // per_step, 20, 2000))
             t_end = n_steps * dt
@@ -686,11 +692,12 @@ def run_built(
 
             monitor = ValidityMonitor()
 
-            def callback(s: Any) -> None:
+            def on_step(s: Any) -> None:
                 nonlocal k, t_last
                 k += 1
                 t = k * dt
                 if k % every == 0 or k == n_steps or stop.is_set():
+                    built.system.ensure_kinematics(s)
                     vals = out.values(s, t)
                     writer.append(t, vals)
                     out.track(ex, vals, s, t)
@@ -710,10 +717,12 @@ def run_built(
                 k1 = min(n_steps, k_done + chunk)
                 events: list[Any] = []
                 try:
+                    # the piece's history holds its last state alone: on_step writes the
+                    # output steps as they come
                     hist = solve_dynamic(
                         built.system, k1 * dt, dt, state=state, t_start=k_done * dt,
-                        scheme=scheme, options=dopts, output_every=1,
-                        solve_initial_acceleration=(k_done == 0), callback=callback,
+                        scheme=scheme, options=dopts, output_every=k1 - k_done,
+                        solve_initial_acceleration=(k_done == 0), on_step=on_step,
                         events=events, new_history=(k_done == 0), start=start,
                         predictor=dyn.predictor,
                     )

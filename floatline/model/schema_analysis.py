@@ -85,6 +85,13 @@ class DynamicSettings(Strict):
         True, description="Let the first iteration of a step reuse the last step's "
         "factorised tangent where the steps so far say that saves work (modified Newton)."
     )
+    lazy_tangent: bool = Field(
+        True, description="Let an iteration close to the solution evaluate the residual "
+        "alone and take its correction from the last iteration's factorised tangent, "
+        "accepted only when it ends the step (else the iterate is evaluated again with its "
+        "tangent); not where a node touches the seabed, and only while such iterations "
+        "mostly end the step."
+    )
     predictor: Literal["auto", "velocity", "acceleration", "jerk", "displacement"] = Field(
         "auto", description="Start of each step's iterations: the last velocity continued, "
         "constant acceleration, constant acceleration plus its rate from the last step "

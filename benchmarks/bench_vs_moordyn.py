@@ -15,7 +15,12 @@ imported; MoorDyn-C has no threads of its own):
    same wave.
 
 60 s simulated. floatline: its model-file layer (``loads_model(...).build()``, ``run_built``),
-Δt = 0.1 s, its default integrator, the simplified load model (Cm = 1, Cd = 1). MoorDyn:
+its default integrator, the simplified load model (Cm = 1, Cd = 1), at the largest Δt of
+0.2 and 0.1 s whose agreement figures (below) change by less than 2 % when Δt is halved
+(rule 4 of docs/timestep.md; 2 % is how far MoorDyn's own draft, heave and tension move
+between the steps it runs at): 0.2 s (T/30) for the pipe alone, 0.1 s (T/60) with the
+chains, whose sway and fairlead-tension amplitudes change by about 3 % from 0.2 to 0.1 s.
+Each run prints that check: the run at Δt/2 and the largest change. MoorDyn:
 RK2 at dtM = 1.5 ms, its largest stable step for these models (2, 3 and 4 ms fail at the
 first step; at 1.5, 1 and 0.5 ms draft, heave and mean fairlead tension agree within 2 %; the
 sway amplitude scatters by ±25 % with dtM at every step tried: the on/off buoyancy below
@@ -75,7 +80,10 @@ import numpy as np
 from benchmarks.registry import benchmark
 
 DURATION = 60.0
-FLOATLINE_DT = 0.1
+#: floatline's Δt per case [s] (see the module docstring), and the largest change of an
+#: agreement figure allowed when it is halved
+FLOATLINE_DT = {"pipe": 0.2, "chains": 0.1}
+HALVING_LIMIT = 0.02
 MOORDYN_DT = float(os.environ.get("FLOATLINE_VS_MOORDYN_DT", "1.5e-3"))
 OUTPUT_INTERVAL = 0.2
 REPEAT = int(os.environ.get("FLOATLINE_VS_MOORDYN_REPEAT", "3"))
@@ -147,12 +155,21 @@ def compare(case_key: str, repeat: int = REPEAT) -> dict[str, Any]:
     from benchmarks.peers.moordyn_case import CASES
 
     case = CASES[case_key]
+    dt = FLOATLINE_DT[case_key]
     fig: dict[str, Any] = {}
-    fl = _worker("floatline", case_key, FLOATLINE_DT, repeat)
+    fl = _worker("floatline", case_key, dt, repeat)
     fl_cpu = statistics.median(fl["step_cpu"])
     fig["floatline_rtf_cpu"] = DURATION / fl_cpu
     fig["floatline_static_cpu_s"] = statistics.median(fl["init_cpu"])
     fl_agree = agreement(fl, case)
+    # the time step checked by halving it: the same figures at dt / 2
+    half = agreement(_worker("floatline", case_key, dt / 2.0, 1), case)
+    changes = {key: abs(fl_agree[key] - half[key]) / abs(half[key]) for key in fl_agree}
+    worst = max(changes, key=lambda key: changes[key])
+    fig["floatline_dt_s"] = dt
+    fig["floatline_dt_halving_change"] = (
+        f"{100.0 * changes[worst]:.2f} % ({worst}), at most {100.0 * HALVING_LIMIT:g} % "
+        + ("expected: ok" if changes[worst] <= HALVING_LIMIT else "expected: NOT CONVERGED"))
     if not have_moordyn():
         fig["moordyn"] = HOW_TO_GET
         for key, value in fl_agree.items():
@@ -168,7 +185,7 @@ def compare(case_key: str, repeat: int = REPEAT) -> dict[str, Any]:
     fig["ratio_rtf_floatline_over_moordyn"] = fig["floatline_rtf_cpu"] / fig["moordyn_rtf_cpu"]
     fig["runs"] = f"medians of {len(fl['step_cpu'])} (floatline) / {len(md['step_cpu'])} " \
                   f"(MoorDyn) runs, CPU {fl['cpu']} / {md['cpu']}, threads " \
-                  f"{fl['threads']} / {md['threads']}, dt {FLOATLINE_DT:g} / {MOORDYN_DT:g} s"
+                  f"{fl['threads']} / {md['threads']}, dt {dt:g} / {MOORDYN_DT:g} s"
     md_agree = agreement(md, case)
     for key in fl_agree:
         fig[key] = f"floatline {fl_agree[key]:.4g}, MoorDyn {md_agree[key]:.4g}"

@@ -33,13 +33,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from floatline.analysis.newton import (
-    ConvergenceError,
-    NewtonOptions,
-    Norms,
-    correction_norms,
-    norm,
-)
+from floatline.analysis.newton import ConvergenceError, NewtonOptions, Norms
+from floatline.analysis.step_arithmetic import iterate_motion, masked_correction, step_residual
 from floatline.fem.assembly import Factorization, SingularMatrixError
 from floatline.fem.bar import CollapsedElementError
 from floatline.fem.structure import State, StepBalance
@@ -502,9 +497,7 @@ class _Stepper:
         w_now, w_last = (1.0 - a_m) / (1.0 + a_), a_m / (1.0 + a_)
         while it < limit:
             it += 1
-            acc1 = acc0 + c_m * dd
-            np.copyto(sa, acc1, where=free)
-            np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
+            iterate_motion(acc0, vel0, dd, c_m, dt * c_, free, sa, sv)
             if w_now != 1.0 or w_last != 0.0:  # Newmark: the iterate's own
                 s.slope_acceleration = w_now * s.acceleration + w_last * state_n.acceleration
             # Modified Newton reuses the last step's factorisation for the first iteration of
@@ -525,10 +518,9 @@ class _Stepper:
                 return False, s, g_n, it, norms, evaluations
             self.step_contact = self.step_contact or ev.seabed_contact
             inertia = self._inertia(ev, sa, acc_n)
-            g = ev.f_int - ev.f_ext + sysm.damping_force(ev, sv)
-            r = (inertia + (1.0 + a_) * g - a_ * g_n) * (-freef)
-            ref = max(norm(ev.f_ext), norm(ev.f_int), norm(inertia), ev.load_norm)
-            res = norm(r)
+            g, r, scale, res = step_residual(inertia, ev.f_int, ev.f_ext,
+                                             sysm.damping_force(ev, sv), g_n, a_, freef)
+            ref = max(scale, ev.load_norm)
             history.append(res)
             if it == limit and limit == self.opts.max_iterations and _converging(history):
                 # converging steadily (linearly: an inexact tangent, e.g. the secant of
@@ -552,8 +544,7 @@ class _Stepper:
                 self.factor_exact = exact_friction and ev.seabed_contact
                 self.refactorisations += 1
             assert self.factor is not None
-            delta = self.factor.solve(r) * freef
-            du_t, du_r = correction_norms(delta, free)
+            delta, du_t, du_r = masked_correction(self.factor.solve(r), freef)
             norms = Norms(res, ref, du_t, du_r)
             if not (np.isfinite(du_t) and np.isfinite(du_r)):
                 return False, s, g, it, norms, evaluations
@@ -599,9 +590,7 @@ class _Stepper:
                 # the corrected iterate is accepted without evaluating it: the iterations
                 # contract by ``rate``, so its error is below rate/(1 - rate) of this
                 # correction, and its residual about rate times this one
-                acc1 = acc0 + c_m * dd
-                np.copyto(sa, acc1, where=free)
-                np.copyto(sv, vel0 + (dt * c_) * acc1, where=free)
+                iterate_motion(acc0, vel0, dd, c_m, dt * c_, free, sa, sv)
                 # the element kinematics were the evaluated iterate's: computed again when
                 # the state is stored or handed out (FESystem.ensure_kinematics), not for
                 # the next step, whose first evaluation makes its own

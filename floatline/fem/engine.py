@@ -27,6 +27,7 @@ CACHED_KERNEL_MODULES = (
     "floatline.fem._fem_kernels",
     "floatline.coupling._circle_kernels",
     "floatline.coupling._fused_kernel",
+    "floatline.analysis._step_kernel",
 )
 
 

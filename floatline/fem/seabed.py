@@ -121,6 +121,9 @@ class FlatSeabed:
         offset = np.asarray(self.offset, dtype=float)
         if (offset.ndim == 1 and offset.shape[0] != n) or n == 0:
             return False  # let response() say what is wrong
+        if offset.ndim == 0:  # one offset: the lowest node decides (NaN: not clear)
+            z = position[:, 2]
+            return bool((-self.depth + float(offset)) - z.min() < 0.0 and z.max() < np.inf)
         pen = (-self.depth + offset) - position[:, 2]
         # every penetration negative (a NaN makes the maximum NaN, an infinite height the
         # minimum -inf: both left to response())

@@ -89,21 +89,23 @@ class RunQuality:
     def check_output(self, t: float, position: FloatArray, tension: FloatArray | None,
                      label: Any = None) -> None:
         """Compare an output step with the previous one; record a jump beyond the bounds."""
-        if tension is not None:
-            tension = np.nan_to_num(tension, nan=0.0)
+        if tension is not None:  # elements without an axial force (NaN) count as zero
+            tension = np.where(np.isnan(tension), 0.0, tension)
         last = self._last
-        self._last = (t, position.copy(), None if tension is None else tension.copy())
+        self._last = (t, position.copy(), tension)
         if last is None:
             return
         t0, x0, n0 = last
         h = t - t0
         if h <= 0.0:
             return
-        move = np.linalg.norm(position - x0, axis=1)
-        k = int(np.argmax(move))
-        if move[k] > self.speed_bound * h:
+        d = position - x0
+        move_sq = np.einsum("ij,ij->i", d, d)
+        k = int(np.argmax(move_sq))
+        if not move_sq[k] <= (self.speed_bound * h) ** 2:
+            move = math.sqrt(move_sq[k])
             where = label(k) if label is not None else f"node {k}"
-            self.jumps.append((t, f"{where} moved {move[k]:.3g} m in {h:.3g} s (bound "
+            self.jumps.append((t, f"{where} moved {move:.3g} m in {h:.3g} s (bound "
                                   f"{self.speed_bound:.3g} m/s x {h:.3g} s)"))
             return
         if tension is not None and n0 is not None:

@@ -92,8 +92,24 @@ class Extremes:
             idx = np.flatnonzero(ok)
             i_lo = int(idx[np.argmin(a[idx])])
             i_hi = int(idx[np.argmax(a[idx])])
+        self._fold(name, where, float(a[i_lo]), float(a[i_hi]), i_lo, i_hi, t, s)
+
+    def update_columns(self, names: tuple[str, ...], where: str, a: FloatArray, t: float,
+                       s: FloatArray | None = None) -> None:
+        """:meth:`update` for each column of ``a`` (n, len(names)), one quantity each."""
+        lo, hi = np.argmin(a, axis=0), np.argmax(a, axis=0)
+        cols = np.arange(a.shape[1])
+        if not (np.all(np.isfinite(a[lo, cols])) and np.all(np.isfinite(a[hi, cols]))):
+            for k, name in enumerate(names):  # some NaN: column by column
+                self.update(name, where, a[:, k], t, s)
+            return
+        for k, name in enumerate(names):
+            self._fold(name, where, float(a[lo[k], k]), float(a[hi[k], k]), int(lo[k]),
+                       int(hi[k]), t, s)
+
+    def _fold(self, name: str, where: str, lo: float, hi: float, i_lo: int, i_hi: int,
+              t: float, s: FloatArray | None) -> None:
         at = (lambda i: float(s[i])) if s is not None else (lambda i: math.nan)
-        lo, hi = float(a[i_lo]), float(a[i_hi])
         cur = self.values.get((name, where))
         if cur is None:
             self.values[(name, where)] = [lo, t, hi, t, at(i_lo), at(i_hi)]
@@ -366,12 +382,16 @@ class Output:
             if self.n_beam:
                 kin = state.beam if state.beam is not None else st.beams.kinematics(
                     state.position, state.rotation)
-                f = section_forces(st.beams, kin)
-                ten[: self.n_beam] = f.tension
-                curv[: self.n_beam] = np.max(np.hypot(f.curvature_y, f.curvature_z), axis=1)
-                mom[: self.n_beam] = np.max(np.hypot(f.moment_y, f.moment_z), axis=1)
-                tor[: self.n_beam] = f.torsion
-                shear[: self.n_beam] = np.hypot(f.shear_y, f.shear_z)
+                if need & {"curvature", "bending_moment", "torsion", "shear_force"}:
+                    f = section_forces(st.beams, kin)
+                    ten[: self.n_beam] = f.tension
+                    curv[: self.n_beam] = np.max(np.hypot(f.curvature_y, f.curvature_z),
+                                                 axis=1)
+                    mom[: self.n_beam] = np.max(np.hypot(f.moment_y, f.moment_z), axis=1)
+                    tor[: self.n_beam] = f.torsion
+                    shear[: self.n_beam] = np.hypot(f.shear_y, f.shear_z)
+                else:  # the tension alone: the axial end force
+                    ten[: self.n_beam] = st.beams.local_forces(kin)[:, 0]
             if self.n_bar:
                 kb = state.bar if state.bar is not None else st.bars.kinematics(state.position)
                 ten[self.n_beam:] = kb.tension
@@ -431,11 +451,11 @@ class Output:
                     ex.update(name, li.name, v[name][el], t, li.element_arc)
             if self.static_position is not None:
                 d = state.position[li.nodes] - self.static_position[li.nodes]
-                for k, c in enumerate("xyz"):
-                    ex.update(f"displacement_{c}", li.name, d[:, k], t, li.node_arc)
+                ex.update_columns(("displacement_x", "displacement_y", "displacement_z"),
+                                  li.name, d, t, li.node_arc)
             if "rotation" in v and li.kind == "beam":
-                for k, angle in enumerate(("roll", "pitch", "yaw")):
-                    ex.update(angle, li.name, v["rotation"][li.nodes, k], t, li.node_arc)
+                ex.update_columns(("roll", "pitch", "yaw"), li.name,
+                                  v["rotation"][li.nodes], t, li.node_arc)
             if "seabed_contact" in v:
                 ex.update("seabed_contact", li.name,
                           np.linalg.norm(v["seabed_contact"][li.nodes], axis=1), t, li.node_arc)

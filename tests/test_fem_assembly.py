@@ -42,6 +42,7 @@ def test_assembled_solve_matches_a_dense_solve(kind):
     asm = Assembler(6 * n_node, groups, cons, solver=kind)
     assert asm.kind == kind
     assert asm.band < 6 * 4  # RCM keeps the closed ring narrow (ring order would give ~180)
+    assert asm.n_rows == 6 * n_node - 7  # the constrained DOF are not stored
     parts = [("beam", a), ("node", d), ("beam", a)]
     x = asm.factorize(asm.assemble(parts, scales=[1.0, 2.0, 0.5])).solve(
         b := rng.normal(size=6 * n_node) * ~cons

@@ -13,8 +13,11 @@ Two storages and factorisations:
   ring renumbered by RCM stays narrow too.
 * ``sparse``: CSC with ``scipy.sparse.linalg.splu`` for a wide band.
 
-Constrained DOF (fixed or prescribed) are removed by zeroing their rows and columns and
-putting a scaled 1 on the diagonal; the right-hand side is zero there.
+Constrained DOF (fixed or prescribed, and the rotations of nodes that only bars meet) are
+left out of the stored matrix: it holds the free DOF alone, in the renumbered order, and a
+solution is zero at the constrained ones. On the ``vs-moordyn`` pipe with four chains (786
+DOF, 252 of them the chain nodes' rotations) that is 534 rows at a half-bandwidth of 14
+instead of 786 at 17: a band LU of 98 against 147 µs.
 """
 
 from __future__ import annotations
@@ -49,17 +52,21 @@ class SingularMatrixError(RuntimeError):
 
 @dataclass
 class Factorization:
-    """A factorised system matrix; :meth:`solve` returns the solution in original numbering."""
+    """A factorised system matrix of the free DOF; :meth:`solve` returns the solution in
+    the original numbering, zero at the constrained DOF."""
 
     kind: str
     data: object
     kl: int
     ku: int
-    perm: IntArray  # new -> old
-    iperm: IntArray  # old -> new
+    rows: IntArray  # the (original) DOF of each row of the stored matrix
+    n_dof: int
 
     def solve(self, rhs: FloatArray) -> FloatArray:
-        b = rhs[self.perm]
+        out = np.zeros(self.n_dof)
+        if self.kind == "empty":
+            return out
+        b = rhs[self.rows]
         if self.kind == "banded":
             lu, piv = cast(tuple[FloatArray, IntArray], self.data)
             x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv)
@@ -67,7 +74,8 @@ class Factorization:
                 raise SingularMatrixError(f"dgbtrs failed with info = {info}")
         else:
             x = cast(Any, self.data).solve(b)
-        return np.asarray(x)[self.iperm]
+        out[self.rows] = x
+        return out
 
 
 class Assembler:
@@ -114,10 +122,14 @@ class Assembler:
         g = sp.coo_matrix((np.ones(rows.size), (rows // 6, cols // 6)), shape=(n_node, n_node))
         node_perm = np.asarray(reverse_cuthill_mckee(g.tocsr(), symmetric_mode=True), np.int64)
         perm = (6 * node_perm[:, None] + np.arange(6)).ravel()
-        iperm = np.empty_like(perm)
-        iperm[perm] = np.arange(n_dof)
-        self.perm, self.iperm = perm, iperm
-        band = int(np.max(np.abs(iperm[rows] - iperm[cols]))) if rows.size else 0
+        # the stored rows: the free DOF in that order
+        self.rows = perm[self.free[perm]]
+        self.n_rows = int(self.rows.size)
+        iperm = np.full(n_dof, -1, dtype=np.int64)
+        iperm[self.rows] = np.arange(self.n_rows)
+        self.iperm = iperm
+        both = self.free[rows] & self.free[cols]
+        band = int(np.max(np.abs(iperm[rows[both]] - iperm[cols[both]]))) if both.any() else 0
         self.band = band
         if solver == "auto":
             solver = "banded" if band <= max_band else "sparse"
@@ -127,6 +139,7 @@ class Assembler:
         self._build_positions()
 
     def _coo(self) -> tuple[IntArray, IntArray]:
+        """Row and column DOF of every stored entry of every group, and the diagonal."""
         rs, cs = [], []
         for dofs in self.groups.values():
             k = dofs.shape[1]
@@ -138,7 +151,7 @@ class Assembler:
         return np.concatenate(rs), np.concatenate(cs)
 
     def _build_positions(self) -> None:
-        n = self.n_dof
+        n = self.n_rows
         kl = ku = self.band
         self.kl, self.ku = kl, ku
         keep_of: dict[str, FloatArray] = {}
@@ -148,8 +161,9 @@ class Assembler:
             self.size = nrow * n
 
             def position(r: IntArray, c: IntArray) -> IntArray:
+                # an entry with a constrained row or column goes (times 0) to slot 0
                 i, j = self.iperm[r], self.iperm[c]
-                return (kl + ku + i - j) * n + j
+                return np.where((i >= 0) & (j >= 0), (kl + ku + i - j) * n + j, 0)
 
             for name, dofs in self.groups.items():
                 k = dofs.shape[1]
@@ -157,40 +171,33 @@ class Assembler:
                 c = np.tile(dofs, (1, k)).ravel()
                 pos_of[name] = position(r, c)
                 keep_of[name] = (self.free[r] & self.free[c]).astype(float)
-            diag = np.arange(n)
-            self._diag_pos = position(diag, diag)
         else:
             rows, cols = self._coo()
-            i, j = self.iperm[rows], self.iperm[cols]
+            both = self.free[rows] & self.free[cols]
+            i, j = self.iperm[rows[both]], self.iperm[cols[both]]
             key = j * n + i  # column-major: CSC order after unique
-            uniq, inverse = np.unique(key, return_inverse=True)
-            self.size = uniq.size
-            self._csc_indices = (uniq % n).astype(np.int32)
-            colcount = np.bincount(uniq // n, minlength=n)
+            uniq = np.unique(key)
+            self.size = max(int(uniq.size), 1)
+            self._csc_indices = (uniq % max(n, 1)).astype(np.int32)
+            colcount = np.bincount(uniq // max(n, 1), minlength=n)
             self._csc_indptr = np.concatenate([[0], np.cumsum(colcount)]).astype(np.int32)
-            start = 0
             for name, dofs in self.groups.items():
                 k = dofs.shape[1]
-                m = dofs.shape[0] * k * k
-                pos_of[name] = inverse[start : start + m]
                 r = np.repeat(dofs, k, axis=1).ravel()
                 c = np.tile(dofs, (1, k)).ravel()
-                keep_of[name] = (self.free[r] & self.free[c]).astype(float)
-                start += m
-            dkey = self.iperm * n + self.iperm  # indexed by original DOF
-            self._diag_pos = np.searchsorted(uniq, dkey)
+                keep = self.free[r] & self.free[c]
+                at = np.searchsorted(uniq, self.iperm[c] * n + self.iperm[r])
+                pos_of[name] = np.where(keep, np.minimum(at, self.size - 1), 0)
+                keep_of[name] = keep.astype(float)
         self._pos = pos_of
         self._keep = keep_of
-        # diagonal positions (indexed by original DOF) of constrained and free DOF
-        self._dpos_constrained = self._diag_pos[np.flatnonzero(self.constrained)]
-        self._dpos_free = self._diag_pos[np.flatnonzero(self.free)]
 
     # ------------------------------------------------------------------ assembly
     def assemble(
         self, parts: Sequence[tuple[str, ElementArray | None]],
         scales: Sequence[float] | None = None,
     ) -> FloatArray:
-        """Storage array of the sum of the given batched matrices, constraints applied.
+        """Storage array of the sum of the given batched matrices at the free DOF.
 
         ``parts`` is a sequence of ``(group name, (n_e, k, k) array or None)``; a group
         may appear several times (stiffness and load-correction stiffness, say).
@@ -243,11 +250,6 @@ class Assembler:
                 scale = 1.0 if scales is None else float(scales[i])
                 out += np.bincount(self._pos[name], weights=w * (self._keep[name] * scale),
                                    minlength=self.size)
-        dpos = self._dpos_constrained
-        if dpos.size:
-            dfree = out[self._dpos_free]
-            scale = float(np.mean(np.abs(dfree))) if dfree.size else 1.0
-            out[dpos] = scale if scale > 0.0 else 1.0
         return out
 
     def _flat(self, name: str, mats: ElementArray) -> FloatArray:
@@ -262,17 +264,19 @@ class Assembler:
 
     def factorize(self, storage: FloatArray) -> Factorization:
         """Factorise an assembled matrix; raises :class:`SingularMatrixError`."""
-        n = self.n_dof
+        n = self.n_rows
+        if n == 0:  # everything held
+            return Factorization("empty", None, 0, 0, self.rows, self.n_dof)
         if self.kind == "banded":
             ab = storage.reshape(2 * self.kl + self.ku + 1, n)
             lu, piv, info = lapack.dgbtrf(ab, self.kl, self.ku)
             if info != 0:
-                dof = int(self.perm[info - 1])
+                dof = int(self.rows[info - 1])
                 raise SingularMatrixError(
                     f"zero pivot at DOF {dof} (node {dof // 6}, dof {dof % 6}): the structure "
                     "is a mechanism there"
                 )
-            return Factorization("banded", (lu, piv), self.kl, self.ku, self.perm, self.iperm)
+            return Factorization("banded", (lu, piv), self.kl, self.ku, self.rows, self.n_dof)
         mat = sp.csc_matrix((storage, self._csc_indices, self._csc_indptr), shape=(n, n))
         try:
             # the rows and columns are in the renumbered (reverse Cuthill-McKee) order
@@ -281,7 +285,7 @@ class Assembler:
             lu_sp = splu(mat, permc_spec="NATURAL")
         except RuntimeError as exc:
             raise SingularMatrixError(f"sparse LU failed: {exc}") from exc
-        return Factorization("sparse", lu_sp, 0, 0, self.perm, self.iperm)
+        return Factorization("sparse", lu_sp, 0, 0, self.rows, self.n_dof)
 
     def to_csc(
         self, parts: Sequence[tuple[str, ElementArray | None]], constrained: bool = False

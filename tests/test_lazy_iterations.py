@@ -10,6 +10,7 @@ import pytest
 
 from floatline.analysis import NewtonOptions, solve_dynamic
 from floatline.analysis.dynamic import LAZY_SWITCH, StepStart, TimeScheme, lazy_class
+from floatline.analysis.newton import Norms
 from floatline.analysis.static import solve_static
 from floatline.fem import FESystem
 from floatline.fem.assembly import Assembler
@@ -53,8 +54,8 @@ def hose() -> Iterator[tuple[FESystem, object]]:
     yield built.system, start
 
 
-def _run(system: FESystem, start: object, options: NewtonOptions, monkeypatch
-         ) -> tuple[np.ndarray, int, int]:
+def _run(system: FESystem, start: object, options: NewtonOptions, monkeypatch,
+         predictor: str = "auto") -> tuple[np.ndarray, int, int]:
     count = [0]
     factorize = Assembler.factorize
 
@@ -64,36 +65,141 @@ def _run(system: FESystem, start: object, options: NewtonOptions, monkeypatch
 
     monkeypatch.setattr(Assembler, "factorize", counted)
     h = solve_dynamic(system, 10.0, 0.1, state=start, options=options,  # type: ignore[arg-type]
-                      scheme=TimeScheme.generalized_alpha(), output_every=10)
+                      scheme=TimeScheme.generalized_alpha(), output_every=10,
+                      predictor=predictor)
     monkeypatch.setattr(Assembler, "factorize", factorize)
     assert not h.events
     return h.position, count[0], sum(h.iterations)
 
 
-@pytest.mark.parametrize("modified", [False, True])
+_TIGHT = NewtonOptions(force_tolerance=1e-12, displacement_tolerance=1e-13,
+                       accept_contracting=False, max_iterations=400, lazy_tangent=False)
+
+
 def test_lazy_iterations_keep_the_answer_with_half_the_factorisations(
-        hose, monkeypatch, modified: bool) -> None:
-    """The README's hose, 10 s: against a run converged to 1e-12, the runs at the default
-    tolerances end 2.7e-5 to 3.2e-5 m off (measured; 1.3 to 1.6 times the per-step
-    correction tolerance 1e-7 L, L = 200 m), with or without lazy iterations: they must
-    stay within 5 such tolerances, and within 1.5 times the deviation without them. The
-    lazy run factorises about half as often (measured 101 against 201 and 165), for the
-    same iterations."""
+        hose, monkeypatch) -> None:
+    """The README's hose, 10 s, full Newton from the velocity predictor (the same start
+    every step): against a run converged to 1e-12, the run at the default tolerances ends
+    within two per-step correction tolerances (1e-7 L = 2e-5 m, L = 200 m) with lazy
+    iterations as without (measured 8.6e-6 and 9.0e-7 m; accepting every lazy iterate as
+    converged ends 6.9e-4 m off), and factorises about half as often (measured 101 against
+    201) for the same iterations."""
     system, start = hose
-    tight, _, _ = _run(system, start, NewtonOptions(
-        force_tolerance=1e-12, displacement_tolerance=1e-13, accept_contracting=False,
-        max_iterations=400, lazy_tangent=False), monkeypatch)
+    tight, _, _ = _run(system, start, _TIGHT, monkeypatch, "velocity")
     plain, n_plain, its_plain = _run(
-        system, start, NewtonOptions(modified=modified, lazy_tangent=False), monkeypatch)
-    lazy, n_lazy, its_lazy = _run(
-        system, start, NewtonOptions(modified=modified), monkeypatch)
-    bound = 5 * NewtonOptions().displacement_tolerance * system.length_scale
-    dev_plain = np.max(np.abs(plain - tight))
-    dev_lazy = np.max(np.abs(lazy - tight))
-    assert dev_plain < bound and dev_lazy < bound
-    assert dev_lazy < 1.5 * dev_plain
-    assert n_lazy < 0.7 * n_plain
+        system, start, NewtonOptions(lazy_tangent=False), monkeypatch, "velocity")
+    lazy, n_lazy, its_lazy = _run(system, start, NewtonOptions(), monkeypatch, "velocity")
+    bound = 2 * NewtonOptions().displacement_tolerance * system.length_scale
+    assert np.max(np.abs(plain - tight)) < bound
+    assert np.max(np.abs(lazy - tight)) < bound
+    assert n_lazy < 0.6 * n_plain
     assert abs(its_lazy - its_plain) <= 0.05 * its_plain
+
+
+def test_with_the_chosen_starts_the_answer_stays_within_the_tolerances(
+        hose, monkeypatch) -> None:
+    """Modified Newton with ``auto`` (the model files' settings): lazy iterations make
+    fresh starts cheaper and change which starts are taken, so the iteration paths differ
+    more; both runs stay within 5 per-step tolerances of the tight run (measured 0.42
+    without and 0.76 with them), and the lazy one factorises less (101 against 165)."""
+    system, start = hose
+    tight, _, _ = _run(system, start, _TIGHT, monkeypatch, "velocity")
+    plain, n_plain, _ = _run(system, start, NewtonOptions(modified=True, lazy_tangent=False),
+                             monkeypatch)
+    lazy, n_lazy, _ = _run(system, start, NewtonOptions(modified=True), monkeypatch)
+    bound = 5 * NewtonOptions().displacement_tolerance * system.length_scale
+    assert np.max(np.abs(plain - tight)) < bound
+    assert np.max(np.abs(lazy - tight)) < bound
+    assert n_lazy < 0.8 * n_plain
+
+
+def _spied(monkeypatch, change=None) -> dict[str, bool]:
+    """FESystem.evaluate watched: ``last["tangent"]`` is the last call's flag; ``change``
+    may alter each evaluation (ev, tangent) in place."""
+    last = {"tangent": True}
+    evaluate = FESystem.evaluate
+
+    def spy(self, *args, **kwargs):  # type: ignore[no-untyped-def]
+        last["tangent"] = kwargs.get("tangent", True)
+        ev = evaluate(self, *args, **kwargs)
+        if change is not None:
+            change(ev, last["tangent"])
+        return ev
+
+    monkeypatch.setattr(FESystem, "evaluate", spy)
+    return last
+
+
+def _pair(system: FESystem, start: object, dt: float) -> tuple[object, object, StepStart]:
+    """The same run without and with lazy iterations (full Newton from the velocity
+    predictor; every chance of a lazy iteration taken)."""
+    runs = []
+    for lazy in (False, True):
+        record = StepStart(predictors=("velocity",), modified=False, probe_every=1)
+        runs.append((solve_dynamic(
+            system, 10.0, dt, state=start,  # type: ignore[arg-type]
+            options=NewtonOptions(lazy_tangent=lazy), scheme=TimeScheme.generalized_alpha(),
+            predictor="velocity", start=record), record))
+    (off, _), (on, record) = runs
+    return off, on, record
+
+
+@pytest.mark.parametrize("dt", [0.1, 0.3])
+def test_a_lazy_iteration_that_does_not_end_the_step_leaves_it_as_without(
+        hose, monkeypatch, dt: float) -> None:
+    """No iterate evaluated without its tangent passes the tests here: every lazy iteration
+    fails, is evaluated again with its tangent, and the run is the run without lazy
+    iterations to the bit (iterations counted alike: the lazy one is taken back)."""
+    last = _spied(monkeypatch)
+    converged, after = Norms.converged, Norms.converged_after_correction
+    monkeypatch.setattr(Norms, "converged",
+                        lambda self, *a, **k: last["tangent"] and converged(self, *a, **k))
+    monkeypatch.setattr(Norms, "converged_after_correction",
+                        lambda self, *a, **k: last["tangent"] and after(self, *a, **k))
+    off, on, record = _pair(*hose, dt)
+    outcomes = [o for v in record.lazy_outcomes.values() for o in v]
+    assert outcomes and not any(outcomes)
+    np.testing.assert_array_equal(on.position, off.position)
+    np.testing.assert_array_equal(on.velocity, off.velocity)
+    assert on.iterations == off.iterations
+
+
+def test_a_lazy_iteration_that_meets_the_bed_is_not_accepted(hose, monkeypatch) -> None:
+    """Every evaluation without a tangent says a node touched the bed (the factorisation
+    before it has no contact in it): no lazy iteration may end a step, and the run is the
+    run without them."""
+    def touch(ev, tangent: bool) -> None:
+        if not tangent:
+            ev.seabed_contact = True
+
+    _spied(monkeypatch, touch)
+    off, on, record = _pair(*hose, 0.1)
+    outcomes = [o for v in record.lazy_outcomes.values() for o in v]
+    assert outcomes and not any(outcomes)
+    np.testing.assert_array_equal(on.position, off.position)
+    assert on.iterations == off.iterations
+
+
+def test_no_lazy_iteration_after_a_kept_factorisation(hose, monkeypatch) -> None:
+    """A lazy iteration follows a correction from a tangent of its own step: with modified
+    Newton (a kept start's first evaluation has no tangent) no two evaluations without a
+    tangent come in a row within a step."""
+    system, start = hose
+    log: list[tuple[float, bool]] = []
+    evaluate = FESystem.evaluate
+
+    def spy(self, state, t, *args, **kwargs):  # type: ignore[no-untyped-def]
+        log.append((t, kwargs.get("tangent", True)))
+        return evaluate(self, state, t, *args, **kwargs)
+
+    monkeypatch.setattr(FESystem, "evaluate", spy)
+    record = StepStart(predictors=("velocity",), modified=True)
+    solve_dynamic(system, 10.0, 0.1, state=start, options=NewtonOptions(modified=True),
+                  scheme=TimeScheme.generalized_alpha(), predictor="velocity", start=record)
+    kept_starts = sum(n for st, n in record.counts.items() if st.keep)
+    assert kept_starts > 0 and any(record.lazy_outcomes.values())
+    pairs = zip(log[:-1], log[1:], strict=True)
+    assert not any(a[0] == b[0] and not a[1] and not b[1] for a, b in pairs)
 
 
 def test_no_lazy_iteration_on_the_seabed() -> None:

@@ -211,7 +211,7 @@ def test_dynamic_reactions_from_the_step_equal_a_fresh_evaluation(
     on their last (unevaluated) correction within 1e-4 of the largest reaction: the
     balance then carries the iterate before plus the tangent's change over the correction,
     an error of the order of the Newton force tolerance (1e-6 of the reference force, about
-    1 N here; measured 1.0 N of 66.8 kN over 60 s)."""
+    1 N here; measured 1.7 N of 66.8 kN over 60 s, 2.6 N without lazy iterations)."""
     from floatline.model import response
 
     original = response.SupportPoints.reactions

@@ -207,9 +207,13 @@ def lazy_class(size: float) -> int | None:
     """The decade of a correction ``size`` (in displacement tolerances) whose lazy
     iterations :class:`StepStart` records apart: 0 below 10, 1 below 100, 2 below 1000, 3 up
     to :data:`LAZY_SWITCH`; None above it. How often a lazy iteration ends the step depends
-    on this size, and differently from model to model: over 30 s of the fish-farm ring 64 %
-    of them did after a correction below 3 tolerances, 2 % after one of 300 to 1000; on the
-    ``vs-moordyn`` pipe with chains 100 % after 100 to 300."""
+    on this size, and differently from model to model. Measured before lazy iterations were
+    kept off the seabed: over 30 s of the fish-farm ring 64 % of them did after a correction
+    below 3 tolerances, 2 % after one of 300 to 1000; on the ``vs-moordyn`` pipe with chains
+    100 % after 100 to 300. Those models now take none (their moorings touch the bed at
+    every evaluation); on the shipped models clear of the bed (the hose, the pontoon) and
+    the ``vs-moordyn`` pipe alone 97 to 100 % end the step, so the record seldom closes a
+    class there."""
     if not size <= LAZY_SWITCH:
         return None
     return min(3, max(0, int(math.floor(math.log10(max(size, 1.0))))))
@@ -265,7 +269,7 @@ class StepStart:
     the cost of an evaluation without the tangent and c_f that of the assembly and
     factorisation, relative to an evaluation with it (about 0.85 and 0.25 on the shipped
     examples). A step that fails (it is then halved) counts as ``failure_cost`` evaluations
-    more.
+    with a tangent more.
 
     Every start is tried three times first; then the cheapest is taken, and every
     :attr:`probe_every` steps of choice one of the other open starts, in their fixed order,
@@ -380,7 +384,7 @@ class StepStart:
             tangents = evaluations - 1 if start.keep else evaluations
         n = (tangents * (1.0 + self.factorisation_cost)
              + (evaluations - tangents) * self.residual_only_cost
-             + (self.failure_cost if failed else 0.0))
+             + (self.failure_cost * (1.0 + self.factorisation_cost) if failed else 0.0))
         last = self.recent.get(start, [])
         self.recent[start] = [*last[max(0, len(last) - self.window + 1):], n]
         self.counts[start] = self.counts.get(start, 0) + 1
@@ -410,9 +414,6 @@ class _Stepper:
         self.step_contact = False
         #: evaluations of the step being iterated that had a tangent (and a factorisation)
         self.step_tangents = 0
-        #: lazy convergence tests taken, and those that passed
-        self.lazy_tests = 0
-        self.lazy_passed = 0
 
     def g_vector(self, ev: Evaluation, state: State) -> FloatArray:
         v = state.velocity.reshape(-1)
@@ -554,7 +555,7 @@ class _Stepper:
             if (norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale)
                     and not (lazy and ev.seabed_contact)):
                 if lazy:
-                    self._lazy_outcome(lazy_size, True)
+                    self.start.record_lazy(lazy_size, True)
                 s.balance = StepBalance(ev.mass, g)
                 return True, s, g, it - 1, norms, evaluations
             if lazy and (ev.seabed_contact or not (
@@ -564,7 +565,7 @@ class _Stepper:
                 # neither converged nor to be accepted after this correction (or a node
                 # touched the bed since the factorisation): this iterate again, with its
                 # tangent; the step goes on as it would have without the lazy iteration
-                self._lazy_outcome(lazy_size, False)
+                self.start.record_lazy(lazy_size, False)
                 lazy = False
                 it -= 1
                 history.pop()
@@ -606,7 +607,7 @@ class _Stepper:
                 # before)
                 corr = None
                 if lazy:
-                    self._lazy_outcome(lazy_size, True)
+                    self.start.record_lazy(lazy_size, True)
                 if tangent_ev is not None:
                     parts, scales = sysm.effective_tangent(tangent_ev, 0.0, c_ / (b_ * dt), 1.0)
                     corr = (parts, scales, delta)
@@ -626,11 +627,6 @@ class _Stepper:
                     lazy = self.start.lazy_open(size_class)
 
         return False, s, g, it, norms, evaluations
-
-    def _lazy_outcome(self, size: int, passed: bool) -> None:
-        self.lazy_tests += 1
-        self.lazy_passed += passed
-        self.start.record_lazy(size, passed)
 
     def _inertia(self, ev: Evaluation, acc: FloatArray, acc_n: FloatArray) -> FloatArray:
         """``(1 - alpha_m) M a + alpha_m M a_n`` with M of the evaluation ``ev``."""

@@ -192,7 +192,9 @@ class StepBalance:
     ``(c_v C_t + K) δ`` with ``c_v = γ/(β Δt)`` (``correction``: those matrices, their
     scales and δ). What is left is δ times what the tangent leaves out (the change of the
     mass and damping matrices with the position, the hydrodynamic loads' dependence on it
-    beyond the water-plane springs): first order in δ, with a small factor.
+    beyond the water-plane springs) and, when the last iteration was lazy (its tangent that
+    of the iterate before), δ times the tangent's change between the two iterates: first
+    order in δ, with a small factor.
     """
 
     mass: list[tuple[str, ElementArray | None]]

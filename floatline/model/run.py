@@ -34,7 +34,9 @@ from floatline.results.writer import update_attributes, write_modes
 
 FloatArray = NDArray[np.float64]
 
-#: Bytes of solver history per chunk of steps (the solver keeps a chunk's states).
+#: A run is solved in pieces of this many bytes of node states (20 to 2000 steps), each
+#: reporting its step halvings as it ends; the solver keeps a piece's first and last states
+#: only, and each piece starts without a kept factorisation (one more per piece).
 CHUNK_BYTES = 2 * 2**20
 
 VARIABLE_INFO: dict[str, tuple[tuple[str, ...], str, str]] = {
@@ -737,8 +739,8 @@ def run_built(
                 k1 = min(n_steps, k_done + chunk)
                 events: list[Any] = []
                 try:
-                    # the piece's history holds its last state alone: on_step writes the
-                    # output steps as they come
+                    # the piece's history holds its first and last states alone: on_step
+                    # writes the output steps as they come
                     hist = solve_dynamic(
                         built.system, k1 * dt, dt, state=state, t_start=k_done * dt,
                         scheme=scheme, options=dopts, output_every=k1 - k_done,

@@ -221,8 +221,16 @@ class FlatSeabed:
         use_secant = bool(self.secant_friction_tangent if secant is None else secant)
         touching = seabed_contact(
             np.ascontiguousarray(position, dtype=float), tangential,
-            np.ascontiguousarray(np.broadcast_to(tributary_length, (n,)), dtype=float),
-            np.ascontiguousarray(np.broadcast_to(offset, (n,)), dtype=float),
+            _per_node(tributary_length, n), _per_node(offset, n),
             float(self.depth), float(self.normal_stiffness), float(self.friction), float(reg),
             with_friction, velocity is not None, use_secant, force, stiff, damp)
         return SeabedResponse(force, stiff, damp, touching=bool(touching))
+
+
+def _per_node(value: FloatArray | float, n: int) -> FloatArray:
+    """``value`` as a contiguous float array (n,): itself where it is one already, else
+    broadcast (a number for every node) and copied."""
+    if (isinstance(value, np.ndarray) and value.shape == (n,) and value.dtype == np.float64
+            and value.flags.c_contiguous):
+        return value
+    return np.ascontiguousarray(np.broadcast_to(value, (n,)), dtype=float)

@@ -101,7 +101,9 @@ class Extremes:
         """:meth:`update` for each column of ``a`` (n, len(names)), one quantity each."""
         lo, hi = np.argmin(a, axis=0), np.argmax(a, axis=0)
         cols = np.arange(a.shape[1])
-        if not (np.all(np.isfinite(a[lo, cols])) and np.all(np.isfinite(a[hi, cols]))):
+        # a NaN anywhere in a column is its argmin and argmax: a finite sum of the extremes
+        # says there is none (an overflow to inf only takes the slow path)
+        if not math.isfinite(float(a[lo, cols].sum() + a[hi, cols].sum())):
             for k, name in enumerate(names):  # some NaN: column by column
                 self.update(name, where, a[:, k], t, s)
             return

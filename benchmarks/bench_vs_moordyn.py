@@ -20,7 +20,9 @@ its default integrator, the simplified load model (Cm = 1, Cd = 1), at the large
 (rule 4 of docs/timestep.md; 2 % is how far MoorDyn's own draft, heave and tension move
 between the steps it runs at): 0.2 s (T/30) for the pipe alone, 0.1 s (T/60) with the
 chains, whose sway and fairlead-tension amplitudes change by about 3 % from 0.2 to 0.1 s.
-Each run prints that check: the run at Δt/2 and the largest change. MoorDyn:
+Each run prints that check: the run at Δt/2 and the largest change. 0.2 s is T/30, coarser
+than the T/50 of docs/timestep.md's rule 1: it holds for these figures (means and first
+harmonics), not for extremes; docs/benchmarks.md gives the ratio at 0.1 s too. MoorDyn:
 RK2 at dtM = 1.5 ms, its largest stable step for these models (2, 3 and 4 ms fail at the
 first step; at 1.5, 1 and 0.5 ms draft, heave and mean fairlead tension agree within 2 %; the
 sway amplitude scatters by ±25 % with dtM at every step tried: the on/off buoyancy below

@@ -161,3 +161,29 @@ def test_matrices_in_element_axes_assemble_and_multiply_as_turned_ones():
     assert np.array_equal(m[3], turned_parts[2][1][3]) and m.shape == (n_node, 12, 12)
     assert np.array_equal(asm.to_csc(framed_parts[:1]).toarray(),
                           asm.to_csc(turned_parts[:1]).toarray())
+
+
+@pytest.mark.filterwarnings("ignore:invalid value encountered in multiply")
+def test_held_entries_never_reach_the_stored_matrix():
+    """Entries with a constrained row or column go to a sink: a non-finite value there
+    (times its zero weight, NaN) leaves the free DOF's matrix as it is, in both storages and
+    both assembly paths; with every DOF held the solution is zero."""
+    rng = np.random.default_rng(2)
+    n_node = 8
+    groups = _ring_groups(n_node)
+    cons = np.zeros(6 * n_node, bool)
+    cons[:6] = True
+    a = rng.normal(size=(n_node, 12, 12)) + 12 * np.eye(12)
+    bad = a.copy()
+    bad[0, 0, :] = np.inf  # element 0's first row: node 0's ux, which is held
+    b = rng.normal(size=6 * n_node) * ~cons
+    for kind in ("banded", "sparse"):
+        asm = Assembler(6 * n_node, groups, cons, solver=kind)
+        for use_numba in {False, NUMBA_AVAILABLE}:
+            asm.use_numba = use_numba
+            ref = asm.factorize(asm.assemble([("beam", a)])).solve(b)
+            x = asm.factorize(asm.assemble([("beam", bad)])).solve(b)
+            assert np.all(np.isfinite(x))
+            np.testing.assert_array_equal(x, ref)
+    held = Assembler(6 * n_node, groups, np.ones(6 * n_node, bool))
+    assert not np.any(held.factorize(held.assemble([("beam", a)])).solve(b))

@@ -32,3 +32,19 @@ def test_columns_at_once_are_the_columns_one_by_one() -> None:
     assert lo == np.nanmin(y) and hi == np.nanmax(y)
     step, node = np.unravel_index(np.nanargmin(y), y.shape)
     assert (t_lo, s_lo) == (float(step), s[node])
+
+
+def test_a_tension_that_jumps_or_stays_infinite_is_a_jump() -> None:
+    """The jump check between output steps: a change beyond the bound, NaN counted as zero,
+    and an element infinite at both steps (inf - inf) a jump, not hidden."""
+    from floatline.model.quality import RunQuality
+
+    x = np.zeros((3, 3))
+    for before, after, jumps in (([0.0, 0.0, 0.0], [0.0, 0.0, 1e6], 1),
+                                 ([np.nan, 0.0, 0.0], [np.nan, 10.0, 0.0], 0),
+                                 ([np.inf, 0.0, 0.0], [np.inf, 0.0, 0.0], 1),
+                                 ([0.0, 0.0, 0.0], [0.0, np.inf, 0.0], 1)):
+        q = RunQuality(dt=0.1, speed_bound=1.0, tension_bound=1e5)
+        q.check_output(0.0, x, np.array(before))
+        q.check_output(0.1, x, np.array(after))
+        assert len(q.jumps) == jumps, (before, after, q.jumps)

@@ -16,8 +16,10 @@ Two storages and factorisations:
 Constrained DOF (fixed or prescribed, and the rotations of nodes that only bars meet) are
 left out of the stored matrix: it holds the free DOF alone, in the renumbered order, and a
 solution is zero at the constrained ones. On the ``vs-moordyn`` pipe with four chains (786
-DOF, 252 of them the chain nodes' rotations) that is 534 rows at a half-bandwidth of 14
-instead of 786 at 17: a band LU of 98 against 147 µs.
+DOF, 252 of them held: the chain nodes' rotations and the anchors) that is 534 rows at a
+half-bandwidth of 14 instead of 786 at 17: its dynamic tangent's band LU 101 against
+140 µs. The fish-farm ring's band is 29 on 504 rows instead of 41 on 768: ``auto`` now takes
+the banded LU there (the measurements below are of the full storage).
 """
 
 from __future__ import annotations
@@ -88,7 +90,7 @@ class Assembler:
     groups : mapping name -> (n_e, k) int array
         Global DOF of each element (or node block) of each group.
     constrained : (n_dof,) bool
-        DOF removed from the system (rows and columns zeroed, unit diagonal).
+        DOF left out of the stored matrix (the solution is zero there).
     solver : 'auto', 'banded' or 'sparse'
         'auto' takes the banded LU when the renumbered half-bandwidth is at most
         ``max_band``, SuperLU on the same (reverse Cuthill-McKee) ordering above it.
@@ -161,9 +163,9 @@ class Assembler:
             self.size = nrow * n
 
             def position(r: IntArray, c: IntArray) -> IntArray:
-                # an entry with a constrained row or column goes (times 0) to slot 0
+                # an entry with a constrained row or column goes to the sink (sliced off)
                 i, j = self.iperm[r], self.iperm[c]
-                return np.where((i >= 0) & (j >= 0), (kl + ku + i - j) * n + j, 0)
+                return np.where((i >= 0) & (j >= 0), (kl + ku + i - j) * n + j, self.size)
 
             for name, dofs in self.groups.items():
                 k = dofs.shape[1]
@@ -177,7 +179,7 @@ class Assembler:
             i, j = self.iperm[rows[both]], self.iperm[cols[both]]
             key = j * n + i  # column-major: CSC order after unique
             uniq = np.unique(key)
-            self.size = max(int(uniq.size), 1)
+            self.size = int(uniq.size)
             self._csc_indices = (uniq % max(n, 1)).astype(np.int32)
             colcount = np.bincount(uniq // max(n, 1), minlength=n)
             self._csc_indptr = np.concatenate([[0], np.cumsum(colcount)]).astype(np.int32)
@@ -187,7 +189,7 @@ class Assembler:
                 c = np.tile(dofs, (1, k)).ravel()
                 keep = self.free[r] & self.free[c]
                 at = np.searchsorted(uniq, self.iperm[c] * n + self.iperm[r])
-                pos_of[name] = np.where(keep, np.minimum(at, self.size - 1), 0)
+                pos_of[name] = np.where(keep, np.minimum(at, max(self.size - 1, 0)), self.size)
                 keep_of[name] = keep.astype(float)
         self._pos = pos_of
         self._keep = keep_of
@@ -203,7 +205,9 @@ class Assembler:
         may appear several times (stiffness and load-correction stiffness, say).
         ``scales`` multiplies each part (e.g. ``1/(beta dt^2)`` for the mass).
         """
-        out = np.zeros(self.size)
+        # one slot more: the sink of the entries with a constrained row or column (their
+        # weight is 0, but a non-finite value times 0 is NaN), sliced off at the end
+        out = np.zeros(self.size + 1)
         if self.use_numba:
             add_scaled = kernel("floatline.fem._fem_kernels", "add_scaled")
             scatter_add = kernel("floatline.fem._fem_kernels", "scatter_add")
@@ -249,8 +253,8 @@ class Assembler:
                 w = self._flat(name, mats)
                 scale = 1.0 if scales is None else float(scales[i])
                 out += np.bincount(self._pos[name], weights=w * (self._keep[name] * scale),
-                                   minlength=self.size)
-        return out
+                                   minlength=self.size + 1)
+        return out[: self.size]
 
     def _flat(self, name: str, mats: ElementArray) -> FloatArray:
         """The batched matrices of group ``name`` as one flat array, checked against it."""

@@ -189,7 +189,7 @@ class BarElements:
                 f,
                 k,
             )
-            if length.min() <= 0.0:
+            if length.size and length.min() <= 0.0:
                 raise CollapsedElementError("a bar element has collapsed to zero length")
             kin_n = BarKinematics(direction, length, self.length0, tension, slack)
             return kin_n, f, (k if tangent else None)

@@ -109,7 +109,9 @@ class RunQuality:
                                   f"{self.speed_bound:.3g} m/s x {h:.3g} s)"))
             return
         if tension is not None and n0 is not None:
-            dn = np.abs(tension - n0)
+            # a tension infinite at both steps (inf - inf) counts as a jump, as any non-finite
+            with np.errstate(invalid="ignore"):
+                dn = np.nan_to_num(np.abs(tension - n0), nan=np.inf)
             e = int(np.argmax(dn))
             if dn[e] > self.tension_bound:
                 self.jumps.append((t, f"the axial force of element {e} changed by "

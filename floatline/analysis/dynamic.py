@@ -549,27 +549,28 @@ class _Stepper:
             norms = Norms(res, ref, du_t, du_r)
             if not (np.isfinite(du_t) and np.isfinite(du_r)):
                 return False, s, g, it, norms, evaluations
+            if lazy:
+                # a lazy iteration ends the step (converged, or accepted after this
+                # correction below) or is taken back: this iterate again, with its tangent,
+                # the step going on as it would have without it; also where a node touched
+                # the bed since the factorisation
+                ends = not ev.seabed_contact and (
+                    norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale)
+                    or (self.opts.accept_contracting and norms.converged_after_correction(
+                        _contraction(prev, norms), self.opts, sysm.length_scale,
+                        sysm.rotation_scale)))
+                self.start.record_lazy(lazy_size, ends)
+                if not ends:
+                    lazy = False
+                    it -= 1
+                    history.pop()
+                    continue
             # converged: this (evaluated) iterate has a small residual and the correction
             # it would receive is small; it is accepted as it is, so that g, the state's
             # kinematics and the hook's last evaluation all belong to the accepted state
-            if (norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale)
-                    and not (lazy and ev.seabed_contact)):
-                if lazy:
-                    self.start.record_lazy(lazy_size, True)
+            if norms.converged(self.opts, sysm.length_scale, sysm.rotation_scale):
                 s.balance = StepBalance(ev.mass, g)
                 return True, s, g, it - 1, norms, evaluations
-            if lazy and (ev.seabed_contact or not (
-                    self.opts.accept_contracting and norms.converged_after_correction(
-                        _contraction(prev, norms), self.opts, sysm.length_scale,
-                        sysm.rotation_scale))):
-                # neither converged nor to be accepted after this correction (or a node
-                # touched the bed since the factorisation): this iterate again, with its
-                # tangent; the step goes on as it would have without the lazy iteration
-                self.start.record_lazy(lazy_size, False)
-                lazy = False
-                it -= 1
-                history.pop()
-                continue
             if delta_exact and res > history[-2]:
                 # the exact tangent's correction overshot: this iterate again, with the
                 # secant; no contraction rate spans the change of tangent
@@ -606,8 +607,6 @@ class _Stepper:
                 # with the step's last tangent (a lazy iteration's is that of the iterate
                 # before)
                 corr = None
-                if lazy:
-                    self.start.record_lazy(lazy_size, True)
                 if tangent_ev is not None:
                     parts, scales = sysm.effective_tangent(tangent_ev, 0.0, c_ / (b_ * dt), 1.0)
                     corr = (parts, scales, delta)

@@ -11,11 +11,10 @@ call each (tests compare the two).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import NDArray
 
+from floatline.analysis.newton import correction_norms, norm
 from floatline.fem.engine import NUMBA_AVAILABLE, kernel
 
 FloatArray = NDArray[np.float64]
@@ -51,8 +50,8 @@ def step_residual(inertia: FloatArray, f_int: FloatArray, f_ext: FloatArray, cv:
         return g, r, scale, res
     g = f_int - f_ext + cv
     r = (inertia + (1.0 + alpha) * g - alpha * g_n) * (-freef)
-    scale = max(_norm(f_ext), _norm(f_int), _norm(inertia))
-    return g, r, scale, _norm(r)
+    scale = max(norm(f_ext), norm(f_int), norm(inertia))
+    return g, r, scale, norm(r)
 
 
 def masked_correction(x: FloatArray, freef: FloatArray, compiled: bool = NUMBA_AVAILABLE
@@ -64,9 +63,4 @@ def masked_correction(x: FloatArray, freef: FloatArray, compiled: bool = NUMBA_A
         du_t, du_r = kernel(_MODULE, "masked_correction")(x, freef, delta)
         return delta, du_t, du_r
     delta = x * freef
-    d = delta.reshape(-1, 6)
-    return delta, _norm(d[:, :3].ravel()), _norm(d[:, 3:].ravel())
-
-
-def _norm(v: FloatArray) -> float:
-    return math.sqrt(float(v @ v))
+    return (delta, *correction_norms(delta, freef > 0.0))

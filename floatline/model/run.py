@@ -82,34 +82,29 @@ class Extremes:
     def update(self, name: str, where: str, a: FloatArray, t: float,
                s: FloatArray | None = None) -> None:
         """Fold the values ``a`` (at arc lengths ``s``) of one step into the extremes."""
-        a = np.asarray(a, dtype=float).reshape(-1)
-        if a.size == 0:
-            return
-        # argmin and argmax point at a NaN if there is one: finite ends mean all finite
-        i_lo, i_hi = int(np.argmin(a)), int(np.argmax(a))
-        if not (math.isfinite(a[i_lo]) and math.isfinite(a[i_hi])):
-            ok = np.isfinite(a)
-            if not ok.any():
-                return
-            idx = np.flatnonzero(ok)
-            i_lo = int(idx[np.argmin(a[idx])])
-            i_hi = int(idx[np.argmax(a[idx])])
-        self._fold(name, where, float(a[i_lo]), float(a[i_hi]), i_lo, i_hi, t, s)
+        self.update_columns((name,), where, np.asarray(a, dtype=float).reshape(-1, 1), t, s)
 
     def update_columns(self, names: tuple[str, ...], where: str, a: FloatArray, t: float,
                        s: FloatArray | None = None) -> None:
         """:meth:`update` for each column of ``a`` (n, len(names)), one quantity each."""
+        if a.shape[0] == 0:
+            return
         lo, hi = np.argmin(a, axis=0), np.argmax(a, axis=0)
         cols = np.arange(a.shape[1])
         # a NaN anywhere in a column is its argmin and argmax: a finite sum of the extremes
         # says there is none (an overflow to inf only takes the slow path)
         if not math.isfinite(float(a[lo, cols].sum() + a[hi, cols].sum())):
-            for k, name in enumerate(names):  # some NaN: column by column
-                self.update(name, where, a[:, k], t, s)
-            return
+            for c in range(a.shape[1]):  # column by column, the finite values alone
+                idx = np.flatnonzero(np.isfinite(a[:, c]))
+                if idx.size:
+                    lo[c] = idx[np.argmin(a[idx, c])]
+                    hi[c] = idx[np.argmax(a[idx, c])]
+                else:
+                    lo[c] = -1
         for k, name in enumerate(names):
-            self._fold(name, where, float(a[lo[k], k]), float(a[hi[k], k]), int(lo[k]),
-                       int(hi[k]), t, s)
+            if lo[k] >= 0:
+                self._fold(name, where, float(a[lo[k], k]), float(a[hi[k], k]), int(lo[k]),
+                           int(hi[k]), t, s)
 
     def _fold(self, name: str, where: str, lo: float, hi: float, i_lo: int, i_hi: int,
               t: float, s: FloatArray | None) -> None:

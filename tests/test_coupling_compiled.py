@@ -56,6 +56,18 @@ def _compare(numpy_path: HydroCoupling, compiled: HydroCoupling, state, times) -
                     assert name == "damping" and np.all(a == 0.0)
                 elif a is not None:
                     _close(b, a)
+        # a residual alone (tangent=False): the same force, mass and damping, to the bit
+        # of the compiled call with its tangent; no stiffness and no drag tangent
+        alone = compiled.evaluate(state, t, tangent=False)
+        assert alone.stiffness is None and alone.damping_tangent is None
+        np.testing.assert_array_equal(alone.force, new.force)
+        for name in ("mass", "damping"):
+            for kind in ("beam", "bar"):
+                a = getattr(getattr(new, name), kind, None)
+                b = getattr(getattr(alone, name), kind, None)
+                assert (a is None) == (b is None)
+                if a is not None:
+                    np.testing.assert_array_equal(b.local, a.local)
         for kind, hydro in numpy_path.last.items():
             other = compiled.last[kind]
             _close(other.z_rel, hydro.z_rel)

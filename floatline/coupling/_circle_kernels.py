@@ -46,9 +46,11 @@ _SERIES_ALPHA = 0.1
 @njit(cache=True, nogil=True)
 def poses(position: Any, velocity: Any, frame_el: Any, twist: Any, conn: Any, element: Any,
           xi: Any, level: bool, centre: Any, sub_velocity: Any, sub_frame: Any,
-          angle: Any) -> None:
-    """Sub-element centres, velocities, frames and their turn about i1 from the element
-    frame (``level``: i3 nearest vertical; else the interpolated twist of ``twist``)."""
+          turn: Any) -> None:
+    """Sub-element centres, velocities, frames and the cosine and sine (``turn``, (n_sub,
+    2)) of their turn φ about i1 from the element frame (``level``: i3 nearest vertical,
+    tan φ = −i2_Z / i3_Z, where cos φ and sin φ are i3_Z and −i2_Z over their hypotenuse;
+    else the interpolated twist of ``twist``)."""
     for s in range(element.size):
         e = element[s]
         n1 = conn[e, 0]
@@ -57,15 +59,20 @@ def poses(position: Any, velocity: Any, frame_el: Any, twist: Any, conn: Any, el
         for k in range(3):
             centre[s, k] = (1.0 - x) * position[n1, k] + x * position[n2, k]
             sub_velocity[s, k] = (1.0 - x) * velocity[n1, k] + x * velocity[n2, k]
-        a = (1.0 - x) * twist[e, 0] + x * twist[e, 1]
+        h = 0.0
         if level:
             e2z = frame_el[e, 1, 2]
             e3z = frame_el[e, 2, 2]
-            if math.hypot(e2z, e3z) > 1e-12:
-                a = math.atan2(-e2z, e3z)
-        angle[s] = a
-        c = math.cos(a)
-        sn = math.sin(a)
+            h = math.sqrt(e2z * e2z + e3z * e3z)  # frame components: no overflow
+        if h > 1e-12:
+            c = e3z / h
+            sn = -e2z / h
+        else:
+            a = (1.0 - x) * twist[e, 0] + x * twist[e, 1]
+            c = math.cos(a)
+            sn = math.sin(a)
+        turn[s, 0] = c
+        turn[s, 1] = sn
         for k in range(3):
             sub_frame[s, 0, k] = frame_el[e, 0, k]
             sub_frame[s, 1, k] = c * frame_el[e, 1, k] + sn * frame_el[e, 2, k]
@@ -187,7 +194,7 @@ def _interp_slope(x: float, knots: Any, values: Any) -> float:
 @njit(cache=True, nogil=True)
 def loads_and_integrals(
     # per sub-element
-    sub_frame: Any, angle: Any, element: Any, xi: Any, sub_velocity: Any, z_rel: Any, up: Any,
+    sub_frame: Any, turn: Any, element: Any, xi: Any, sub_velocity: Any, z_rel: Any, up: Any,
     area: Any, wetted: Any, y_b: Any, z_b: Any, darea: Any, wave_velocity: Any,
     wave_acceleration: Any, current: Any, vec_basis: Any, mat_basis: Any, dof_row: Any,
     # per element (ends a then b for the end pressures; the structure's acceleration and
@@ -198,6 +205,7 @@ def loads_and_integrals(
     cd_y: float, cd_z: float, drag_s: Any, drag_cy: Any, drag_cz: Any, use_table: bool,
     knots: Any, cubics: Any, rho_cm_y: float,
     rho_cm_z: float, axial_fk: bool, with_end_pressure: bool, active: Any, active_el: Any,
+    tangent: bool,
     # outputs per element
     s_local: Any, m_local: Any, c_local: Any, d_local: Any, kz_columns: Any, kz_global: Any,
     end_force: Any,
@@ -210,7 +218,8 @@ def loads_and_integrals(
     nodal Z of each element, of the element's residual terms that depend on the immersion
     Z_rel — minus the integrated strip load, plus the radiation forces A(Z_rel) v̈ and
     B(Z_rel) v̇ on the structure's acceleration and velocity (see
-    :meth:`floatline.coupling.HydroCoupling._water_plane`).
+    :meth:`floatline.coupling.HydroCoupling._water_plane`). ``tangent=False`` (a residual
+    alone): ``kz_global`` and the drag tangent ``d_local`` are left zero.
     """
     n_sub = element.size
     n_el = s_local.shape[0]
@@ -270,7 +279,7 @@ def loads_and_integrals(
         fk_x = rho * a_s * gx_ if axial_fk else 0.0
         fk_y = rho * a_s * gy_
         fk_z = rho * a_s * gz_
-        norm = math.hypot(up[s, 0], up[s, 1])  # |t'|
+        norm = math.sqrt(up[s, 0] * up[s, 0] + up[s, 1] * up[s, 1])  # |t'| <= 1
         # 2D coefficients (roll terms zero for a circle)
         # and their slopes d/dZ_rel (the table read at Z_rel / |t'|)
         da_s = darea[s]
@@ -361,8 +370,8 @@ def loads_and_integrals(
                 m4_out[s, i, j] = m4[i, j]
                 b4_out[s, i, j] = b4[i, j]
         # from the sub-element frame to the element frame: turn (v, w) by the angle
-        cs = math.cos(angle[s])
-        sn = math.sin(angle[s])
+        cs = turn[s, 0]
+        sn = turn[s, 1]
         for vec in (f4, df4):
             v = vec[1]
             w = vec[2]
@@ -419,6 +428,8 @@ def loads_and_integrals(
                     col += p * (dm_w * acc_local[e, b] + db_w * vel_local[e, b])
             kz_columns[e, a, 0] += col * lin0
             kz_columns[e, a, 1] += col * lin1
+        if not tangent:
+            continue
         # the drag tangent: the load Σ ∫ N^T f^D dx on the secant velocity
         # (1 − ξ) v_1 + ξ v_2 of the nodal translations (what the drag sees), differentiated
         for a in range(d):
@@ -436,6 +447,8 @@ def loads_and_integrals(
         for a in range(d):
             for b in range(d):
                 kz_global[e, a, b] = 0.0
+        if not tangent:
+            continue
         for blk in range(d // 3):
             for i in range(3):
                 for c in range(2):

@@ -15,7 +15,8 @@ runs one after the other:
    above the surface as :meth:`floatline.waves.Sea.kinematics` applies them), the current
    (linear in Z between the levels of its table, as :class:`floatline.waves.Current`) and
    the end pressures;
-5. the strip loads and their integration (:func:`~._circle_kernels.loads_and_integrals`).
+5. the strip loads and their integration (:func:`~._circle_kernels.loads_and_integrals`);
+   with ``tangent`` False (a residual alone) without the immersion and drag tangents.
 
 The wave sums are reused point by point within a time step: a point whose position has
 moved by at most ``tolerance`` (in each coordinate) since its value was computed at the
@@ -214,7 +215,7 @@ def circle_line_terms(
     radius: float, rho: float, g: float, section_area: float, breadth: float,
     height: float, cd_x: float, cd_y: float, cd_z: float, drag_s: Any, drag_cy: Any,
     drag_cz: Any, use_table: bool, knots: Any, cubics: Any, rho_cm_y: float,
-    rho_cm_z: float, with_end_pressure: bool, active: Any, active_el: Any,
+    rho_cm_z: float, with_end_pressure: bool, active: Any, active_el: Any, tangent: bool,
     # the reuse buffers: surface (time, points, values, valid), kinematics (the same), counts
     surf_t: Any, surf_xy: Any, surf_val: Any, surf_ok: Any, kin_t: Any, kin_p: Any,
     kin_val: Any, kin_ok: Any, stats: Any,
@@ -239,9 +240,9 @@ def circle_line_terms(
     # 1. poses
     centre = np.empty((n_sub, 3))
     sub_velocity = np.empty((n_sub, 3))
-    angle = np.empty(n_sub)
+    turn = np.empty((n_sub, 2))
     poses(position, velocity, frame, twist, conn, element, xi, level, centre, sub_velocity,
-          sub_frame, angle)
+          sub_frame, turn)
     # 2. the surface at the centres and at each node once
     sx = np.empty(n_sub + n_end)
     sy = np.empty(n_sub + n_end)
@@ -304,7 +305,7 @@ def circle_line_terms(
     for j in range(2 * n_el):
         pressure[j] = pdyn[n_sub + j] - rho * g * bc[n_sub + j, 2] if end_area[j] > 0.0 else 0.0
     for i in range(n_sub):
-        norm = math.hypot(up[i, 0], up[i, 1])
+        norm = math.sqrt(up[i, 0] * up[i, 0] + up[i, 1] * up[i, 1])  # |t'| <= 1
         table_z_out[i] = z_rel[i] / norm if norm > 0.0 else z_rel[i]
         for c in range(3):
             wave_vel_out[i, c] = vel[i, c]
@@ -315,16 +316,21 @@ def circle_line_terms(
     d = dof_row.size
     acc_local = np.empty((n_el, d))
     vel_local = np.empty((n_el, d))
-    _element_local(acceleration, frame, conn, acc_local)
-    _element_local(velocity, frame, conn, vel_local)
+    if tangent:
+        _element_local(acceleration, frame, conn, acc_local)
+        _element_local(velocity, frame, conn, vel_local)
+    else:  # what only the immersion tangent reads
+        acc_local[:] = 0.0
+        vel_local[:] = 0.0
     loads_and_integrals(
-        sub_frame, angle, element, xi, sub_velocity, z_rel[:n_sub], up[:n_sub], area[:n_sub],
+        sub_frame, turn, element, xi, sub_velocity, z_rel[:n_sub], up[:n_sub], area[:n_sub],
         wetted[:n_sub], y_b[:n_sub], z_b[:n_sub], darea[:n_sub], vel[:n_sub], acc[:n_sub],
         current, vec_basis, mat_basis, dof_row, frame, end_area, pressure, acc_local,
         vel_local, rho, g,
         section_area, breadth, height, cd_x, cd_y, cd_z, drag_s, drag_cy, drag_cz, use_table,
         knots, cubics, rho_cm_y,
-        rho_cm_z, not with_end_pressure, with_end_pressure, active, active_el, s_local,
+        rho_cm_z, not with_end_pressure, with_end_pressure, active, active_el, tangent,
+        s_local,
         m_local, c_local, d_local, kz_columns, kz_global, end_force, fk_out, diff_out,
         drag_out, m4_out, b4_out,
     )

@@ -146,7 +146,7 @@ class CircleLinePlan:
         return table.submergence, table.cd_y, table.cd_z
 
     def terms(self, es: Any, frame: FloatArray, twist: FloatArray | None, state: Any,
-              sea: Any, t: float, end_pressure: bool
+              sea: Any, t: float, end_pressure: bool, tangent: bool = True
               ) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray, FloatArray,
                          dict[str, FloatArray]] | None:
         """Local element vectors and matrices, the buoyancy springs in global axes
@@ -154,7 +154,8 @@ class CircleLinePlan:
         drag tangent and damping as one (3, n_el, d, d) array, for one rotation to global
         axes), from one compiled call (:func:`~floatline.coupling._fused_kernel.
         circle_line_terms`); None if the sea no longer gives compiled sums (the caller then
-        takes the numpy path)."""
+        takes the numpy path). ``tangent=False``: the residual's terms alone, the buoyancy
+        springs and the drag tangent left zero."""
         sums = sea.sea.compiled_sums(t)
         if sums is None:
             return None
@@ -191,7 +192,8 @@ class CircleLinePlan:
             section.area, section.breadth, section.height, props.cd_x, props.cd_y,
             props.cd_z, *self.drag_table, self.use_table, self.knots, self.cubics,
             self.rho_cm[0],
-            self.rho_cm[1], end_pressure, self.active_sub, self.active_el, rb.surface_time,
+            self.rho_cm[1], end_pressure, self.active_sub, self.active_el, tangent,
+            rb.surface_time,
             rb.surface_points, rb.surface_values, rb.surface_valid, rb.kinematics_time,
             rb.kinematics_points, rb.kinematics_values, rb.kinematics_valid, rb.counts,
             z_rel, area, sub_frame, s_local, stacked[0], stacked[2], stacked[1],

@@ -734,7 +734,7 @@ class HydroCoupling:
         }
         for es, dofs in zip(self.sets, self._dofs, strict=True):
             plan = self._plans.get(es.kind)
-            terms = (self._compiled_terms(plan, es, state, t) if plan is not None
+            terms = (self._compiled_terms(plan, es, state, t, tangent) if plan is not None
                      else self._numpy_terms(es, state, t))
             self.last[es.kind] = terms.hydro
             memory_tangent = self._memory_terms(es, state, t, terms, tangent)
@@ -797,10 +797,13 @@ class HydroCoupling:
         )
 
     def _compiled_terms(
-        self, plan: CircleLinePlan, es: _ElementSet, state: State, t: float
+        self, plan: CircleLinePlan, es: _ElementSet, state: State, t: float,
+        tangent: bool = True,
     ) -> ElementTerms:
         """:meth:`_numpy_terms` by the compiled call (:mod:`floatline.coupling.compiled`):
-        the same quantities, to round-off; a circle has no torsional water-plane stiffness."""
+        the same quantities, to round-off; a circle has no torsional water-plane stiffness.
+        ``tangent=False``: the buoyancy springs and the drag tangent are left zero (what
+        :meth:`evaluate` leaves out of a residual)."""
         if es.kind == "beam":
             kin = state.beam_kinematics
             frame = kin.frame
@@ -813,7 +816,7 @@ class HydroCoupling:
             vertical_frames(np.ascontiguousarray(state.bar_kinematics.direction), frame)
             twist = None
         computed = plan.terms(es, np.ascontiguousarray(frame), twist, state, self.sea, t,
-                              self.end_pressure)
+                              self.end_pressure, tangent)
         if computed is None:  # the sea gives no compiled sums any more
             return self._numpy_terms(es, state, t)
         load, _, _, _, k_z_global, out = computed

@@ -21,18 +21,39 @@ from numba import njit
 _FAST = True
 
 
+#: Below this rotation angle [rad] (the local rotations of a line that bends as a hose or a
+#: pipe in waves, 0.01 to 0.09 rad in ``hose-200``) the kernel's rotation functions take
+#: their Taylor series in a² (sin² a for the logarithm) instead of libm's trigonometric
+#: functions, which cost more than the rest of an element's internal force; the series are
+#: truncated where the next term is below 1e-19 of the first at this angle.
+_SERIES_ANGLE = 0.1
+_SERIES_A2 = _SERIES_ANGLE**2
+_SERIES_COS = math.cos(_SERIES_ANGLE)
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy", inline="always")
+def _x_cot_x(a2: float) -> tuple[float, float]:
+    """c = (a/2) cot(a/2) and (1 − c)/a² for a² <= _SERIES_A2, from their Taylor series."""
+    d = 1.0 / 12.0 + a2 * (1.0 / 720.0 + a2 * (1.0 / 30240.0 + a2 * (
+        1.0 / 1209600.0 + a2 * (1.0 / 47900160.0 + a2 * (691.0 / 1307674368000.0)))))
+    return 1.0 - a2 * d, d
+
+
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
 def _log3(r: Any, out: Any) -> None:  # pragma: no cover - compiled
     """Rotation vector of a 3x3 rotation matrix (quaternion route near pi)."""
     tr = r[0, 0] + r[1, 1] + r[2, 2]
     c = 0.5 * (tr - 1.0)
-    if c > 0.999999:
-        # small angle: theta ~ axial(R - R^T)/2 * (1 + theta^2/6)
+    if c > _SERIES_COS:
+        # small angle: theta = axial(R - R^T)/2 * asin(s)/s, s = |axial(R - R^T)/2| = sin a,
+        # asin(s)/s = sum (2k)! / (4^k k!^2 (2k + 1)) s^2k
         vx = 0.5 * (r[2, 1] - r[1, 2])
         vy = 0.5 * (r[0, 2] - r[2, 0])
         vz = 0.5 * (r[1, 0] - r[0, 1])
         s2 = vx * vx + vy * vy + vz * vz
-        f = 1.0 + s2 / 6.0
+        f = 1.0 + s2 * (1.0 / 6.0 + s2 * (3.0 / 40.0 + s2 * (5.0 / 112.0 + s2 * (
+            35.0 / 1152.0 + s2 * (63.0 / 2816.0 + s2 * (231.0 / 13312.0 + s2 * (
+                143.0 / 10240.0 + s2 * (6435.0 / 557056.0))))))))
         out[0] = vx * f
         out[1] = vy * f
         out[2] = vz * f
@@ -83,9 +104,8 @@ def _log3(r: Any, out: Any) -> None:  # pragma: no cover - compiled
 def _tinv(th: Any, out: Any) -> None:  # pragma: no cover - compiled
     """T_s^{-1}(theta) (see floatline.fem.rotations.inverse_tangent_operator)."""
     a2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2]
-    if a2 < 1e-8:
-        c = 1.0 - a2 / 12.0
-        d = 1.0 / 12.0 + a2 / 720.0
+    if a2 < _SERIES_A2:
+        c, d = _x_cot_x(a2)
     else:
         a = math.sqrt(a2)
         h = a / 2.0
@@ -107,9 +127,10 @@ def _tinv(th: Any, out: Any) -> None:  # pragma: no cover - compiled
 def _moment_correction(th: Any, m: Any, out: Any) -> None:  # pragma: no cover - compiled
     """d(T_s^{-T} m)/d(theta) (see floatline.fem.rotations.moment_correction)."""
     a2 = th[0] * th[0] + th[1] * th[1] + th[2] * th[2]
-    if a2 < 1e-4:
-        eta = 1.0 / 12.0 + a2 / 720.0
-        mu = 1.0 / 360.0 + a2 / 7560.0
+    if a2 < _SERIES_A2:  # eta is the (1 - c)/a² of _x_cot_x
+        eta = _x_cot_x(a2)[1]
+        mu = 1.0 / 360.0 + a2 * (1.0 / 7560.0 + a2 * (1.0 / 201600.0 + a2 * (
+            1.0 / 5987520.0 + a2 * (691.0 / 130767436800.0 + a2 / 6227020800.0))))
     else:
         a = math.sqrt(a2)
         h = a / 2.0

@@ -304,3 +304,40 @@ def test_cross3_equals_numpy_cross() -> None:
     for _ in range(5):
         a, b = rng.standard_normal(3), rng.standard_normal(3)
         np.testing.assert_allclose(cross3(a, b), np.cross(a, b), rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("angle", [1e-6, 1e-3, 0.03, 0.0999, 0.1001, 0.7])
+def test_compiled_rotation_functions_on_both_sides_of_their_series(angle: float) -> None:
+    """The beam kernel's logarithm, T_s^{-1} and moment correction take Taylor series below
+    0.1 rad and libm above: log(exp θ) = θ; T_s^{-1} against the closed form with tan of
+    ``inverse_tangent_operator`` (its two-term series below 1e-4 rad, exact there to 1e-27);
+    the moment correction against a central difference of T_s^{-T}(θ) m (step 1e-6:
+    truncation and round-off both near 1e-10 of the entries' size) and the closed form of
+    ``moment_correction``. The tolerances are round-off of unit-sized entries."""
+    from floatline.fem.beam import NUMBA_AVAILABLE
+
+    if not NUMBA_AVAILABLE:
+        pytest.skip("numba not installed")
+    from floatline.fem._beam_kernel import _log3, _moment_correction, _tinv
+
+    rng = np.random.default_rng(int(angle * 1e7))
+    axis = rng.standard_normal(3)
+    theta = angle * axis / np.linalg.norm(axis)
+    out = np.empty(3)
+    _log3(exp_so3(theta), out)
+    np.testing.assert_allclose(out, theta, rtol=0, atol=2e-15 * max(angle, 1.0))
+    t_inv = np.empty((3, 3))
+    _tinv(theta, t_inv)
+    np.testing.assert_allclose(t_inv, inverse_tangent_operator(theta), rtol=0, atol=1e-15)
+    m = rng.standard_normal(3)
+    mc = np.empty((3, 3))
+    _moment_correction(theta, m, mc)
+    h = 1e-6
+    fd = np.empty((3, 3))
+    for j in range(3):
+        step = np.zeros(3)
+        step[j] = h
+        fd[:, j] = (inverse_tangent_operator(theta + step).T @ m
+                    - inverse_tangent_operator(theta - step).T @ m) / (2.0 * h)
+    np.testing.assert_allclose(mc, fd, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(mc, moment_correction(theta, m), rtol=0, atol=1e-14)

@@ -341,3 +341,25 @@ def test_compiled_rotation_functions_on_both_sides_of_their_series(angle: float)
                     - inverse_tangent_operator(theta - step).T @ m) / (2.0 * h)
     np.testing.assert_allclose(mc, fd, rtol=0, atol=1e-9)
     np.testing.assert_allclose(mc, moment_correction(theta, m), rtol=0, atol=1e-14)
+    if 0.01 <= angle < 0.1 and np.finfo(np.longdouble).eps < 1e-18:
+        # the series against the closed form in extended precision, whose cancellation
+        # (about a^-4 ulp of μ) is then below 1e-15: tight enough to see each series term
+        # (the closed form in double, above 0.1 rad, carries about 3e-15 here)
+        t = theta.astype(np.longdouble)
+        mm = m.astype(np.longdouble)
+        a2 = t @ t
+        a = np.sqrt(a2)
+        sh, ch = np.sin(a / 2), np.cos(a / 2)
+        eta = (sh - a / 2 * ch) / (a2 * sh)
+        mu = (a * (a + np.sin(a)) - 8 * sh * sh) / (4 * a2 * a2 * sh * sh)
+        tm = t @ mm
+        ssm = t * tm - a2 * mm
+        ref = eta * (np.outer(t, mm) - 2 * np.outer(mm, t)) + mu * np.outer(ssm, t)
+        ref += eta * tm * np.eye(3, dtype=np.longdouble)
+        ref[0, 1] += mm[2] / 2
+        ref[0, 2] -= mm[1] / 2
+        ref[1, 0] -= mm[2] / 2
+        ref[1, 2] += mm[0] / 2
+        ref[2, 0] += mm[1] / 2
+        ref[2, 1] -= mm[0] / 2
+        np.testing.assert_allclose(mc, ref.astype(float), rtol=0, atol=4e-16)

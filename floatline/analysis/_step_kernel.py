@@ -13,6 +13,10 @@ from typing import Any
 
 from numba import njit
 
+from floatline.kernel_cache import refresh_kernel_caches
+
+refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
+
 
 @njit(cache=True, error_model="numpy")
 def iterate_motion(acc0: Any, vel0: Any, dd: Any, c_m: float, dt_gamma: float, free: Any,

@@ -39,6 +39,10 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from floatline.kernel_cache import refresh_kernel_caches
+
+refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
+
 _TINY = float(np.finfo(np.float64).tiny)
 _SERIES_ALPHA = 0.1
 
@@ -69,8 +73,7 @@ def poses(position: Any, velocity: Any, frame_el: Any, twist: Any, conn: Any, el
             sn = -e2z / h
         else:
             a = (1.0 - x) * twist[e, 0] + x * twist[e, 1]
-            c = math.cos(a)
-            sn = math.sin(a)
+            c, sn = (math.cos(a), math.sin(a)) if a != 0.0 else (1.0, 0.0)  # bars: no twist
         turn[s, 0] = c
         turn[s, 1] = sn
         for k in range(3):
@@ -219,7 +222,8 @@ def loads_and_integrals(
     Z_rel — minus the integrated strip load, plus the radiation forces A(Z_rel) v̈ and
     B(Z_rel) v̇ on the structure's acceleration and velocity (see
     :meth:`floatline.coupling.HydroCoupling._water_plane`). ``tangent=False`` (a residual
-    alone): ``kz_global`` and the drag tangent ``d_local`` are left zero.
+    alone): ``kz_global`` and the drag tangent ``d_local`` are left zero, and ``kz_columns``
+    are not the tangent's (the structure's motion they take is zero): not to be used.
     """
     n_sub = element.size
     n_el = s_local.shape[0]

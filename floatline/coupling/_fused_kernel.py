@@ -16,7 +16,8 @@ runs one after the other:
    (linear in Z between the levels of its table, as :class:`floatline.waves.Current`) and
    the end pressures;
 5. the strip loads and their integration (:func:`~._circle_kernels.loads_and_integrals`);
-   with ``tangent`` False (a residual alone) without the immersion and drag tangents.
+   with ``tangent`` False (a residual alone) without the drag tangent and without the
+   immersion tangent's turn to global axes.
 
 The wave sums are reused point by point within a time step: a point whose position has
 moved by at most ``tolerance`` (in each coordinate) since its value was computed at the
@@ -36,8 +37,10 @@ import numpy as np
 from numba import njit
 
 from floatline.coupling._circle_kernels import circle_immersion, loads_and_integrals, poses
+from floatline.kernel_cache import refresh_kernel_caches
 from floatline.waves._wave_numba import elevation_slope, kinematics
 
+refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
 
 @njit(cache=True, nogil=True)
 def _moved(old: Any, new: Any, i: int, dims: int, tol: float) -> bool:
@@ -165,18 +168,18 @@ def _current(z: Any, levels: Any, speed: Any, direction: Any, out: Any) -> None:
     levels, constant beyond them, Z clipped at the mean surface (:class:`~floatline.waves.
     Current`); no levels: no current."""
     n_lev = levels.size
+    # one level: the same current everywhere, its components once
+    ux = speed[0] * np.cos(direction[0]) if n_lev == 1 else 0.0
+    uy = speed[0] * np.sin(direction[0]) if n_lev == 1 else 0.0
     for i in range(z.size):
         out[i, 2] = 0.0
-        if n_lev == 0:
-            out[i, 0] = 0.0
-            out[i, 1] = 0.0
+        if n_lev <= 1:
+            out[i, 0] = ux
+            out[i, 1] = uy
             continue
-        if n_lev == 1:
-            u, d = speed[0], direction[0]
-        else:
-            zq = min(z[i], 0.0)
-            u = np.interp(zq, levels, speed)
-            d = np.interp(zq, levels, direction)
+        zq = min(z[i], 0.0)
+        u = np.interp(zq, levels, speed)
+        d = np.interp(zq, levels, direction)
         out[i, 0] = u * np.cos(d)
         out[i, 1] = u * np.sin(d)
 

@@ -13,6 +13,10 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from floatline.kernel_cache import refresh_kernel_caches
+
+refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
+
 
 @njit(cache=True, nogil=True)
 def memory_force(z: Any, knots: Any, cubics: Any, states: Any, w_c: Any, w: Any, e: Any,

@@ -15,6 +15,10 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from floatline.kernel_cache import refresh_kernel_caches
+
+refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
+
 #: Full fast-math (about 2x faster here; reassociation changes results at the 1e-15
 #: level). It assumes finite inputs: the solvers reject a non-finite correction before it
 #: reaches the state, so positions and rotations given to the kernel are finite.

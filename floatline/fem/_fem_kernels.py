@@ -21,6 +21,10 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from floatline.kernel_cache import refresh_kernel_caches
+
+refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
+
 
 @njit(cache=True)
 def scatter_add(pos: Any, w: Any, keep: Any, scale: float, out: Any) -> None:  # pragma: no cover

@@ -14,21 +14,16 @@ import importlib.util
 import os
 from typing import Any
 
+from floatline.kernel_cache import CACHED_KERNEL_MODULES, refresh_kernel_caches
+
 #: True when the compiled kernels are used.
 NUMBA_AVAILABLE: bool = (
     importlib.util.find_spec("numba") is not None and os.environ.get("FLOATLINE_NUMBA", "1") != "0"
 )
 
 
-#: Modules whose compiled kernels numba caches on disk (``cache=True``).
-CACHED_KERNEL_MODULES = (
-    "floatline.waves._wave_numba",
-    "floatline.fem._beam_kernel",
-    "floatline.fem._fem_kernels",
-    "floatline.coupling._circle_kernels",
-    "floatline.coupling._fused_kernel",
-    "floatline.analysis._step_kernel",
-)
+__all__ = ["CACHED_KERNEL_MODULES", "NUMBA_AVAILABLE", "kernel", "kernels_cached",
+           "refresh_kernel_caches"]
 
 
 def kernels_cached() -> bool:
@@ -40,6 +35,7 @@ def kernels_cached() -> bool:
         return True
     from pathlib import Path
 
+    refresh_kernel_caches()
     root = os.environ.get("NUMBA_CACHE_DIR")
     for name in CACHED_KERNEL_MODULES:
         spec = importlib.util.find_spec(name)
@@ -68,5 +64,6 @@ def kernel(module: str, name: str) -> Any:
     key = (module, name)
     found = _KERNELS.get(key)
     if found is None:
+        refresh_kernel_caches()  # before numba loads any entry (once per process)
         found = _KERNELS[key] = getattr(importlib.import_module(module), name)
     return found

@@ -31,8 +31,11 @@ from typing import Any
 import numpy as np
 from numba import njit
 
+from floatline.kernel_cache import refresh_kernel_caches
 from floatline.waves._kernel import AIRY, EXTRAPOLATED, WHEELER
 from floatline.waves._trig import _COS, _PIO2_HI, _PIO2_LO, _SIN
+
+refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
 
 _S6, _S5, _S4, _S3, _S2, _S1 = _SIN
 _C7, _C6, _C5, _C4, _C3, _C2, _C1 = _COS

@@ -62,9 +62,10 @@ def kernel_sources_digest(modules: tuple[str, ...] = KERNEL_SOURCES) -> str:
 def refresh_kernel_caches(force: bool = False) -> int:
     """Delete numba's cache entries of the kernel modules where the sources have changed
     since they were written (the stamp file beside them names another digest, or is
-    missing); returns the number of files deleted. Done once per process (``force``: again);
-    a directory that cannot be written is left as it is (numba then keeps its entries in
-    its own user cache directory)."""
+    missing: entries written before the stamps), and stamp every cache directory with the
+    digest of these sources, a new one too; returns the number of files deleted. Done
+    once per process (``force``: again); a directory that cannot be written is left as it
+    is (numba then keeps its entries in its own user cache directory)."""
     global _refreshed
     if _refreshed and not force:
         return 0
@@ -89,10 +90,11 @@ def refresh_kernel_caches(force: bool = False) -> int:
         stems.setdefault(where, set()).add(origin.stem)
     deleted = 0
     for where, names in stems.items():
-        if not where.is_dir():
-            continue
         stamp = where / STAMP_NAME
         try:
+            # a directory numba has not made yet is made with its stamp, so that the
+            # entries this process writes there are known to be of these sources
+            where.mkdir(parents=True, exist_ok=True)
             if stamp.is_file() and stamp.read_text().strip() == digest:
                 continue
             for f in where.glob("*.nb[ic]"):

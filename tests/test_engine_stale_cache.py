@@ -65,3 +65,18 @@ def test_a_changed_callee_source_drops_the_callers_entries(tmp_path, monkeypatch
         (f.parent / engine.STAMP_NAME).write_text(before + "\n")
     assert engine.refresh_kernel_caches(force=True) == len(entries)
     assert not any(f.exists() for f in entries)
+
+
+def test_a_cache_directory_not_made_yet_gets_its_stamp(tmp_path, monkeypatch):
+    """A fresh install: numba has written nothing yet. The stamp is written now, so that
+    the entries compiled in this process are not taken for stale ones by the next."""
+    pytest.importorskip("numba")
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    where = _where(tmp_path, "floatline.coupling._fused_kernel")
+    assert not where.exists()
+    assert engine.refresh_kernel_caches(force=True) == 0
+    assert (where / engine.STAMP_NAME).read_text().strip() == engine.kernel_sources_digest()
+    entry = where / "_fused_kernel.circle_line_terms-203.py311.nbi"
+    entry.write_bytes(b"x")  # compiled after the check
+    assert engine.refresh_kernel_caches(force=True) == 0  # the next process keeps it
+    assert entry.exists()

@@ -29,13 +29,17 @@ CACHED_KERNEL_MODULES = (
     "floatline.analysis._step_kernel",
 )
 
+#: ... and those compiled only by the models that use them (radiation with memory), which
+#: a first run therefore need not find cached
+CACHED_WHEN_USED = ("floatline.coupling._memory_kernel",)
+
 #: Every module whose source goes into a cached kernel: the cached modules, those whose
 #: compiled functions they call (their code is built into the caller's cache entry) and
 #: those they take constants from. numba checks a cache entry against its own module's
 #: source stamp alone, so an edit of a callee (``_circle_kernels`` under ``_fused_kernel``,
 #: say) would leave the caller's stale entry in use: :func:`refresh_kernel_caches` drops
 #: every entry when any of these sources changed since they were written.
-KERNEL_SOURCES = (*CACHED_KERNEL_MODULES, "floatline.coupling._memory_kernel",
+KERNEL_SOURCES = (*CACHED_KERNEL_MODULES, *CACHED_WHEN_USED,
                   "floatline.waves._trig", "floatline.waves._kernel")
 
 #: The file, in each directory that holds cache entries, naming the sources they came from.
@@ -75,7 +79,7 @@ def refresh_kernel_caches(force: bool = False) -> int:
     digest = kernel_sources_digest()
     root = os.environ.get("NUMBA_CACHE_DIR")
     stems: dict[Path, set[str]] = {}  # cache directory -> module file stems cached there
-    for name in (*CACHED_KERNEL_MODULES, "floatline.coupling._memory_kernel"):
+    for name in (*CACHED_KERNEL_MODULES, *CACHED_WHEN_USED):
         spec = importlib.util.find_spec(name)
         if spec is None or spec.origin is None:
             continue

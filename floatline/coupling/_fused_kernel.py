@@ -42,6 +42,7 @@ from floatline.waves._wave_numba import elevation_slope, kinematics
 
 refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
 
+
 @njit(cache=True, nogil=True)
 def _moved(old: Any, new: Any, i: int, dims: int, tol: float) -> bool:
     """Point i has moved by more than ``tol`` in a coordinate (or to NaN)."""

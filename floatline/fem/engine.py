@@ -64,6 +64,5 @@ def kernel(module: str, name: str) -> Any:
     key = (module, name)
     found = _KERNELS.get(key)
     if found is None:
-        refresh_kernel_caches()  # before numba loads any entry (once per process)
         found = _KERNELS[key] = getattr(importlib.import_module(module), name)
     return found

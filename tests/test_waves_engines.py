@@ -168,3 +168,87 @@ def test_thread_count_follows_a_container_cpu_limit(tmp_path) -> None:
     (v1 / "cpu" / "cpu.cfs_quota_us").write_text("-1\n")
     assert _cgroup_cpu_limit(str(v1)) is None
     assert _cgroup_cpu_limit(str(tmp_path / "none")) is None
+
+
+def _phases(seed: int, n: int = 257) -> tuple[np.ndarray, ...]:
+    rng = np.random.default_rng(seed)
+    k = np.sort(rng.uniform(0.01, 2.5, n))
+    heading = rng.uniform(-math.pi, math.pi, n)
+    return k * np.cos(heading), k * np.sin(heading), rng.uniform(0.0, 2.0 * math.pi, n), k
+
+
+@pytest.mark.parametrize("step", [(1e-4, -3e-4), (0.012, 0.007), (-0.02, 0.004), (0.9, -2.3),
+                                  (40.0, 17.0)])
+def test_a_shifted_phase_is_the_phase_at_the_shifted_point(step) -> None:
+    """sin θ and cos θ carried from (x, y) to (x + dx, y + dy) by the angle-addition
+    formulas (Taylor series of the step's sin and cos below 1/16 rad, the reduced
+    polynomials above) against np.sin and np.cos of the shifted phase in extended
+    precision: within 4e-16 plus the rounding of the step's own phase k·d in double
+    (1.2e-16 of its size; the last two steps are far larger than any use makes them)."""
+    pytest.importorskip("numba")
+    from floatline.waves._wave_numba import shifted_cos, shifted_sincos
+
+    kx, ky, base, k = _phases(3)
+    x, y = 11.3, -4.2
+    dx, dy = step
+    theta = base - kx * x - ky * y
+    s_ref, c_ref = np.sin(theta), np.cos(theta)
+    s, c, c_only = np.empty_like(k), np.empty_like(k), np.empty_like(k)
+    shifted_sincos(s_ref, c_ref, dx, dy, kx, ky, float(k.max()), s, c)
+    shifted_cos(s_ref, c_ref, dx, dy, kx, ky, float(k.max()), c_only)
+    # the shifted phase in extended precision from the same θ (what the carry computes)
+    moved = theta.astype(np.longdouble) - (kx.astype(np.longdouble) * dx
+                                           + ky.astype(np.longdouble) * dy)
+    s_exact = np.sin(moved).astype(float)
+    c_exact = np.cos(moved).astype(float)
+    tol = 4e-16 + 1.2e-16 * float(np.max(np.abs(kx * dx + ky * dy)))
+    assert np.max(np.abs(s - s_exact)) <= tol
+    assert np.max(np.abs(c - c_exact)) <= tol
+    assert np.max(np.abs(c_only - c_exact)) <= tol
+
+
+def test_turned_phases_multiply_unit_complex_numbers() -> None:
+    """e^{iθ} e^{iψ} by :func:`turned` against sin and cos of θ + ψ, also carried along
+    eight steps as the centres of a chord are (each step adds at most a few units in the
+    last place)."""
+    pytest.importorskip("numba")
+    from floatline.waves._wave_numba import turned
+
+    kx, ky, base, k = _phases(4)
+    psi = -0.37 * kx + 0.11 * ky
+    s, c = np.sin(base), np.cos(base)
+    ws, wc = np.sin(psi), np.cos(psi)
+    for step in range(1, 9):
+        s_new, c_new = np.empty_like(s), np.empty_like(c)
+        turned(s, c, ws, wc, s_new, c_new)
+        s, c = s_new, c_new
+        exact = base.astype(np.longdouble) + step * psi.astype(np.longdouble)
+        assert np.max(np.abs(s - np.sin(exact).astype(float))) <= 2e-16 * (step + 1)
+        assert np.max(np.abs(c - np.cos(exact).astype(float))) <= 2e-16 * (step + 1)
+
+
+def test_point_pressure_is_the_pressure_of_the_kinematics() -> None:
+    """p_dyn and η summed alone (the element-end pressures) equal those of the full
+    kinematics at the same point, in deep and finite water and above and below the mean
+    level: η to the bit (the same sum), p_dyn to 1e-15 of the sum of its terms' sizes
+    (the two sums take their terms in different orders)."""
+    pytest.importorskip("numba")
+    from floatline.waves._wave_numba import point_kinematics, point_pressure
+
+    kx, ky, base, k = _phases(5, 64)
+    rng = np.random.default_rng(6)
+    a = rng.uniform(0.0, 0.2, k.size)
+    w = rng.normal(size=(7, k.size))
+    s, c = np.sin(base), np.cos(base)
+    scratch = (np.empty(k.size), np.empty(k.size), np.empty(k.size, dtype=np.int64))
+    for depth, deep in ((0.0, True), (30.0, False)):
+        q = np.zeros(k.size) if deep else np.exp(-2.0 * k * depth)
+        for z in (-3.0, -0.2, 0.1):
+            for mode in (0, 1, 2, 3):
+                full = point_kinematics(s, c, z, k, float(k.max()), a, q, w, depth, deep, mode,
+                                        0.7, *scratch)
+                alone = point_pressure(c, z, k, float(k.max()), a, q, w, depth, deep, mode,
+                                       0.7, *scratch)
+                assert alone[0] == full[0]
+                size = np.sum(np.abs(w[2]) * np.exp(k * max(z, 0.0)) * (1.0 + q))
+                assert abs(alone[1] - full[7]) <= 1e-15 * size

@@ -109,47 +109,57 @@ def circle_immersion(centre: Any, frame: Any, eta: Any, gx: Any, gy: Any, radius
                      z_rel: Any, up: Any, area: Any, wetted: Any, y_b: Any, z_b: Any,
                      waterline: Any, darea: Any, buoyancy_centre: Any) -> None:
     """The circular segment of every point below its local surface (stage 2)."""
+    for i in range(centre.shape[0]):
+        immerse_point(i, centre, frame, eta, gx, gy, radius, z_rel, up, area, wetted, y_b,
+                      z_b, waterline, darea, buoyancy_centre)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def immerse_point(i: int, centre: Any, frame: Any, eta: Any, gx: Any, gy: Any, radius: float,
+                  z_rel: Any, up: Any, area: Any, wetted: Any, y_b: Any, z_b: Any,
+                  waterline: Any, darea: Any, buoyancy_centre: Any) -> None:
+    """The circular segment of point ``i`` below its local surface (:func:`circle_immersion`
+    for one point)."""
     r = radius
     full = math.pi * r * r
     u_scale = -2.0 / 3.0 * r**3
-    for i in range(centre.shape[0]):
-        z = centre[i, 2] - eta[i]
-        z_rel[i] = z
-        t23 = frame[i, 1, 2] - gx[i] * frame[i, 1, 0] - gy[i] * frame[i, 1, 1]
-        t33 = frame[i, 2, 2] - gx[i] * frame[i, 2, 0] - gy[i] * frame[i, 2, 1]
-        up[i, 0] = t23
-        up[i, 1] = t33
-        c2 = t23 * t23 + t33 * t33
-        if c2 == 0.0:  # a vertical member: wholly wet below the surface, dry above
-            s = 1.0 if z < 0.0 else -1.0
-            inv_c = 0.0
-        else:
-            inv_c = 1.0 / math.sqrt(c2)
-            s = z * inv_c
-            s /= -r
-            s = min(max(s, -1.0), 1.0)
-        sin_a = math.sqrt((1.0 - s) * (1.0 + s))
-        alpha = math.acos(-s)
-        if alpha < _SERIES_ALPHA:
-            x = 2.0 * alpha
-            x2 = x * x
-            factor = x2 * x * (1.0 / 12.0 - x2 * (1.0 / 240.0 - x2 * (
-                1.0 / 10080.0 - x2 * (1.0 / 725760.0 - x2 / 79833600.0))))
-        else:
-            factor = s * sin_a + alpha
-        a_s = min(factor * (r * r), full)
-        area[i] = a_s
-        u_b = sin_a * sin_a * sin_a * u_scale / max(a_s, _TINY) * inv_c
-        yb = u_b * t23
-        zb = u_b * t33
-        y_b[i] = yb
-        z_b[i] = zb
-        wetted[i] = 2.0 * r * alpha
-        bw = 2.0 * r * sin_a
-        waterline[i] = bw
-        darea[i] = -bw * inv_c
-        for k in range(3):
-            buoyancy_centre[i, k] = centre[i, k] + yb * frame[i, 1, k] + zb * frame[i, 2, k]
+    z = centre[i, 2] - eta[i]
+    z_rel[i] = z
+    t23 = frame[i, 1, 2] - gx[i] * frame[i, 1, 0] - gy[i] * frame[i, 1, 1]
+    t33 = frame[i, 2, 2] - gx[i] * frame[i, 2, 0] - gy[i] * frame[i, 2, 1]
+    up[i, 0] = t23
+    up[i, 1] = t33
+    c2 = t23 * t23 + t33 * t33
+    if c2 == 0.0:  # a vertical member: wholly wet below the surface, dry above
+        s = 1.0 if z < 0.0 else -1.0
+        inv_c = 0.0
+    else:
+        inv_c = 1.0 / math.sqrt(c2)
+        s = z * inv_c
+        s /= -r
+        s = min(max(s, -1.0), 1.0)
+    sin_a = math.sqrt((1.0 - s) * (1.0 + s))
+    alpha = math.acos(-s)
+    if alpha < _SERIES_ALPHA:
+        x = 2.0 * alpha
+        x2 = x * x
+        factor = x2 * x * (1.0 / 12.0 - x2 * (1.0 / 240.0 - x2 * (
+            1.0 / 10080.0 - x2 * (1.0 / 725760.0 - x2 / 79833600.0))))
+    else:
+        factor = s * sin_a + alpha
+    a_s = min(factor * (r * r), full)
+    area[i] = a_s
+    u_b = sin_a * sin_a * sin_a * u_scale / max(a_s, _TINY) * inv_c
+    yb = u_b * t23
+    zb = u_b * t33
+    y_b[i] = yb
+    z_b[i] = zb
+    wetted[i] = 2.0 * r * alpha
+    bw = 2.0 * r * sin_a
+    waterline[i] = bw
+    darea[i] = -bw * inv_c
+    for k in range(3):
+        buoyancy_centre[i, k] = centre[i, k] + yb * frame[i, 1, k] + zb * frame[i, 2, k]
 
 
 @njit(cache=True, nogil=True)

@@ -19,11 +19,17 @@ runs one after the other:
    with ``tangent`` False (a residual alone) without the drag tangent and without the
    immersion tangent's turn to global axes.
 
-The wave sums are reused point by point within a time step: a point whose position has
+At a time met for the first time, stages 2–4 run element by element
+(:func:`_fresh_waves`): the phases of the wave components are carried from the nodes to
+the sub-element centres and from those to the buoyancy centres by products of unit complex
+numbers, which costs less than reducing every phase afresh (on ``hose-200``, 400
+sub-elements and 200 components, the call's wave sums fell from about 680 to 570 µs).
+Within a time step the wave sums are then reused point by point: a point whose position has
 moved by at most ``tolerance`` (in each coordinate) since its value was computed at the
 same time keeps that value, the bound of :mod:`floatline.coupling.sea_cache` applied to
-each point rather than to all of them at once. The results agree with the numpy path to
-round-off (``tests/test_coupling_compiled.py``).
+each point rather than to all of them at once; the points that moved further are summed
+afresh. The results agree with the numpy path to round-off
+(``tests/test_coupling_compiled.py``).
 
 This module imports numba; :mod:`floatline.coupling.compiled` imports it on first use only.
 """
@@ -36,9 +42,24 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-from floatline.coupling._circle_kernels import circle_immersion, loads_and_integrals, poses
+from floatline.coupling._circle_kernels import (
+    circle_immersion,
+    immerse_point,
+    loads_and_integrals,
+    poses,
+)
 from floatline.kernel_cache import refresh_kernel_caches
-from floatline.waves._wave_numba import elevation_slope, kinematics
+from floatline.waves._wave_numba import (
+    _dot,
+    _sincos,
+    elevation_slope,
+    kinematics,
+    point_kinematics,
+    point_pressure,
+    shifted_cos,
+    shifted_sincos,
+    turned,
+)
 
 refresh_kernel_caches()  # entries built from changed kernel sources are dropped first
 
@@ -164,6 +185,164 @@ def _wet_kinematics(points: Any, wet: Any, eta_centre: Any, t: float, tol: float
 
 
 @njit(cache=True, nogil=True)
+def _fresh_waves(
+    position: Any, centre: Any, conn: Any, element: Any, end_nodes: Any, surface_index: Any,
+    points: Any, frames: Any, t: float, kx: Any, ky: Any, base: Any, k: Any, a: Any,
+    akx: Any, aky: Any, q: Any, w: Any, depth: float, deep: bool, mode: int, r: float,
+    rdot: float, radius: float, surf_t: Any, surf_xy: Any, surf_val: Any, surf_ok: Any,
+    kin_t: Any, kin_p: Any, kin_val: Any, kin_ok: Any, stats: Any,
+    eta_at: Any, gx_at: Any, gy_at: Any, eta: Any, gx: Any, gy: Any,
+    z_rel: Any, up: Any, area: Any, wetted: Any, y_b: Any, z_b: Any, waterline: Any,
+    darea: Any, bc: Any, vel: Any, acc: Any, pdyn: Any,
+) -> None:
+    """Stages 2–4 (up to the wave kinematics) at a time met for the first time: every
+    surface point and every wet point summed, element by element, with the phases
+    θ_j = base_j − k_x,j X − k_y,j Y carried from point to point instead of reduced afresh:
+
+    * at each node, sin θ_j and cos θ_j as :func:`~floatline.waves._wave_numba._sincos`;
+    * at the sub-element centres, which lie on the chord at ξ = (i + ½)/n, where θ_j falls
+      by ξ (k_j · Δ) from the start node's: e^{iθ_j} of the first centre is the start
+      node's times e^{iψ_j}, ψ_j = −k_j · Δ / (2n), and each next centre's the last one's
+      times e^{2iψ_j};
+    * at the buoyancy centres of the wet sub-elements and element ends, a small horizontal
+      step from the centre or node (:func:`~floatline.waves._wave_numba.shifted_sincos`);
+      at the element ends only p_dyn is summed (all the end pressures read; their velocity
+      and acceleration are left zero).
+
+    The same sums as the point-by-point path at every point, by products of unit complex
+    numbers instead of the reduction of each phase: they agree to round-off. The reuse
+    buffers are filled as that path fills them.
+    """
+    n_sub = element.size
+    n_el = conn.shape[0]
+    n_end = end_nodes.size
+    m = k.size
+    k_max = np.max(k) if m > 0 else 0.0
+    surf_t[0] = t
+    kin_t[0] = t
+    surf_ok[:] = False
+    kin_ok[:] = False
+    node_s = np.empty((n_end, m))
+    node_c = np.empty((n_end, m))
+    zero = np.zeros(m)
+    for j in range(n_end):
+        x = position[end_nodes[j], 0]
+        y = position[end_nodes[j], 1]
+        _sincos(x, y, kx, ky, base, node_s[j], node_c[j])
+        p = n_sub + j
+        e = r * _dot(a, node_c[j])
+        sx = r * _dot(akx, node_s[j])
+        sy = r * _dot(aky, node_s[j])
+        surf_xy[p, 0] = x
+        surf_xy[p, 1] = y
+        surf_val[p, 0] = e
+        surf_val[p, 1] = sx
+        surf_val[p, 2] = sy
+        surf_ok[p] = True
+        eta_at[p] = e
+        gx_at[p] = sx
+        gy_at[p] = sy
+    stats[1] += n_sub + n_end
+    most = 0  # the most sub-elements of an element
+    run = 0
+    for i in range(n_sub):
+        run = run + 1 if i > 0 and element[i] == element[i - 1] else 1
+        most = max(most, run)
+    cen_s = np.empty((most, m))
+    cen_c = np.empty((most, m))
+    ws = np.empty(m)
+    wc = np.empty(m)
+    w2s = np.empty(m)
+    w2c = np.empty(m)
+    ps = np.empty(m)
+    pc = np.empty(m)
+    ch = np.empty(m)
+    sh = np.empty(m)
+    bits = np.empty(m, dtype=np.int64)
+    wet_count = 0
+    first = 0
+    for el in range(n_el):
+        last = first
+        while last < n_sub and element[last] == el:
+            last += 1
+        n_in = last - first
+        start_slot = surface_index[n_sub + el] - n_sub
+        end_slot = surface_index[n_sub + n_el + el] - n_sub
+        if n_in > 0:
+            n1 = conn[el, 0]
+            n2 = conn[el, 1]
+            half = 0.5 / n_in
+            _sincos((position[n2, 0] - position[n1, 0]) * half,
+                    (position[n2, 1] - position[n1, 1]) * half, kx, ky, zero, ws, wc)
+            turned(ws, wc, ws, wc, w2s, w2c)
+        for c in range(n_in):
+            i = first + c
+            if c == 0:
+                turned(node_s[start_slot], node_c[start_slot], ws, wc, cen_s[0], cen_c[0])
+            else:
+                turned(cen_s[c - 1], cen_c[c - 1], w2s, w2c, cen_s[c], cen_c[c])
+            e = r * _dot(a, cen_c[c])
+            sx = r * _dot(akx, cen_s[c])
+            sy = r * _dot(aky, cen_s[c])
+            surf_xy[i, 0] = centre[i, 0]
+            surf_xy[i, 1] = centre[i, 1]
+            surf_val[i, 0] = e
+            surf_val[i, 1] = sx
+            surf_val[i, 2] = sy
+            surf_ok[i] = True
+            eta_at[i] = e
+            gx_at[i] = sx
+            gy_at[i] = sy
+        # the immersion of the sub-elements and of the two ends, then their kinematics
+        for c in range(n_in + 2):
+            i = first + c if c < n_in else n_sub + el + (c - n_in) * n_el
+            p = surface_index[i]
+            eta[i] = eta_at[p]
+            gx[i] = gx_at[p]
+            gy[i] = gy_at[p]
+            immerse_point(i, points, frames, eta, gx, gy, radius, z_rel, up, area, wetted,
+                          y_b, z_b, waterline, darea, bc)
+            for d in range(3):
+                vel[i, d] = 0.0
+                acc[i, d] = 0.0
+            pdyn[i] = 0.0
+            if not area[i] > 0.0:
+                continue
+            wet_count += 1
+            zb = bc[i, 2]
+            if c < n_in:
+                shifted_sincos(cen_s[c], cen_c[c], bc[i, 0] - centre[i, 0],
+                               bc[i, 1] - centre[i, 1], kx, ky, k_max, ps, pc)
+                e, ux, uy, uz, ax, ay, az, pp = point_kinematics(
+                    ps, pc, zb, k, k_max, a, q, w, depth, deep, mode, r, ch, sh, bits)
+                if not zb > e:  # the ramp as Sea.kinematics; no field above the surface
+                    vel[i, 0] = r * ux
+                    vel[i, 1] = r * uy
+                    vel[i, 2] = r * uz
+                    acc[i, 0] = r * ax + rdot * ux
+                    acc[i, 1] = r * ay + rdot * uy
+                    acc[i, 2] = r * az + rdot * uz
+                    pdyn[i] = r * pp
+            else:
+                slot = start_slot if c == n_in else end_slot
+                node = end_nodes[slot]
+                shifted_cos(node_s[slot], node_c[slot], bc[i, 0] - position[node, 0],
+                            bc[i, 1] - position[node, 1], kx, ky, k_max, pc)
+                e, pp = point_pressure(pc, zb, k, k_max, a, q, w, depth, deep, mode, r, ch,
+                                       sh, bits)
+                if not zb > e:
+                    pdyn[i] = r * pp
+            for d in range(3):
+                kin_val[i, d] = vel[i, d]
+                kin_val[i, 3 + d] = acc[i, d]
+                kin_p[i, d] = bc[i, d]
+            kin_val[i, 6] = pdyn[i]
+            kin_ok[i] = True
+        first = last
+    stats[3] += wet_count
+
+
+@njit(cache=True, nogil=True)
 def _current(z: Any, levels: Any, speed: Any, direction: Any, out: Any) -> None:
     """The current at heights ``z``: speed and direction linear in Z between the table's
     levels, constant beyond them, Z clipped at the mean surface (:class:`~floatline.waves.
@@ -247,26 +426,9 @@ def circle_line_terms(
     turn = np.empty((n_sub, 2))
     poses(position, velocity, frame, twist, conn, element, xi, level, centre, sub_velocity,
           sub_frame, turn)
-    # 2. the surface at the centres and at each node once
-    sx = np.empty(n_sub + n_end)
-    sy = np.empty(n_sub + n_end)
-    for i in range(n_sub):
-        sx[i] = centre[i, 0]
-        sy[i] = centre[i, 1]
-    for j in range(n_end):
-        sx[n_sub + j] = position[end_nodes[j], 0]
-        sy[n_sub + j] = position[end_nodes[j], 1]
-    eta_at = np.empty(n_sub + n_end)
-    gx_at = np.empty(n_sub + n_end)
-    gy_at = np.empty(n_sub + n_end)
-    _surface(sx, sy, t, tol, kx, ky, base, a, akx, aky, r, surf_t, surf_xy, surf_val, surf_ok,
-             stats, eta_at, gx_at, gy_at)
-    # 3. immersion of the sub-elements and of the element starts and ends
+    # the points: sub-element centres, then element starts and ends, with their frames
     points = np.empty((n, 3))
     frames = np.empty((n, 3, 3))
-    eta = np.empty(n)
-    gx = np.empty(n)
-    gy = np.empty(n)
     for i in range(n):
         if i < n_sub:
             for c in range(3):
@@ -280,10 +442,12 @@ def circle_line_terms(
                 points[i, c] = position[node, c]
                 for d in range(3):
                     frames[i, c, d] = frame[e, c, d]
-        p = surface_index[i]
-        eta[i] = eta_at[p]
-        gx[i] = gx_at[p]
-        gy[i] = gy_at[p]
+    eta_at = np.empty(n_sub + n_end)
+    gx_at = np.empty(n_sub + n_end)
+    gy_at = np.empty(n_sub + n_end)
+    eta = np.empty(n)
+    gx = np.empty(n)
+    gy = np.empty(n)
     up = np.empty((n, 2))
     wetted = np.empty(n)
     y_b = np.empty(n)
@@ -291,17 +455,44 @@ def circle_line_terms(
     waterline = np.empty(n)
     darea = np.empty(n)
     bc = np.empty((n, 3))
-    circle_immersion(points, frames, eta, gx, gy, radius, z_rel, up, area, wetted, y_b, z_b,
-                     waterline, darea, bc)
-    # 4. kinematics at the wet buoyancy centres, the current, the end pressures
-    wet = np.empty(n, dtype=np.bool_)
-    for i in range(n):
-        wet[i] = area[i] > 0.0
     vel = np.empty((n, 3))
     acc = np.empty((n, 3))
     pdyn = np.empty(n)
-    _wet_kinematics(bc, wet, eta, t, tol, kx, ky, base, k, a, q, w, depth, deep, mode, r,
-                    rdot, kin_t, kin_p, kin_val, kin_ok, stats, vel, acc, pdyn)
+    if surf_t[0] != t or kin_t[0] != t:
+        # 2–4 at a new time: everything summed, element by element
+        _fresh_waves(position, centre, conn, element, end_nodes, surface_index, points,
+                     frames, t, kx, ky, base, k, a, akx, aky, q, w, depth, deep, mode, r,
+                     rdot, radius, surf_t, surf_xy, surf_val, surf_ok, kin_t, kin_p, kin_val,
+                     kin_ok, stats, eta_at, gx_at, gy_at, eta, gx, gy, z_rel, up, area,
+                     wetted, y_b, z_b, waterline, darea, bc, vel, acc, pdyn)
+    else:
+        # 2. the surface at the centres and at each node once, kept where a point has not
+        # moved
+        sx = np.empty(n_sub + n_end)
+        sy = np.empty(n_sub + n_end)
+        for i in range(n_sub):
+            sx[i] = centre[i, 0]
+            sy[i] = centre[i, 1]
+        for j in range(n_end):
+            sx[n_sub + j] = position[end_nodes[j], 0]
+            sy[n_sub + j] = position[end_nodes[j], 1]
+        _surface(sx, sy, t, tol, kx, ky, base, a, akx, aky, r, surf_t, surf_xy, surf_val,
+                 surf_ok, stats, eta_at, gx_at, gy_at)
+        # 3. immersion of the sub-elements and of the element starts and ends
+        for i in range(n):
+            p = surface_index[i]
+            eta[i] = eta_at[p]
+            gx[i] = gx_at[p]
+            gy[i] = gy_at[p]
+        circle_immersion(points, frames, eta, gx, gy, radius, z_rel, up, area, wetted, y_b,
+                         z_b, waterline, darea, bc)
+        # 4. kinematics at the wet buoyancy centres
+        wet = np.empty(n, dtype=np.bool_)
+        for i in range(n):
+            wet[i] = area[i] > 0.0
+        _wet_kinematics(bc, wet, eta, t, tol, kx, ky, base, k, a, q, w, depth, deep, mode, r,
+                        rdot, kin_t, kin_p, kin_val, kin_ok, stats, vel, acc, pdyn)
+    # 4. the current and the end pressures
     current = np.empty((n_sub, 3))
     _current(bc[:n_sub, 2], current_levels, current_speed, current_direction, current)
     end_area = area[n_sub:].copy()

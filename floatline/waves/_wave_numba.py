@@ -56,6 +56,11 @@ _ROUND_BITS = int(np.array(_ROUND).view(np.int64))
 
 
 
+#: |p| below which :func:`shifted_sincos` takes sin p and cos p by their Taylor series
+_SMALL_SHIFT = 1.0 / 16.0
+_T3, _T5, _T7, _T9 = -1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362880.0
+_T2, _T4, _T6, _T8 = -0.5, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40320.0
+
 _POLY = {"contract"}  # FMA allowed, no reassociation (the rint trick must survive)
 _SUM = {"reassoc", "contract", "nsz"}  # sums over components: any order
 
@@ -95,6 +100,66 @@ def _cos(x: float, y: float, kx: Any, ky: Any, base: Any, c: Any) -> None:
     for j in range(kx.size):
         ss, cc, cq, sq = _reduced(base[j] - kx[j] * x - ky[j] * y)
         c[j] = cc * cq - ss * sq
+
+
+@njit(fastmath=_POLY, cache=True, nogil=True)
+def shifted_sincos(s_ref: Any, c_ref: Any, dx: float, dy: float, kx: Any, ky: Any,
+                   k_max: float, s: Any, c: Any) -> None:
+    """s_j, c_j = sin θ_j, cos θ_j at (x + dx, y + dy) from ``s_ref``, ``c_ref`` at (x, y):
+    θ_j changes by p_j = −(k_x,j dx + k_y,j dy), and by the angle-addition formulas
+    sin(θ + p) = sin θ cos p + cos θ sin p, cos(θ + p) = cos θ cos p − sin θ sin p.
+
+    Where every |p_j| <= 1/16 (k_max (|dx| + |dy|) bounds them), sin p and cos p are their
+    Taylor series to p⁹ and p⁸ (the first terms left out are below 3e-19); otherwise the
+    reduced polynomials of :func:`_sincos`.
+    """
+    if k_max * (abs(dx) + abs(dy)) <= _SMALL_SHIFT:
+        for j in range(kx.size):
+            p = -(kx[j] * dx + ky[j] * dy)
+            p2 = p * p
+            sp = p + p * p2 * (_T3 + p2 * (_T5 + p2 * (_T7 + p2 * _T9)))
+            cp = 1.0 + p2 * (_T2 + p2 * (_T4 + p2 * (_T6 + p2 * _T8)))
+            sr = s_ref[j]
+            cr = c_ref[j]
+            s[j] = sr * cp + cr * sp
+            c[j] = cr * cp - sr * sp
+        return
+    for j in range(kx.size):
+        ss, cc, cq, sq = _reduced(-(kx[j] * dx + ky[j] * dy))
+        sp = ss * cq + cc * sq
+        cp = cc * cq - ss * sq
+        sr = s_ref[j]
+        cr = c_ref[j]
+        s[j] = sr * cp + cr * sp
+        c[j] = cr * cp - sr * sp
+
+
+@njit(fastmath=_POLY, cache=True, nogil=True)
+def shifted_cos(s_ref: Any, c_ref: Any, dx: float, dy: float, kx: Any, ky: Any,
+                k_max: float, c: Any) -> None:
+    """c_j = cos θ_j at (x + dx, y + dy) alone, as :func:`shifted_sincos`."""
+    if k_max * (abs(dx) + abs(dy)) <= _SMALL_SHIFT:
+        for j in range(kx.size):
+            p = -(kx[j] * dx + ky[j] * dy)
+            p2 = p * p
+            sp = p + p * p2 * (_T3 + p2 * (_T5 + p2 * (_T7 + p2 * _T9)))
+            cp = 1.0 + p2 * (_T2 + p2 * (_T4 + p2 * (_T6 + p2 * _T8)))
+            c[j] = c_ref[j] * cp - s_ref[j] * sp
+        return
+    for j in range(kx.size):
+        ss, cc, cq, sq = _reduced(-(kx[j] * dx + ky[j] * dy))
+        c[j] = c_ref[j] * (cc * cq - ss * sq) - s_ref[j] * (ss * cq + cc * sq)
+
+
+@njit(fastmath=_POLY, cache=True, nogil=True)
+def turned(s_ref: Any, c_ref: Any, ws: Any, wc: Any, s: Any, c: Any) -> None:
+    """s_j, c_j = sin, cos of θ_j + ψ_j from those of θ_j and of ψ_j (``ws``, ``wc``): the
+    product of the unit complex numbers e^{iθ_j} e^{iψ_j}."""
+    for j in range(ws.size):
+        sr = s_ref[j]
+        cr = c_ref[j]
+        s[j] = sr * wc[j] + cr * ws[j]
+        c[j] = cr * wc[j] - sr * ws[j]
 
 
 @njit(fastmath=_SUM, cache=True, nogil=True)
@@ -208,6 +273,45 @@ def _wave_zone_height(zi: float, e: float, depth: float, deep: bool, mode: int
 
 
 @njit(cache=True, nogil=True)
+def point_kinematics(
+    s: Any, c: Any, zi: float, k: Any, k_max: float, a: Any, q: Any, w: Any, depth: float,
+    deep: bool, mode: int, r: float, ch: Any, sh: Any, bits: Any,
+) -> tuple[float, float, float, float, float, float, float, float]:
+    """η (ramped), u_x, u_y, u_z, a_x, a_y, a_z, p_dyn (unramped) at one point of height
+    ``zi`` from s_j, c_j = sin θ_j, cos θ_j there (``ch``, ``sh``, ``bits``: scratch of the
+    components' size)."""
+    e = r * _dot(a, c)
+    ze, dz = _wave_zone_height(zi, e, depth, deep, mode)
+    _exp_kz(k, k_max, ze, ch, bits)
+    _depth_functions(k, q, deep, dz, ch, sh)
+    ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, ch if deep else sh, w)
+    return e, ux, uy, uz, ax, ay, az, pp
+
+
+@njit(cache=True, nogil=True)
+def point_pressure(
+    c: Any, zi: float, k: Any, k_max: float, a: Any, q: Any, w: Any, depth: float,
+    deep: bool, mode: int, r: float, ch: Any, sh: Any, bits: Any,
+) -> tuple[float, float]:
+    """η (ramped) and p_dyn (unramped) alone at one point, from c_j = cos θ_j there (the
+    p_dyn of :func:`point_kinematics`, without the velocity and acceleration sums)."""
+    e = r * _dot(a, c)
+    ze, dz = _wave_zone_height(zi, e, depth, deep, mode)
+    _exp_kz(k, k_max, ze, ch, bits)
+    _depth_functions(k, q, deep, dz, ch, sh)
+    return e, _dot3(w[2], c, ch)
+
+
+@njit(fastmath=_SUM, cache=True, nogil=True)
+def _dot3(a: Any, b: Any, c: Any) -> float:
+    """Σ_j a_j b_j c_j."""
+    acc = 0.0
+    for j in range(a.size):
+        acc += a[j] * b[j] * c[j]
+    return acc
+
+
+@njit(cache=True, nogil=True)
 def kinematics(
     x: Any, y: Any, z: Any, kx: Any, ky: Any, base: Any, k: Any, a: Any, q: Any, w: Any,
     depth: float, deep: bool, mode: int, r: float,
@@ -228,12 +332,9 @@ def kinematics(
     bits = np.empty(m, dtype=np.int64)
     for i in range(x.size):
         _sincos(x[i], y[i], kx, ky, base, s, c)
-        e = r * _dot(a, c)
+        e, ux, uy, uz, ax, ay, az, pp = point_kinematics(s, c, z[i], k, k_max, a, q, w, depth,
+                                                         deep, mode, r, ch, sh, bits)
         eta[i] = e
-        ze, dz = _wave_zone_height(z[i], e, depth, deep, mode)
-        _exp_kz(k, k_max, ze, ch, bits)
-        _depth_functions(k, q, deep, dz, ch, sh)
-        ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, ch if deep else sh, w)
         vel[i, 0] = ux
         vel[i, 1] = uy
         vel[i, 2] = uz

@@ -164,12 +164,13 @@ def immerse_point(i: int, centre: Any, frame: Any, eta: Any, gx: Any, gy: Any, r
 
 @njit(cache=True, nogil=True)
 def _table_row(zt: float, knots: Any, cubics: Any, out: Any, slope: Any) -> None:
-    """The 8 coefficients at Z_rel = zt from the table's cubic pieces (dry row above), and
+    """The coefficients at Z_rel = zt from the table's cubic pieces (dry row above), and
     their slopes d/dZ_rel (zero outside the knots, as
-    :meth:`floatline.hydro2d.ImmersionTable.derivative`)."""
+    :meth:`floatline.hydro2d.ImmersionTable.derivative`): one per column of ``cubics``
+    (A22, A33, B22, B33 for a circle, which has no roll terms)."""
     n = knots.size
     if zt > knots[n - 1]:
-        for k in range(8):
+        for k in range(out.size):
             out[k] = 0.0
             slope[k] = 0.0
         return
@@ -187,7 +188,7 @@ def _table_row(zt: float, knots: Any, cubics: Any, out: Any, slope: Any) -> None
     t = (flat - knots[i]) / h
     dry = zt >= knots[n - 1]
     below = zt < knots[0]
-    for k in range(8):
+    for k in range(out.size):
         c0, c1, c2, c3 = cubics[i, 0, k], cubics[i, 1, k], cubics[i, 2, k], cubics[i, 3, k]
         out[k] = 0.0 if dry else c0 + t * (c1 + t * (c2 + t * c3))
         slope[k] = 0.0 if below else (c1 + t * (2.0 * c2 + t * 3.0 * c3)) / h
@@ -248,8 +249,8 @@ def loads_and_integrals(
                 d_local[e, a, b] = 0.0
             kz_columns[e, a, 0] = 0.0
             kz_columns[e, a, 1] = 0.0
-    coef = np.zeros(8)
-    dcoef = np.zeros(8)
+    coef = np.zeros(4)
+    dcoef = np.zeros(4)
     f4 = np.zeros(4)
     df4 = np.zeros(4)
     m4 = np.zeros((4, 4))
@@ -300,10 +301,10 @@ def loads_and_integrals(
         if use_table:
             zt = z_rel[s] / norm if norm > 0.0 else z_rel[s]
             _table_row(zt, knots, cubics, coef, dcoef)
-            a22, a33, b22, b33 = coef[0], coef[1], coef[4], coef[5]
+            a22, a33, b22, b33 = coef[0], coef[1], coef[2], coef[3]
             chain = 1.0 / norm if norm > 0.0 else 1.0
             da22, da33 = dcoef[0] * chain, dcoef[1] * chain
-            db22, db33 = dcoef[4] * chain, dcoef[5] * chain
+            db22, db33 = dcoef[2] * chain, dcoef[3] * chain
         else:
             a22, a33, b22, b33 = rho_cm_y * a_s, rho_cm_z * a_s, 0.0, 0.0
             da22, da33, db22, db33 = rho_cm_y * da_s, rho_cm_z * da_s, 0.0, 0.0

@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from floatline.fem.engine import NUMBA_AVAILABLE, kernel
+from floatline.hydro2d.solver import COEFFICIENT_NAMES
 from floatline.loads import ConstantAddedMass, FrankRadiation, HydroProperties
 from floatline.sections import Circle
 
@@ -35,6 +36,9 @@ def compiled_hook_enabled() -> bool:
 
 
 _NO_DRAG_TABLE = (np.zeros(0), np.zeros(0), np.zeros(0))
+#: the columns of the immersion table's coefficients that a circle needs (it has no roll
+#: terms), in the order the compiled call reads them
+_CIRCLE_COLUMNS = np.array([COEFFICIENT_NAMES.index(n) for n in ("a22", "a33", "b22", "b33")])
 
 
 @dataclass(frozen=True)
@@ -51,8 +55,8 @@ class CircleLinePlan:
         ∫ N[r(a), a] dx over each sub-element (the vector rule of the layout).
     mat_basis : (n_sub, d, d)
         Σ_g N_g[r(a), a] N_g[r(b), b] (the matrix rule of the layout, weights included).
-    knots, cubics : the Frank table's Z_rel knots and cubic pieces (n_z − 1, 4, 8), or
-        empty arrays with the simplified model.
+    knots, cubics : the Frank table's Z_rel knots and the cubic pieces of its columns A22,
+        A33, B22, B33 (n_z − 1, 4, 4), or empty arrays with the simplified model.
     """
 
     props: HydroProperties
@@ -104,10 +108,11 @@ class CircleLinePlan:
             if omega is None or np.size(omega) != 1 or not hasattr(table, "_cubics"):
                 return None
             knots = np.ascontiguousarray(getattr(table, "z_rel"), dtype=np.float64)  # noqa: B009
-            cubics = np.ascontiguousarray(np.asarray(table._cubics)[:, :, 0, :])
+            pieces = np.asarray(table._cubics)[:, :, 0, :]
+            cubics = np.ascontiguousarray(pieces[:, :, _CIRCLE_COLUMNS])
             use_table, rho_cm = True, (0.0, 0.0)
         elif isinstance(radiation, ConstantAddedMass):
-            knots, cubics = np.zeros(2), np.zeros((1, 4, 8))
+            knots, cubics = np.zeros(2), np.zeros((1, 4, _CIRCLE_COLUMNS.size))
             use_table = False
             rho_cm = (radiation.rho * radiation.cm_y, radiation.rho * radiation.cm_z)
         else:

@@ -760,11 +760,10 @@ class HydroCoupling:
                                      minlength=force.size)
             local = terms.local_matrices
             names = terms.names
-            if not tangent:  # the residual's matrices only
-                keep = [k for k, name in enumerate(names) if name in ("mass", "damping")]
-                local = local[keep]
-                names = tuple(names[k] for k in keep)
-            elif load_factor != 1.0:  # the load-dependent terms scale with the load factor
+            # the residual's matrices only without the tangent (views: no copy)
+            wanted = [k for k, name in enumerate(names)
+                      if tangent or name in ("mass", "damping")]
+            if tangent and load_factor != 1.0:  # the load-dependent terms scale with it
                 for k, name in enumerate(names):
                     if name in ("drag_tangent", "roll_stiffness"):
                         local[k] *= load_factor
@@ -774,7 +773,7 @@ class HydroCoupling:
                 k = names.index("drag_tangent")
                 local = local.copy()
                 local[k] = local[k] + memory_tangent
-            rotated = {name: FramedMatrices(local[k], framed) for k, name in enumerate(names)}
+            rotated = {names[k]: FramedMatrices(local[k], framed) for k in wanted}
             mats["mass"][es.kind] = rotated["mass"]
             # no potential damping (the simplified model): none, rather than zeros to be
             # assembled and multiplied

@@ -179,6 +179,8 @@ class FESystem:
         self._rotational_springs = bool(np.any(self._spring_k[:, 3:] != 0.0))
         self.tributary = structure.tributary_length()
         self._weight: FloatArray | None = None
+        #: the beams' weight per length q (n, 3) and l0²/12 (n,), contiguous: constant
+        self._gravity_line: tuple[FloatArray, FloatArray] | None = None
         self._gravity_c_sq: FloatArray | None = None
         self._rotate_nodes = None
 
@@ -473,7 +475,11 @@ class FESystem:
         out = self._weight.copy()
         if st.beams is not None and self.gravity.consistent_moments:
             b = st.beams
-            q = (b.section.mass_per_length)[:, None] * gvec  # (n, 3) N/m
+            if self._gravity_line is None:
+                self._gravity_line = (
+                    np.ascontiguousarray(b.section.mass_per_length[:, None] * gvec),  # N/m
+                    np.ascontiguousarray(b.length0**2 / 12.0))
+            q, l2_12 = self._gravity_line
             kin = (
                 state.beam
                 if state.beam is not None
@@ -483,14 +489,13 @@ class FESystem:
             if NUMBA_AVAILABLE:
                 add_gravity_moments = kernel("floatline.fem._fem_kernels", "add_gravity_moments")
 
-                add_gravity_moments(np.ascontiguousarray(i1), np.ascontiguousarray(q),
-                                    b.length0**2 / 12.0, b.dofs, out)
+                add_gravity_moments(np.ascontiguousarray(i1), q, l2_12, b.dofs, out)
                 return out
             mom = np.empty_like(q)  # i1 × q, written out (np.cross costs 60 µs here)
             mom[:, 0] = i1[:, 1] * q[:, 2] - i1[:, 2] * q[:, 1]
             mom[:, 1] = i1[:, 2] * q[:, 0] - i1[:, 0] * q[:, 2]
             mom[:, 2] = i1[:, 0] * q[:, 1] - i1[:, 1] * q[:, 0]
-            mom *= (b.length0**2 / 12.0)[:, None]
+            mom *= l2_12[:, None]
             out += scatter_vector(
                 self.n_dof, b.dofs[:, [3, 4, 5, 9, 10, 11]], np.concatenate([mom, -mom], axis=1)
             )

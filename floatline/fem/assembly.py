@@ -71,7 +71,7 @@ class Factorization:
         b = rhs[self.rows]
         if self.kind == "banded":
             lu, piv = cast(tuple[FloatArray, IntArray], self.data)
-            x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv)
+            x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv, overwrite_b=1)  # b: a copy
             if info != 0:
                 raise SingularMatrixError(f"dgbtrs failed with info = {info}")
         else:
@@ -165,7 +165,9 @@ class Assembler:
             def position(r: IntArray, c: IntArray) -> IntArray:
                 # an entry with a constrained row or column goes to the sink (sliced off)
                 i, j = self.iperm[r], self.iperm[c]
-                return np.where((i >= 0) & (j >= 0), (kl + ku + i - j) * n + j, self.size)
+                # LAPACK's band storage in column-major order: row kl + ku + i − j of
+                # column j, so that dgbtrf takes the array without a copy
+                return np.where((i >= 0) & (j >= 0), (kl + ku + i - j) + j * nrow, self.size)
 
             for name, dofs in self.groups.items():
                 k = dofs.shape[1]
@@ -267,13 +269,14 @@ class Assembler:
         return w
 
     def factorize(self, storage: FloatArray) -> Factorization:
-        """Factorise an assembled matrix; raises :class:`SingularMatrixError`."""
+        """Factorise an assembled matrix; raises :class:`SingularMatrixError`. The banded
+        storage is factorised in place (it holds the factors afterwards)."""
         n = self.n_rows
         if n == 0:  # everything held
             return Factorization("empty", None, 0, 0, self.rows, self.n_dof)
         if self.kind == "banded":
-            ab = storage.reshape(2 * self.kl + self.ku + 1, n)
-            lu, piv, info = lapack.dgbtrf(ab, self.kl, self.ku)
+            ab = storage.reshape(n, 2 * self.kl + self.ku + 1).T  # column-major (ldab, n)
+            lu, piv, info = lapack.dgbtrf(ab, self.kl, self.ku, overwrite_ab=1)
             if info != 0:
                 dof = int(self.rows[info - 1])
                 raise SingularMatrixError(

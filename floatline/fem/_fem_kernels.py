@@ -33,6 +33,14 @@ def scatter_add(pos: Any, w: Any, keep: Any, scale: float, out: Any) -> None:  #
 
 
 @njit(cache=True)
+def add_element_vectors(dofs: Any, values: Any, out: Any) -> None:  # pragma: no cover
+    """``out[dofs_e] += values_e`` for element vectors ``values`` (n, k)."""
+    for e in range(dofs.shape[0]):
+        for i in range(dofs.shape[1]):
+            out[dofs[e, i]] += values[e, i]
+
+
+@njit(cache=True)
 def add_scaled(y: Any, x: Any, scale: float) -> None:  # pragma: no cover - compiled
     """``y += scale * x`` on flat arrays (the parts of one group summed before a scatter)."""
     for i in range(y.size):

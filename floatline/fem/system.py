@@ -324,7 +324,11 @@ class FESystem:
         if st.beams is not None:
             kin, fb, kb = st.beams.internal_force(state.position, state.rotation, tangent=need_k)
             state.beam = kin
-            f_int += scatter_vector(n_dof, st.beams.dofs, fb)
+            if NUMBA_AVAILABLE:
+                kernel("floatline.fem._fem_kernels", "add_element_vectors")(
+                    st.beams.dofs, np.ascontiguousarray(fb), f_int)
+            else:
+                f_int += scatter_vector(n_dof, st.beams.dofs, fb)
             if need_k:
                 ev.stiffness.append(("beam", kb))
             if matrices:

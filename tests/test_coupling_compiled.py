@@ -164,8 +164,15 @@ def test_the_compiled_call_reuses_wave_sums_point_by_point() -> None:
     state = FESystem(structure).initial_state()
     state.beam = structure.beams.kinematics(state.position, state.rotation)
     kept.evaluate(state, 3.0)
-    first = plan.reuse.counts.copy()  # all summed
-    assert first[0] == 0 and first[2] == 0 and first[1] > 0 and first[3] > 0
+    first = plan.reuse.counts.copy()  # all summed: every surface point and wet point
+    n_surface = plan.reuse.surface_valid.size
+    assert first[0] == 0 and first[2] == 0
+    assert first[1] == n_surface and np.all(plan.reuse.surface_valid)
+    assert first[3] == np.sum(plan.reuse.kinematics_valid) > 0
+    kept.evaluate(state, 3.0)  # nothing moved: everything kept, nothing summed
+    again = plan.reuse.counts - first
+    assert again.tolist() == [n_surface, 0, first[3], 0]
+    first = plan.reuse.counts.copy()
     state.position[4, 1] += 10.0 * tol  # one node sideways: its elements' points move
     state.beam = structure.beams.kinematics(state.position, state.rotation)
     new, ref = kept.evaluate(state, 3.0), fresh.evaluate(state, 3.0)
@@ -264,3 +271,17 @@ def test_the_validity_check_reads_the_compiled_surface(monkeypatch) -> None:
                 warned.append(coupling.check_validity(state, 9.0, ValidityMonitor()))
     assert warned[0] and warned[0] == warned[1] == warned[2]
     assert N_EL_STEEP <= len(warned[0])
+
+
+def test_the_phases_are_carried_along_midpoint_layouts_only() -> None:
+    """The compiled call carries the wave phases from each element's start node to its
+    sub-element centres at ξ = (i + ½)/n: a layout of another kind (centres elsewhere,
+    sub-elements out of element order) is not given to it."""
+    from floatline.coupling.compiled import _centres_at_midpoints
+
+    element = np.array([0, 0, 1, 2, 2, 2])
+    xi = np.array([0.25, 0.75, 0.5, 1 / 6, 0.5, 5 / 6])
+    assert _centres_at_midpoints(element, xi, 3)
+    assert not _centres_at_midpoints(element, np.array([0.2, 0.75, 0.5, 1 / 6, 0.5, 5 / 6]), 3)
+    assert not _centres_at_midpoints(np.array([0, 1, 0, 2, 2, 2]), xi, 3)
+    assert not _centres_at_midpoints(element, xi, 2)  # an element index beyond the set

@@ -28,7 +28,7 @@ def test_the_size_classes_are_decades_of_the_tolerance() -> None:
 
 def test_the_record_closes_a_class_that_does_not_pay_and_probes_it() -> None:
     """Three tries first; after a failure the class stays open while enough of the last
-    ``lazy_window`` passed (break-even c_r / (1 + c_f) = 0.68); closed, it is taken every
+    ``window`` passed (break-even c_r / (1 + c_f) = 0.68); closed, it is taken every
     ``probe_every``-th chance, and one pass opens it again. Classes are kept apart."""
     rec = StepStart()
     for _ in range(3):
@@ -45,11 +45,11 @@ def test_the_record_closes_a_class_that_does_not_pay_and_probes_it() -> None:
     assert rec.lazy_open(1)
     rec.lazy_outcomes[1] = [True, False, True, False]
     assert not rec.lazy_open(1)
-    # the record keeps the last lazy_window outcomes of a class
-    for _ in range(3 * rec.lazy_window):
+    # the record keeps the last window outcomes of a class
+    for _ in range(3 * rec.window):
         rec.record_lazy(3, True)
     rec.record_lazy(3, False)
-    assert len(rec.lazy_outcomes[3]) == rec.lazy_window and not rec.lazy_outcomes[3][-1]
+    assert len(rec.lazy_outcomes[3]) == rec.window and not rec.lazy_outcomes[3][-1]
 
 
 @pytest.fixture(scope="module")

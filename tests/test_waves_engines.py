@@ -177,8 +177,9 @@ def _phases(seed: int, n: int = 257) -> tuple[np.ndarray, ...]:
     return k * np.cos(heading), k * np.sin(heading), rng.uniform(0.0, 2.0 * math.pi, n), k
 
 
-@pytest.mark.parametrize("step", [(1e-4, -3e-4), (0.012, 0.007), (-0.02, 0.004), (0.9, -2.3),
-                                  (40.0, 17.0)])
+@pytest.mark.parametrize("step", [(1e-4, -3e-4), (0.012, 0.007), (-0.02, 0.004),
+                                  (0.0175, 0.0074), (0.0255, -0.0014), (0.1, 0.04),
+                                  (0.9, -2.3), (40.0, 17.0)])
 def test_a_shifted_phase_is_the_phase_at_the_shifted_point(step) -> None:
     """sin θ and cos θ carried from (x, y) to (x + dx, y + dy) by the angle-addition
     formulas (Taylor series of the step's sin and cos below 1/16 rad, the reduced
@@ -191,6 +192,9 @@ def test_a_shifted_phase_is_the_phase_at_the_shifted_point(step) -> None:
     kx, ky, base, k = _phases(3)
     x, y = 11.3, -4.2
     dx, dy = step
+    # steps just below and just above the Taylor series' bound k_max (|dx| + |dy|) = 1/16
+    # (k_max = 2.48 rad/m here), and one of 0.35 rad, where the series (to p⁹) would be
+    # 1e-12 off: it must not be taken beyond its bound
     theta = base - kx * x - ky * y
     s_ref, c_ref = np.sin(theta), np.cos(theta)
     s, c, c_only = np.empty_like(k), np.empty_like(k), np.empty_like(k)

@@ -280,12 +280,13 @@ class StepStart:
     (NewtonOptions.lazy_tangent). One that ends the step saves ``1 - c_r + c_f``, one that
     does not costs ``c_r`` (the iterate is evaluated again with its tangent): it pays while
     more than ``c_r / (1 + c_f)`` of them end the step (0.68). The outcomes of the last
-    :attr:`lazy_window` are kept per size class of the correction before (:func:`lazy_class`,
+    :attr:`window` are kept per size class of the correction before (:func:`lazy_class`,
     :meth:`lazy_open`); a class whose last one failed and whose share is below that is taken
     only every :attr:`probe_every` chances, so that it comes back when the run changes. A
-    short record closes a class on a chance pair of failures: over 120 s (1200 steps) of
-    ``hose-200``, where 96 % of the lazy iterations end the step, a record of 4 left 418
-    chances untaken and the run factorised 1655 times; one of 20 left 183, and 1449.
+    longer record takes more of them: over 120 s (1200 steps) of ``hose-200``, where 96 % of
+    the lazy iterations end the step, one of 20 left 183 chances untaken instead of 418 and
+    factorised 1449 times instead of 1655, but the positions after 60 s were then 1.1 mm
+    from a run converged to 1e-11, against 0.52 mm with 4: the record stays short.
     """
 
     predictors: tuple[str, ...] = AUTO_PREDICTORS
@@ -294,7 +295,6 @@ class StepStart:
     factorisation_cost: float = 0.25
     failure_cost: float = 25.0
     window: int = 4
-    lazy_window: int = 20
     probe_every: int = 25
     recent: dict[Start, list[float]] = field(default_factory=dict)
     counts: dict[Start, int] = field(default_factory=dict)
@@ -322,7 +322,7 @@ class StepStart:
                    modified=modified)
 
     def __post_init__(self) -> None:
-        for name in ("window", "lazy_window", "probe_every"):
+        for name in ("window", "probe_every"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} = {getattr(self, name)!r}: expected >= 1")
         bad = [p for p in self.predictors if p not in PREDICTORS or p == "auto"]
@@ -347,7 +347,7 @@ class StepStart:
     def lazy_open(self, size: int) -> bool:
         """A lazy iteration may be taken now after a correction of size class ``size``
         (:func:`lazy_class`): in that class it has been tried fewer than three times, or
-        the last one ended the step, or enough of the last :attr:`lazy_window` did to pay, or
+        the last one ended the step, or enough of the last :attr:`window` did to pay, or
         this is the :attr:`probe_every`-th chance since the last one."""
         last = self.lazy_outcomes.setdefault(size, [])
         if len(last) < 3 or last[-1]:
@@ -362,7 +362,7 @@ class StepStart:
     def record_lazy(self, size: int, passed: bool) -> None:
         """A lazy iteration after a correction of class ``size`` ended the step or not."""
         last = self.lazy_outcomes.get(size, [])
-        self.lazy_outcomes[size] = [*last[max(0, len(last) - self.lazy_window + 1):], passed]
+        self.lazy_outcomes[size] = [*last[max(0, len(last) - self.window + 1):], passed]
 
     def choose(self, can_keep: bool) -> Start:
         """The next step's start."""

@@ -22,8 +22,9 @@ runs one after the other:
 At a time met for the first time, stages 2–4 run element by element
 (:func:`_fresh_waves`): the phases of the wave components are carried from the nodes to
 the sub-element centres and from those to the buoyancy centres by products of unit complex
-numbers, which costs less than reducing every phase afresh (on ``hose-200``, 400
-sub-elements and 200 components, the call's wave sums fell from about 680 to 570 µs).
+numbers, which costs less than reducing every phase afresh (on a state of ``hose-200``, 400
+sub-elements and 200 components: 625–634 µs for stages 2–4 against 670–714 µs point by
+point, two alternating runs).
 Within a time step the wave sums are then reused point by point: a point whose position has
 moved by at most ``tolerance`` (in each coordinate) since its value was computed at the
 same time keeps that value, the bound of :mod:`floatline.coupling.sea_cache` applied to
@@ -323,7 +324,7 @@ def _fresh_waves(
                     acc[i, 1] = r * ay + rdot * uy
                     acc[i, 2] = r * az + rdot * uz
                     pdyn[i] = r * pp
-            else:
+            else:  # the velocity and acceleration stay zero in the reuse buffer: unread
                 slot = start_slot if c == n_in else end_slot
                 node = end_nodes[slot]
                 shifted_cos(node_s[slot], node_c[slot], bc[i, 0] - position[node, 0],

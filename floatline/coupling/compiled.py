@@ -93,6 +93,8 @@ class CircleLinePlan:
             return None
         type_index, sub_mask, el_mask = es.groups[0]
         lay = es.layout
+        if not _centres_at_midpoints(lay.element, lay.xi, es.n_el):
+            return None  # the call carries the wave phases along such a layout only
         active_sub = np.ones(lay.n_sub, dtype=bool)
         active_el = np.ones(es.n_el, dtype=bool)
         if not isinstance(sub_mask, slice):  # some elements without hydrodynamics
@@ -213,6 +215,20 @@ class CircleLinePlan:
                "m4": m4, "b4": b4, "end_force": end_force, "table_z": table_z,
                "wave_velocity": wave_velocity, "surface_slope": slope}
         return s_local, stacked[0], stacked[2], stacked[1], kz_global, out
+
+
+def _centres_at_midpoints(element: IntArray, xi: FloatArray, n_el: int) -> bool:
+    """The sub-elements come element by element, each element cut into n equal parts with
+    the centres at ξ = (i + ½)/n: the layout along which the compiled call carries the
+    wave phases from the start node (:func:`floatline.coupling._fused_kernel._fresh_waves`)."""
+    element = np.asarray(element)
+    if element.size == 0 or np.any(np.diff(element) < 0) or element[0] < 0 \
+            or element[-1] >= n_el:
+        return element.size == 0
+    first = np.searchsorted(element, element, side="left")
+    count = np.bincount(element, minlength=n_el)[element]
+    return bool(np.allclose(xi, (np.arange(element.size) - first + 0.5) / count,
+                            rtol=0.0, atol=1e-14))
 
 
 class PointReuse:

@@ -285,3 +285,49 @@ def test_the_phases_are_carried_along_midpoint_layouts_only() -> None:
     assert not _centres_at_midpoints(element, np.array([0.2, 0.75, 0.5, 1 / 6, 0.5, 5 / 6]), 3)
     assert not _centres_at_midpoints(np.array([0, 1, 0, 2, 2, 2]), xi, 3)
     assert not _centres_at_midpoints(element, xi, 2)  # an element index beyond the set
+
+
+def test_a_wet_buoyancy_centre_above_the_surface_feels_no_wave(monkeypatch) -> None:
+    """A level pipe across a steep regular wave (H 1 m, T 2.5 s), a little before a crest
+    where the surface slopes by 0.19 and curves down, immersed by a 1 mm sliver below the
+    surface's tangent line: the slivers' buoyancy centres lie 0.1 m downslope, where the
+    curved surface is below them. As Sea.kinematics, no wave field acts there: zero wave
+    velocity at the sub-elements (both paths) and zero p_dyn at the element ends (the
+    compiled call's reuse buffer), the points checked above the surface independently."""
+    radius, sliver = 0.5, 1e-3
+    sea = Sea.regular(1.0, 2.5)
+    x0, t = -1.0, 0.0
+    eta = float(sea.elevation(np.array([x0]), np.array([0.0]), t)[0])
+    h = 1e-6
+    slope = float((sea.elevation(np.array([x0 + h]), np.array([0.0]), t)
+                   - sea.elevation(np.array([x0 - h]), np.array([0.0]), t))[0] / (2 * h))
+    assert eta > 0.3 and abs(slope) > 0.15
+    z = eta + math.sqrt(1.0 + slope * slope) * (radius - sliver)  # Z_rel = |t'| (R − 1 mm)
+    nodes = np.array([[x0, -2.0, z], [x0, 0.0, z], [x0, 2.0, z]])
+    structure = Structure.build(nodes, chain(3),
+                                BeamSection.from_stiffness(100.0, 1e8, 1e6, gj=1e5))
+    props = HydroProperties(Circle(2 * radius), ConstantAddedMass(1.0, 1.0), cd_y=1.0,
+                            cd_z=1.0)
+    types = np.zeros(2, dtype=int)
+    monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "0")
+    reference = HydroCoupling(structure, sea, [props], beam_section_type=types, beam_n_sub=2,
+                              reuse_kinematics=0.0)
+    monkeypatch.setenv("FLOATLINE_COMPILED_HOOK", "1")
+    compiled = HydroCoupling(structure, sea, [props], beam_section_type=types, beam_n_sub=2,
+                             reuse_kinematics=0.0)
+    state = FESystem(structure).initial_state()
+    state.beam = structure.beams.kinematics(state.position, state.rotation)
+    _compare(reference, compiled, state, (t,))
+    for coupling in (reference, compiled):
+        hydro = coupling.last["beam"]
+        assert np.all(hydro.area > 0.0) and np.all(hydro.area < 1e-4)  # slivers, all wet
+        assert np.all(hydro.wave_velocity == 0.0)
+    compiled.evaluate(state, t + 0.5)  # a new time: the element-by-element path...
+    compiled.evaluate(state, t)  # ...back at t, summed there again
+    reuse = compiled._plans["beam"].reuse
+    n_sub = 4
+    ends = np.arange(n_sub, reuse.kinematics_valid.size)
+    assert np.all(reuse.kinematics_valid[ends])  # wet element ends
+    p = reuse.kinematics_points[ends]
+    assert np.all(p[:, 2] > sea.elevation(p[:, 0], p[:, 1], t))  # above the surface
+    assert np.all(reuse.kinematics_values[ends, 6] == 0.0)  # no dynamic pressure there

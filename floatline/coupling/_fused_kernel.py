@@ -51,7 +51,6 @@ from floatline.coupling._circle_kernels import (
 )
 from floatline.kernel_cache import refresh_kernel_caches
 from floatline.waves._wave_numba import (
-    _dot,
     _sincos,
     elevation_slope,
     kinematics,
@@ -59,6 +58,7 @@ from floatline.waves._wave_numba import (
     point_pressure,
     shifted_cos,
     shifted_sincos,
+    surface_from_phase,
     turned,
 )
 
@@ -185,6 +185,20 @@ def _wet_kinematics(points: Any, wet: Any, eta_centre: Any, t: float, tol: float
             pdyn[i] = 0.0
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _keep_surface(p: int, x: float, y: float, values: tuple[float, float, float],
+                  surf_xy: Any, surf_val: Any, surf_ok: Any, eta_at: Any, gx_at: Any,
+                  gy_at: Any) -> None:
+    """Surface point ``p`` at (x, y): its η, ∂η/∂X, ∂η/∂Y (``values``) handed out and kept
+    in the reuse buffer."""
+    surf_xy[p, 0] = x
+    surf_xy[p, 1] = y
+    surf_ok[p] = True
+    for q in range(3):
+        surf_val[p, q] = values[q]
+    eta_at[p], gx_at[p], gy_at[p] = values
+
+
 @njit(cache=True, nogil=True)
 def _fresh_waves(
     position: Any, centre: Any, conn: Any, element: Any, end_nodes: Any, surface_index: Any,
@@ -230,19 +244,8 @@ def _fresh_waves(
         x = position[end_nodes[j], 0]
         y = position[end_nodes[j], 1]
         _sincos(x, y, kx, ky, base, node_s[j], node_c[j])
-        p = n_sub + j
-        e = r * _dot(a, node_c[j])
-        sx = r * _dot(akx, node_s[j])
-        sy = r * _dot(aky, node_s[j])
-        surf_xy[p, 0] = x
-        surf_xy[p, 1] = y
-        surf_val[p, 0] = e
-        surf_val[p, 1] = sx
-        surf_val[p, 2] = sy
-        surf_ok[p] = True
-        eta_at[p] = e
-        gx_at[p] = sx
-        gy_at[p] = sy
+        _keep_surface(n_sub + j, x, y, surface_from_phase(node_s[j], node_c[j], a, akx, aky, r),
+                      surf_xy, surf_val, surf_ok, eta_at, gx_at, gy_at)
     stats[1] += n_sub + n_end
     most = 0  # the most sub-elements of an element
     run = 0
@@ -282,18 +285,9 @@ def _fresh_waves(
                 turned(node_s[start_slot], node_c[start_slot], ws, wc, cen_s[0], cen_c[0])
             else:
                 turned(cen_s[c - 1], cen_c[c - 1], w2s, w2c, cen_s[c], cen_c[c])
-            e = r * _dot(a, cen_c[c])
-            sx = r * _dot(akx, cen_s[c])
-            sy = r * _dot(aky, cen_s[c])
-            surf_xy[i, 0] = centre[i, 0]
-            surf_xy[i, 1] = centre[i, 1]
-            surf_val[i, 0] = e
-            surf_val[i, 1] = sx
-            surf_val[i, 2] = sy
-            surf_ok[i] = True
-            eta_at[i] = e
-            gx_at[i] = sx
-            gy_at[i] = sy
+            _keep_surface(i, centre[i, 0], centre[i, 1],
+                          surface_from_phase(cen_s[c], cen_c[c], a, akx, aky, r), surf_xy,
+                          surf_val, surf_ok, eta_at, gx_at, gy_at)
         # the immersion of the sub-elements and of the two ends, then their kinematics
         for c in range(n_in + 2):
             i = first + c if c < n_in else n_sub + el + (c - n_in) * n_el

@@ -102,6 +102,19 @@ def _cos(x: float, y: float, kx: Any, ky: Any, base: Any, c: Any) -> None:
         c[j] = cc * cq - ss * sq
 
 
+@njit(inline="always")
+def _step_sincos(p: float, small: bool) -> tuple[float, float]:
+    """sin p and cos p of a phase step: their Taylor series to p⁹ and p⁸ where ``small``
+    (|p| <= 1/16: the first terms left out are below 3e-19), else the reduced polynomials.
+    Inlined, so it takes the caller's floating-point flags."""
+    if small:
+        p2 = p * p
+        return (p + p * p2 * (_T3 + p2 * (_T5 + p2 * (_T7 + p2 * _T9))),
+                1.0 + p2 * (_T2 + p2 * (_T4 + p2 * (_T6 + p2 * _T8))))
+    ss, cc, cq, sq = _reduced(p)
+    return ss * cq + cc * sq, cc * cq - ss * sq
+
+
 @njit(fastmath=_POLY, cache=True, nogil=True)
 def shifted_sincos(s_ref: Any, c_ref: Any, dx: float, dy: float, kx: Any, ky: Any,
                    k_max: float, s: Any, c: Any) -> None:
@@ -110,24 +123,12 @@ def shifted_sincos(s_ref: Any, c_ref: Any, dx: float, dy: float, kx: Any, ky: An
     sin(θ + p) = sin θ cos p + cos θ sin p, cos(θ + p) = cos θ cos p − sin θ sin p.
 
     Where every |p_j| <= 1/16 (k_max (|dx| + |dy|) bounds them), sin p and cos p are their
-    Taylor series to p⁹ and p⁸ (the first terms left out are below 3e-19); otherwise the
-    reduced polynomials of :func:`_sincos`.
+    Taylor series (:func:`_step_sincos`); otherwise the reduced polynomials of
+    :func:`_sincos`.
     """
-    if k_max * (abs(dx) + abs(dy)) <= _SMALL_SHIFT:
-        for j in range(kx.size):
-            p = -(kx[j] * dx + ky[j] * dy)
-            p2 = p * p
-            sp = p + p * p2 * (_T3 + p2 * (_T5 + p2 * (_T7 + p2 * _T9)))
-            cp = 1.0 + p2 * (_T2 + p2 * (_T4 + p2 * (_T6 + p2 * _T8)))
-            sr = s_ref[j]
-            cr = c_ref[j]
-            s[j] = sr * cp + cr * sp
-            c[j] = cr * cp - sr * sp
-        return
+    small = k_max * (abs(dx) + abs(dy)) <= _SMALL_SHIFT
     for j in range(kx.size):
-        ss, cc, cq, sq = _reduced(-(kx[j] * dx + ky[j] * dy))
-        sp = ss * cq + cc * sq
-        cp = cc * cq - ss * sq
+        sp, cp = _step_sincos(-(kx[j] * dx + ky[j] * dy), small)
         sr = s_ref[j]
         cr = c_ref[j]
         s[j] = sr * cp + cr * sp
@@ -138,17 +139,10 @@ def shifted_sincos(s_ref: Any, c_ref: Any, dx: float, dy: float, kx: Any, ky: An
 def shifted_cos(s_ref: Any, c_ref: Any, dx: float, dy: float, kx: Any, ky: Any,
                 k_max: float, c: Any) -> None:
     """c_j = cos θ_j at (x + dx, y + dy) alone, as :func:`shifted_sincos`."""
-    if k_max * (abs(dx) + abs(dy)) <= _SMALL_SHIFT:
-        for j in range(kx.size):
-            p = -(kx[j] * dx + ky[j] * dy)
-            p2 = p * p
-            sp = p + p * p2 * (_T3 + p2 * (_T5 + p2 * (_T7 + p2 * _T9)))
-            cp = 1.0 + p2 * (_T2 + p2 * (_T4 + p2 * (_T6 + p2 * _T8)))
-            c[j] = c_ref[j] * cp - s_ref[j] * sp
-        return
+    small = k_max * (abs(dx) + abs(dy)) <= _SMALL_SHIFT
     for j in range(kx.size):
-        ss, cc, cq, sq = _reduced(-(kx[j] * dx + ky[j] * dy))
-        c[j] = c_ref[j] * (cc * cq - ss * sq) - s_ref[j] * (ss * cq + cc * sq)
+        sp, cp = _step_sincos(-(kx[j] * dx + ky[j] * dy), small)
+        c[j] = c_ref[j] * cp - s_ref[j] * sp
 
 
 @njit(fastmath=_POLY, cache=True, nogil=True)
@@ -354,6 +348,14 @@ def elevation(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, r: float, eta
 
 
 @njit(cache=True, nogil=True)
+def surface_from_phase(s: Any, c: Any, a: Any, akx: Any, aky: Any,
+                       r: float) -> tuple[float, float, float]:
+    """η = r Σ_j a_j cos θ_j and its slopes ∂η/∂X = r Σ_j a_j k_x,j sin θ_j, ∂η/∂Y alike,
+    from s_j, c_j = sin θ_j, cos θ_j at a point."""
+    return r * _dot(a, c), r * _dot(akx, s), r * _dot(aky, s)
+
+
+@njit(cache=True, nogil=True)
 def elevation_slope(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, akx: Any, aky: Any,
                     r: float, eta: Any, gx: Any, gy: Any) -> None:
     """η_i = r Σ_j a_j cos θ_ij and its slope ∂η/∂X = r Σ_j a_j k_x,j sin θ_ij (and the same
@@ -362,6 +364,4 @@ def elevation_slope(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, akx: An
     c = np.empty(a.size)
     for i in range(x.size):
         _sincos(x[i], y[i], kx, ky, base, s, c)
-        eta[i] = r * _dot(a, c)
-        gx[i] = r * _dot(akx, s)
-        gy[i] = r * _dot(aky, s)
+        eta[i], gx[i], gy[i] = surface_from_phase(s, c, a, akx, aky, r)

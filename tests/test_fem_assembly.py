@@ -16,6 +16,7 @@ from floatline.fem import (
 )
 from floatline.fem.assembly import matvec
 from floatline.fem.engine import NUMBA_AVAILABLE
+from floatline.fem.shape_functions import FramedMatrices
 
 
 def _ring_groups(n_node: int):
@@ -106,6 +107,17 @@ def test_compiled_kernels_equal_the_numpy_reference():
     assert np.allclose(ka, kb, rtol=0, atol=1e-12 * np.abs(kb).max())
     assert np.allclose(kin_a.frame, kin_b.frame, atol=1e-13)
     assert np.allclose(kin_a.local_rotation, kin_b.local_rotation, atol=1e-12)
+    # the tangent handed out in element axes: read as an array it is the global one, and
+    # its local matrices are L K L^T with L = blockdiag(T, T, T, T) of the element frames
+    _, fc, kc = st.beams.internal_force(pos, rot, engine="numba", framed=True)
+    assert isinstance(kc, FramedMatrices) and np.array_equal(kc.frame, kin_a.frame)
+    assert np.allclose(np.asarray(kc), kb, rtol=0, atol=1e-12 * np.abs(kb).max())
+    lam = np.zeros((n, 12, 12))
+    for k in range(4):
+        lam[:, 3 * k:3 * k + 3, 3 * k:3 * k + 3] = kin_b.frame
+    assert np.allclose(kc.local, lam @ kb @ lam.transpose(0, 2, 1), rtol=0,
+                       atol=1e-12 * np.abs(kb).max())
+    assert np.array_equal(fc, fa)
     bars = BarElements(chain(n + 1), 1e4, 1.0, 0.45, no_compression=True)
     ra = bars.internal_force(pos, engine="numba")
     rb = bars.internal_force(pos, engine="numpy")

@@ -256,3 +256,43 @@ def test_point_pressure_is_the_pressure_of_the_kinematics() -> None:
                 assert alone[0] == full[0]
                 size = np.sum(np.abs(w[2]) * np.exp(k * max(z, 0.0)) * (1.0 + q))
                 assert abs(alone[1] - full[7]) <= 1e-15 * size
+
+
+def test_near_surface_sums_in_one_pass_equal_the_sums_in_extended_precision() -> None:
+    """Deep water near the surface (every |k_j Z_e| <= ln 2 / 2): the one-pass sums, with
+    e^{k_j Z_e} by its series in the loop, against the same sums from np.exp in extended
+    precision, within 1e-15 of the sum of the terms' sizes (rounding of ~20 operations a
+    term and of the summation order); and point_kinematics, which takes them there, equal
+    to the three-pass path (depth functions stored, then summed) to the same bound."""
+    from floatline.waves import _wave_numba as wn
+
+    kx, ky, base, k = _phases(7, 200)
+    rng = np.random.default_rng(8)
+    a = rng.uniform(0.0, 0.2, k.size)
+    w = rng.normal(size=(7, k.size))
+    s, c = np.sin(base), np.cos(base)
+    k_max = float(k.max())
+    kl = k.astype(np.longdouble)
+    for ze in (-0.99 * wn._HALF_LN2 / k_max, -0.05, -1e-3, 0.0):
+        got = wn._near_surface_sums(c, s, k, ze, w)
+        e = np.exp(kl * ze)
+        cl, sl, wl = c.astype(np.longdouble), s.astype(np.longdouble), w.astype(np.longdouble)
+        # u_x, u_y, u_z, a_x, a_y, a_z, p_dyn: c e (rows 0, 1, 6, 2) and s e (3, 4, 5)
+        exact = [np.sum(cl * e * wl[0]), np.sum(cl * e * wl[1]), np.sum(sl * e * wl[5]),
+                 np.sum(sl * e * wl[3]), np.sum(sl * e * wl[4]), np.sum(cl * e * wl[6]),
+                 np.sum(cl * e * wl[2])]
+        size = float(np.sum(np.abs(w).max(axis=0) * np.exp(k * ze)))
+        for g, x in zip(got, exact, strict=True):
+            assert abs(g - float(x)) <= 1e-15 * size
+        assert abs(wn._near_surface_pressure(c, k, ze, w[2]) - float(exact[6])) <= 1e-15 * size
+        # the general path of point_kinematics (stored depth functions) at the same Z_e:
+        # forced by a k_max that rules the one-pass sums out (the series and the reduced
+        # exp are the same doubles there: test_exp_without_range_reduction...)
+        z = ze + 0.7 * float(np.dot(a, c))  # Wheeler: Z_e = Z - η (deep water)
+        scratch = (np.empty(k.size), np.empty(k.size), np.empty(k.size, dtype=np.int64))
+        one = wn.point_kinematics(s, c, z, k, k_max, a, np.zeros(k.size), w, 0.0, True, 0,
+                                  0.7, *scratch)
+        three = wn.point_kinematics(s, c, z, k, 1e300, a, np.zeros(k.size), w, 0.0, True,
+                                    0, 0.7, *scratch)
+        assert one[0] == three[0]
+        assert max(abs(x - y) for x, y in zip(one[1:], three[1:], strict=True)) <= 1e-15 * size

@@ -210,7 +210,8 @@ def loads_and_integrals(
     # per sub-element
     sub_frame: Any, turn: Any, element: Any, xi: Any, sub_velocity: Any, z_rel: Any, up: Any,
     area: Any, wetted: Any, y_b: Any, z_b: Any, darea: Any, wave_velocity: Any,
-    wave_acceleration: Any, current: Any, vec_basis: Any, mat_basis: Any, dof_row: Any,
+    wave_acceleration: Any, current: Any, vec_basis: Any, mat_basis: Any, rule: Any,
+    dof_row: Any,
     # per element (ends a then b for the end pressures; the structure's acceleration and
     # velocity in element axes, local DOF order)
     frame_el: Any, end_area: Any, end_pressure: Any, acc_local: Any, vel_local: Any,
@@ -412,12 +413,13 @@ def loads_and_integrals(
         # tangent on the secant's nodal Z ((1 − ξ, ξ) times d/dZ_rel)
         lin0 = 1.0 - xi[s]
         lin1 = xi[s]
+        ir = rule[s]  # the sub-element's integration rule (vec_basis, mat_basis)
         for a in range(d):
             ra = dof_row[a]
             if ra < 0:
                 continue
-            s_local[e, a] += vec_basis[s, a] * f4[ra]
-            col = -vec_basis[s, a] * df4[ra]
+            s_local[e, a] += vec_basis[ir, a] * f4[ra]
+            col = -vec_basis[ir, a] * df4[ra]
             kz_columns[e, a, 0] += col * lin0
             kz_columns[e, a, 1] += col * lin1
         # a circle has no roll terms: added mass and damping live on the (v, w) rows only
@@ -434,7 +436,7 @@ def loads_and_integrals(
                 rb = dof_row[b]
                 if rb < 1 or rb > 2:
                     continue
-                p = mat_basis[s, a, b]
+                p = mat_basis[ir, a, b]
                 m_local[e, a, b] += m4[ra, rb] * p
                 c_local[e, a, b] += b4[ra, rb] * p
                 if rb == 1:
@@ -451,7 +453,7 @@ def loads_and_integrals(
             ra = dof_row[a]
             if ra < 0 or ra > 2:
                 continue
-            va = vec_basis[s, a]
+            va = vec_basis[ir, a]
             for q in range(3):
                 tq = t4[ra, q] * va
                 d_local[e, a, q] += tq * lin0

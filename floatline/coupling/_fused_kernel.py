@@ -384,7 +384,7 @@ def circle_line_terms(
     position: Any, velocity: Any, acceleration: Any, frame: Any, twist: Any, level: bool,
     # the layout
     conn: Any, element: Any, xi: Any, end_nodes: Any, surface_index: Any,
-    vec_basis: Any, mat_basis: Any, dof_row: Any,
+    vec_basis: Any, mat_basis: Any, rule: Any, dof_row: Any,
     # the sea: wave sums, ramp, reuse tolerance and the current's table
     t: float, tol: float, kx: Any, ky: Any, base: Any, k: Any, a: Any, akx: Any, aky: Any,
     q: Any, w: Any, depth: float, deep: bool, mode: int, r: float, rdot: float,
@@ -515,7 +515,7 @@ def circle_line_terms(
     loads_and_integrals(
         sub_frame, turn, element, xi, sub_velocity, z_rel[:n_sub], up[:n_sub], area[:n_sub],
         wetted[:n_sub], y_b[:n_sub], z_b[:n_sub], darea[:n_sub], vel[:n_sub], acc[:n_sub],
-        current, vec_basis, mat_basis, dof_row, frame, end_area, pressure, acc_local,
+        current, vec_basis, mat_basis, rule, dof_row, frame, end_area, pressure, acc_local,
         vel_local, rho, g,
         section_area, breadth, height, cd_x, cd_y, cd_z, drag_s, drag_cy, drag_cz, use_table,
         knots, cubics, rho_cm_y,

@@ -51,10 +51,12 @@ class CircleLinePlan:
         The set's single section type (a circle).
     dof_row : (d,) int
         Row (u, v, w, θx = 0..3) of the displacement functions that moves each local DOF.
-    vec_basis : (n_sub, d)
-        ∫ N[r(a), a] dx over each sub-element (the vector rule of the layout).
-    mat_basis : (n_sub, d, d)
+    vec_basis : (n_rule, d)
+        ∫ N[r(a), a] dx over a sub-element (the vector rule of the layout).
+    mat_basis : (n_rule, d, d)
         Σ_g N_g[r(a), a] N_g[r(b), b] (the matrix rule of the layout, weights included).
+    rule : (n_sub,) int
+        The rules of each sub-element: the distinct rules are kept once.
     knots, cubics : the Frank table's Z_rel knots and the cubic pieces of its columns A22,
         A33, B22, B33 (n_z − 1, 4, 4), or empty arrays with the simplified model.
     """
@@ -63,6 +65,7 @@ class CircleLinePlan:
     dof_row: IntArray
     vec_basis: FloatArray
     mat_basis: FloatArray
+    rule: IntArray
     use_table: bool
     knots: FloatArray
     cubics: FloatArray
@@ -132,10 +135,20 @@ class CircleLinePlan:
         ms = lay.matrix_shape[:, :, rows, cols]  # (n_sub, n_points, d)
         ms = np.where(dof_row >= 0, ms, 0.0)
         mat_basis = np.einsum("sga,sgb->sab", ms, ms)
+        # sub-elements of equal length at the same place in equal elements share their
+        # rules: each distinct rule kept once (the rules of hose-200's 400 sub-elements are
+        # 4, and the compiled call then reads 5 KB of them instead of 460 KB)
+        n_sub_, d_ = vec_basis.shape
+        rules, rule = np.unique(np.concatenate([vec_basis, mat_basis.reshape(n_sub_, -1)], 1),
+                                axis=0, return_inverse=True)
+        vec_basis = rules[:, :d_]
+        mat_basis = rules[:, d_:].reshape(-1, d_, d_)
         end_nodes, end_index = np.unique(np.asarray(es.connectivity).T.ravel(),
                                          return_inverse=True)
         return cls(props, dof_row, np.ascontiguousarray(vec_basis),
-                   np.ascontiguousarray(mat_basis), use_table, knots, cubics, rho_cm,
+                   np.ascontiguousarray(mat_basis),
+                   np.ascontiguousarray(rule.reshape(-1), dtype=np.int64), use_table, knots,
+                   cubics, rho_cm,
                    active_sub, active_el, end_nodes.astype(np.int64),
                    np.concatenate([np.arange(lay.n_sub), lay.n_sub + end_index]),
                    PointReuse(lay.n_sub + end_nodes.size, lay.n_sub + 2 * es.n_el))
@@ -191,7 +204,8 @@ class CircleLinePlan:
             state.position, state.velocity, state.inertia_acceleration, frame,
             np.ascontiguousarray(tw),
             twist is not None, es.connectivity, lay.element, lay.xi, self.end_nodes,
-            self.surface_index, self.vec_basis, self.mat_basis, self.dof_row, float(t),
+            self.surface_index, self.vec_basis, self.mat_basis, self.rule, self.dof_row,
+            float(t),
             tolerance, sums.kx, sums.ky, sums.base, sums.k, sums.a, sums.akx, sums.aky,
             sums.q, sums.weights, sums.depth, sums.deep, sums.mode, sums.ramp,
             sums.ramp_rate, sums.current_levels, sums.current_speed,

@@ -203,6 +203,7 @@ def beam_kernel(
     l0: Any,
     kl: Any,
     tangent: bool,
+    local_axes: bool,
     frame: Any,
     length: Any,
     theta: Any,
@@ -213,7 +214,11 @@ def beam_kernel(
     """Fill frame (n,3,3), length (n,), theta (n,2,3), fl (n,7), fg (n,12), kout (n,12,12).
 
     ``pos`` (n_node, 3) and ``rot`` (n_node, 3, 3) are the nodal arrays, ``conn`` the
-    (n, 2) connectivity.
+    (n, 2) connectivity. The tangent is formed in element axes, where the operators of the
+    co-rotated formulation (B_a, G, P) are sparse and need no turning, and is then turned
+    to global axes, E K E^T block by block; with ``local_axes`` it is handed out in element
+    axes (the frames ``frame``: global = L^T K L), for an assembly that turns it together
+    with the other matrices of the element's frame.
     """
     n = conn.shape[0]
     q1m = np.empty((3, 3))
@@ -222,8 +227,9 @@ def beam_kernel(
     rb = np.empty((3, 3))
     gt = np.zeros((3, 12))
     p = np.zeros((6, 12))
-    pe = np.zeros((6, 12))
-    ba = np.zeros((7, 12))
+    bx = np.zeros((7, 12))
+    w3 = np.empty((3, 3))
+    u3 = np.empty((3, 12))
     ti = np.empty((2, 3, 3))
     kh = np.empty((3, 3))
     bl = np.zeros((7, 7))
@@ -246,7 +252,6 @@ def beam_kernel(
     ql = np.empty(3)
     q1l = np.empty(3)
     q2l = np.empty(3)
-    j1 = np.empty((3, 12))
     j2 = np.empty((3, 12))
     jq = np.empty((3, 12))
     for e in range(n):
@@ -328,22 +333,15 @@ def beam_kernel(
                 p[a + 3, c] = -gt[a, c]
             p[a, 3 + a] += 1.0
             p[a + 3, 9 + a] += 1.0
-        # pe = P E^T (global columns)
-        for a in range(6):
-            for k in range(4):
-                for i in range(3):
-                    s = 0.0
-                    for j in range(3):
-                        s += p[a, 3 * k + j] * rr[i, j]
-                    pe[a, 3 * k + i] = s
+        # B_a in element axes (bx): row 0 the extension's, -e1 at the first node and e1
+        # at the second; rows 1-6 P
         for c in range(12):
-            ba[0, c] = 0.0
-        for i in range(3):
-            ba[0, i] = -r1[i]
-            ba[0, 6 + i] = r1[i]
+            bx[0, c] = 0.0
+        bx[0, 0] = -1.0
+        bx[0, 6] = 1.0
         for a in range(6):
             for c in range(12):
-                ba[1 + a, c] = pe[a, c]
+                bx[1 + a, c] = p[a, c]
         # local forces
         pl[0] = ln - l0[e]
         for i in range(3):
@@ -365,11 +363,16 @@ def beam_kernel(
         fa[0] = fl[e, 0]
         for i in range(6):
             fa[1 + i] = mb[i]
+        # f = E B^T f_a: in element axes, then each 3-block turned to global axes
         for c in range(12):
             s = 0.0
             for a in range(7):
-                s += ba[a, c] * fa[a]
-            fg[e, c] = s
+                s += bx[a, c] * fa[a]
+            nvec[c] = s
+        for k in range(4):
+            for i in range(3):
+                fg[e, 3 * k + i] = (rr[i, 0] * nvec[3 * k] + rr[i, 1] * nvec[3 * k + 1]
+                                    + rr[i, 2] * nvec[3 * k + 2])
         if not tangent:
             continue
         # K_a = B_l^T K_l B_l + K_h
@@ -379,16 +382,19 @@ def beam_kernel(
             for j in range(3):
                 bl[1 + i, 1 + j] = ti[0, i, j]
                 bl[4 + i, 4 + j] = ti[1, i, j]
+        # B_l is block-diagonal (1, T_s^-1 of each node): only its blocks are summed
         for a in range(7):
             for b in range(7):
+                lo = 0 if b == 0 else (1 if b < 4 else 4)
                 s = 0.0
-                for c in range(7):
+                for c in range(lo, lo + (1 if b == 0 else 3)):
                     s += kl[e, a, c] * bl[c, b]
                 tmp7[a, b] = s
         for a in range(7):
+            lo = 0 if a == 0 else (1 if a < 4 else 4)
             for b in range(7):
                 s = 0.0
-                for c in range(7):
+                for c in range(lo, lo + (1 if a == 0 else 3)):
                     s += bl[c, a] * tmp7[c, b]
                 ka[a, b] = s
         for node in range(2):
@@ -402,53 +408,56 @@ def beam_kernel(
                     for k in range(3):
                         s += kh[i, k] * ti[node, k, j]
                     ka[off + i, off + j] += s
-        # K = B_a^T K_a B_a
+        # the tangent in element axes, E^T K E: first B^T K_a B
+        # with B_a = [b0; P] and P = [I_3 at node 1's rotations; I_3 at node 2's]
+        # - [G^T; G^T]: K_a B_a from the sums of K_a's columns of the two nodes' rotations
         for a in range(7):
+            s0 = ka[a, 0]
+            sg0 = ka[a, 1] + ka[a, 4]
+            sg1 = ka[a, 2] + ka[a, 5]
+            sg2 = ka[a, 3] + ka[a, 6]
             for c in range(12):
-                s = 0.0
-                for b in range(7):
-                    s += ka[a, b] * ba[b, c]
-                tmp712[a, c] = s
-        for r in range(12):
-            for c in range(12):
-                s = 0.0
-                for a in range(7):
-                    s += ba[a, r] * tmp712[a, c]
-                kout[e, r, c] = s
-        # D N
-        nl = fl[e, 0] / ln
+                tmp712[a, c] = -(sg0 * gt[0, c] + sg1 * gt[1, c] + sg2 * gt[2, c])
+            tmp712[a, 0] -= s0
+            tmp712[a, 6] += s0
+            for i in range(3):
+                tmp712[a, 3 + i] += ka[a, 1 + i]
+                tmp712[a, 9 + i] += ka[a, 4 + i]
+        # then B_a^T (K_a B_a), from the sums of the two nodes' rotation rows
         for i in range(3):
-            for j in range(3):
-                d = -r1[i] * r1[j] * nl
-                if i == j:
-                    d += nl
-                kout[e, i, j] += d
-                kout[e, 6 + i, 6 + j] += d
-                kout[e, i, 6 + j] -= d
-                kout[e, 6 + i, j] -= d
-        # - E Q G^T E^T with n = P^T mbar (local)
+            for c in range(12):
+                u3[i, c] = tmp712[1 + i, c] + tmp712[4 + i, c]
+        for r in range(12):
+            g0, g1, g2 = gt[0, r], gt[1, r], gt[2, r]
+            for c in range(12):
+                kloc[r, c] = -(g0 * u3[0, c] + g1 * u3[1, c] + g2 * u3[2, c])
+        for c in range(12):
+            kloc[0, c] -= tmp712[0, c]
+            kloc[6, c] += tmp712[0, c]
+            for i in range(3):
+                kloc[3 + i, c] += tmp712[1 + i, c]
+                kloc[9 + i, c] += tmp712[4 + i, c]
+        # D N: N/l (I - e1 e1^T) on the translations of both nodes
+        nl = fl[e, 0] / ln
+        for i in range(1, 3):
+            kloc[i, i] += nl
+            kloc[6 + i, 6 + i] += nl
+            kloc[i, 6 + i] -= nl
+            kloc[6 + i, i] -= nl
+        # - Q G^T with n = P^T mbar
         for c in range(12):
             s = 0.0
             for a in range(6):
                 s += p[a, c] * mb[a]
             nvec[c] = s
-        # gte = G^T E^T (global columns), reuse j1 as storage
-        for a in range(3):
-            for k in range(4):
-                for i in range(3):
-                    s = 0.0
-                    for j in range(3):
-                        s += gt[a, 3 * k + j] * rr[i, j]
-                    j1[a, 3 * k + i] = s
-        # local rows: (skew(n_k) gte)[a, :]
         for k in range(4):
             n0, n1, n2 = nvec[3 * k], nvec[3 * k + 1], nvec[3 * k + 2]
             for c in range(12):
-                g0, g1, g2 = j1[0, c], j1[1, c], j1[2, c]
+                g0, g1, g2 = gt[0, c], gt[1, c], gt[2, c]
                 cm[3 * k + 0, c] = -n2 * g1 + n1 * g2
                 cm[3 * k + 1, c] = n2 * g0 - n0 * g2
                 cm[3 * k + 2, c] = -n1 * g0 + n0 * g1
-        # + E G a r^T  and  - E (eta variation): both have local rows; build in kloc
+        # + G a r^T and - (eta variation)
         ms0 = mb[0] + mb[3]
         ms1 = mb[1] + mb[4]
         ms2 = mb[2] + mb[5]
@@ -456,17 +465,16 @@ def beam_kernel(
         a2 = ms2 / ln
         for r in range(12):
             ga[r] = gt[1, r] * a1 + gt[2, r] * a2
-        # eta variation: d(q_i)_loc = -skew(q_i,loc) P_i E^T; node 1 into jq, node 2 into j2
+        # eta variation: d(q_i)_loc = -skew(q_i,loc) P_i; node 1 into jq, node 2 into j2
         for c in range(12):
-            p0, p1, p2 = pe[0, c], pe[1, c], pe[2, c]
+            p0, p1, p2 = p[0, c], p[1, c], p[2, c]
             jq[0, c] = q1l[2] * p1 - q1l[1] * p2
             jq[1, c] = -q1l[2] * p0 + q1l[0] * p2
             jq[2, c] = q1l[1] * p0 - q1l[0] * p1
-            p0, p1, p2 = pe[3, c], pe[4, c], pe[5, c]
+            p0, p1, p2 = p[3, c], p[4, c], p[5, c]
             j2[0, c] = q2l[2] * p1 - q2l[1] * p2
             j2[1, c] = -q2l[2] * p0 + q2l[0] * p2
             j2[2, c] = q2l[1] * p0 - q2l[0] * p1
-        # jq holds j1 (node 1); j2 holds node 2; now form the combined ratios
         qy = ql[1]
         qy2 = qy * qy
         for c in range(12):
@@ -480,21 +488,33 @@ def beam_kernel(
             d21 = (j20 * qy - q2l[0] * jm1) / qy2
             d22 = (j21 * qy - q2l[1] * jm1) / qy2
             for r in range(12):
-                kloc[r, c] = -cm[r, c] + ga[r] * ba[0, c]
+                kloc[r, c] += -cm[r, c] + ga[r] * bx[0, c]
             kloc[2, c] -= ms0 * d_eta / ln
             kloc[3, c] -= ms0 * d12 / 2.0
             kloc[4, c] += ms0 * d11 / 2.0
             kloc[8, c] += ms0 * d_eta / ln
             kloc[9, c] -= ms0 * d22 / 2.0
             kloc[10, c] += ms0 * d21 / 2.0
-        # rows to global: K[3k+i, c] += sum_a rr[i, a] kloc[3k+a, c]
-        for k in range(4):
-            for i in range(3):
+        if local_axes:
+            for r in range(12):
                 for c in range(12):
-                    s = 0.0
-                    for a in range(3):
-                        s += rr[i, a] * kloc[3 * k + a, c]
-                    kout[e, 3 * k + i, c] += s
+                    kout[e, r, c] = kloc[r, c]
+            continue
+        # to global axes, block by block: E K_loc E^T
+        for bi in range(4):
+            for bj in range(4):
+                for i in range(3):
+                    for b in range(3):
+                        s = 0.0
+                        for a in range(3):
+                            s += rr[i, a] * kloc[3 * bi + a, 3 * bj + b]
+                        w3[i, b] = s
+                for i in range(3):
+                    for j in range(3):
+                        s = 0.0
+                        for b in range(3):
+                            s += w3[i, b] * rr[j, b]
+                        kout[e, 3 * bi + i, 3 * bj + j] = s
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")

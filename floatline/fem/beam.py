@@ -29,7 +29,7 @@ from floatline.fem.engine import NUMBA_AVAILABLE as ENGINE_NUMBA
 from floatline.fem.engine import kernel
 from floatline.fem.properties import BeamSection
 from floatline.fem.rotations import inverse_tangent_operator, log_so3, moment_correction, skew
-from floatline.fem.shape_functions import hermite, hermite_dx, n_u
+from floatline.fem.shape_functions import ElementArray, FramedMatrices, hermite, hermite_dx, n_u
 
 FloatArray = NDArray[np.float64]
 
@@ -242,7 +242,8 @@ class BeamElements:
         rotation: FloatArray,
         tangent: bool = True,
         engine: str | None = None,
-    ) -> tuple[BeamKinematics, FloatArray, FloatArray | None]:
+        framed: bool = False,
+    ) -> tuple[BeamKinematics, FloatArray, ElementArray | None]:
         """Internal force vectors (n_el, 12) and tangent stiffness (n_el, 12, 12), global.
 
         The force is the force the element exerts on its nodes, reversed (the resisting
@@ -250,17 +251,21 @@ class BeamElements:
 
         ``engine`` is ``'numpy'`` (the reference), ``'numba'`` (the compiled kernel of
         :mod:`floatline.fem._beam_kernel`, same results) or None for :attr:`engine`.
+        ``framed``: the compiled kernel's tangent is handed out in element axes with the
+        element frames (:class:`~floatline.fem.shape_functions.FramedMatrices`, read as an
+        array it is the global tangent), for an assembly that turns it with the other
+        matrices in those axes; the numpy path's stays global.
         """
         eng = self.engine if engine is None else engine
         if eng == "numba":
-            return self._internal_force_numba(position, rotation, tangent)
+            return self._internal_force_numba(position, rotation, tangent, framed)
         if eng != "numpy":
             raise ValueError(f"engine = {eng!r}: expected 'numpy' or 'numba'")
         return self._internal_force_numpy(position, rotation, tangent)
 
     def _internal_force_numba(
-        self, position: FloatArray, rotation: FloatArray, tangent: bool
-    ) -> tuple[BeamKinematics, FloatArray, FloatArray | None]:
+        self, position: FloatArray, rotation: FloatArray, tangent: bool, framed: bool = False
+    ) -> tuple[BeamKinematics, FloatArray, ElementArray | None]:
         beam_kernel = kernel("floatline.fem._beam_kernel", "beam_kernel")
 
         c = self.connectivity
@@ -279,6 +284,7 @@ class BeamElements:
             self.length0,
             self.k_local,
             tangent,
+            framed,
             frame,
             length,
             theta,
@@ -294,7 +300,9 @@ class BeamElements:
             local_rotation=theta,
             end_forces=fl,
         )
-        return kin, fg, (k if tangent else None)
+        if not tangent:
+            return kin, fg, None
+        return kin, fg, (FramedMatrices(k, frame) if framed else k)
 
     def _internal_force_numpy(
         self, position: FloatArray, rotation: FloatArray, tangent: bool

@@ -322,7 +322,8 @@ class FESystem:
         state.time = t
         lf = float(load_factor)
         if st.beams is not None:
-            kin, fb, kb = st.beams.internal_force(state.position, state.rotation, tangent=need_k)
+            kin, fb, kb = st.beams.internal_force(state.position, state.rotation, tangent=need_k,
+                                                  framed=True)
             state.beam = kin
             if NUMBA_AVAILABLE:
                 kernel("floatline.fem._fem_kernels", "add_element_vectors")(

@@ -244,6 +244,48 @@ def _weighted_sums(
     return ux, uy, uz, ax, ay, az, pp
 
 
+@njit(inline="always")
+def _exp_series(rr: float) -> float:
+    """e^rr by its Taylor series to rr^13, for |rr| <= ln 2 / 2 (truncation < 5e-18
+    relative): the polynomial of :func:`_exp_kz` without the reduction. Inlined, so it
+    takes the caller's floating-point flags."""
+    return _E0 + rr * (_E1 + rr * (_E2 + rr * (_E3 + rr * (_E4 + rr * (_E5 + rr * (
+        _E6 + rr * (_E7 + rr * (_E8 + rr * (_E9 + rr * (_E10 + rr * (_E11 + rr * (
+            _E12 + rr * _E13))))))))))))
+
+
+@njit(fastmath=_SUM, cache=True, nogil=True)
+def _near_surface_sums(
+    c: Any, s: Any, k: Any, ze: float, w: Any
+) -> tuple[float, float, float, float, float, float, float]:
+    """The sums of :func:`_weighted_sums` in deep water (ch = sh = e^{k_j Z_e}) where every
+    |k_j Z_e| <= ln 2 / 2, with e^{k_j Z_e} by its series in the same loop: one pass over
+    the components instead of three, and no array of the depth functions. (The series needs
+    no rounding trick, so the loop may reassociate as the sums do.)"""
+    ux = uy = uz = ax = ay = az = pp = 0.0
+    for j in range(c.size):
+        e = _exp_series(k[j] * ze)
+        cch = c[j] * e
+        sch = s[j] * e
+        ux += cch * w[0, j]
+        uy += cch * w[1, j]
+        pp += cch * w[2, j]
+        ax += sch * w[3, j]
+        ay += sch * w[4, j]
+        uz += sch * w[5, j]
+        az += cch * w[6, j]
+    return ux, uy, uz, ax, ay, az, pp
+
+
+@njit(fastmath=_SUM, cache=True, nogil=True)
+def _near_surface_pressure(c: Any, k: Any, ze: float, wp: Any) -> float:
+    """p_dyn alone, as :func:`_near_surface_sums` (``wp``: its weights)."""
+    pp = 0.0
+    for j in range(c.size):
+        pp += wp[j] * c[j] * _exp_series(k[j] * ze)
+    return pp
+
+
 @njit(cache=True, nogil=True)
 def _wave_zone_height(zi: float, e: float, depth: float, deep: bool, mode: int
                       ) -> tuple[float, float]:
@@ -276,6 +318,9 @@ def point_kinematics(
     components' size)."""
     e = r * _dot(a, c)
     ze, dz = _wave_zone_height(zi, e, depth, deep, mode)
+    if deep and dz == 0.0 and k_max * abs(ze) <= _HALF_LN2:  # near the surface, deep water
+        ux, uy, uz, ax, ay, az, pp = _near_surface_sums(c, s, k, ze, w)
+        return e, ux, uy, uz, ax, ay, az, pp
     _exp_kz(k, k_max, ze, ch, bits)
     _depth_functions(k, q, deep, dz, ch, sh)
     ux, uy, uz, ax, ay, az, pp = _weighted_sums(c, s, ch, ch if deep else sh, w)
@@ -291,6 +336,8 @@ def point_pressure(
     p_dyn of :func:`point_kinematics`, without the velocity and acceleration sums)."""
     e = r * _dot(a, c)
     ze, dz = _wave_zone_height(zi, e, depth, deep, mode)
+    if deep and dz == 0.0 and k_max * abs(ze) <= _HALF_LN2:
+        return e, _near_surface_pressure(c, k, ze, w[2])
     _exp_kz(k, k_max, ze, ch, bits)
     _depth_functions(k, q, deep, dz, ch, sh)
     return e, _dot3(w[2], c, ch)
@@ -347,12 +394,24 @@ def elevation(x: Any, y: Any, kx: Any, ky: Any, base: Any, a: Any, r: float, eta
         eta[i] = r * _dot(a, c)
 
 
+@njit(fastmath=_SUM, cache=True, nogil=True)
+def _surface_sums(s: Any, c: Any, a: Any, akx: Any, aky: Any) -> tuple[float, float, float]:
+    """Σ_j a_j c_j, Σ_j akx_j s_j, Σ_j aky_j s_j."""
+    e = gx = gy = 0.0
+    for j in range(a.size):
+        e += a[j] * c[j]
+        gx += akx[j] * s[j]
+        gy += aky[j] * s[j]
+    return e, gx, gy
+
+
 @njit(cache=True, nogil=True)
 def surface_from_phase(s: Any, c: Any, a: Any, akx: Any, aky: Any,
                        r: float) -> tuple[float, float, float]:
     """η = r Σ_j a_j cos θ_j and its slopes ∂η/∂X = r Σ_j a_j k_x,j sin θ_j, ∂η/∂Y alike,
-    from s_j, c_j = sin θ_j, cos θ_j at a point."""
-    return r * _dot(a, c), r * _dot(akx, s), r * _dot(aky, s)
+    from s_j, c_j = sin θ_j, cos θ_j at a point (the three sums in one pass)."""
+    e, gx, gy = _surface_sums(s, c, a, akx, aky)
+    return r * e, r * gx, r * gy
 
 
 @njit(cache=True, nogil=True)

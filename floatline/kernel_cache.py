@@ -24,6 +24,7 @@ CACHED_KERNEL_MODULES = (
     "floatline.waves._wave_numba",
     "floatline.fem._beam_kernel",
     "floatline.fem._fem_kernels",
+    "floatline.fem._block_lu",
     "floatline.coupling._circle_kernels",
     "floatline.coupling._fused_kernel",
     "floatline.analysis._step_kernel",

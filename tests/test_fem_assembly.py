@@ -199,3 +199,94 @@ def test_held_entries_never_reach_the_stored_matrix():
             np.testing.assert_array_equal(x, ref)
     held = Assembler(6 * n_node, groups, np.ones(6 * n_node, bool))
     assert not np.any(held.factorize(held.assemble([("beam", a)])).solve(b))
+
+
+def _line_groups(n_node: int):
+    conn = np.stack([np.arange(n_node - 1), np.arange(1, n_node)], 1)  # an open line
+    dofs = np.concatenate([6 * conn[:, :1] + np.arange(6), 6 * conn[:, 1:] + np.arange(6)], 1)
+    return {"beam": dofs, "node": 6 * np.arange(n_node)[:, None] + np.arange(6)}
+
+
+def _dense(groups, parts, n_dof):
+    out = np.zeros((n_dof, n_dof))
+    for name, mats in parts:
+        for e, idx in enumerate(groups[name]):
+            out[np.ix_(idx, idx)] += mats[e]
+    return out
+
+
+@pytest.mark.skipif(not NUMBA_AVAILABLE, reason="numba not installed: no block recursion")
+@pytest.mark.parametrize("pivoting", [False, True])
+def test_block_tridiagonal_lu_solves_a_line_as_a_dense_solve(pivoting):
+    """A line's band (kl = ku = 11, neighbouring 6 x 6 node blocks) is factorised block by
+    block; its solutions equal a dense solve (numpy's LAPACK gesv) to 1e-10 relative
+    (random non-symmetric blocks, condition numbers ~1e3-1e4), also where each diagonal
+    block needs row interchanges (zero leading entries: ``pivoting``)."""
+    rng = np.random.default_rng(11)
+    n_node = 25
+    groups = _line_groups(n_node)
+    a = rng.normal(size=(n_node - 1, 12, 12)) + 8 * np.eye(12)
+    if pivoting:  # no element contributes to the first rows' leading entries
+        a[:, 0, 0] = a[:, 6, 6] = a[:, 1, 1] = a[:, 7, 7] = 0.0
+        a[:, 0, 1] = a[:, 6, 7] = 9.0
+        a[:, 1, 0] = a[:, 7, 6] = 9.0
+    cons = np.zeros(6 * n_node, bool)
+    asm = Assembler(6 * n_node, groups, cons, solver="banded")
+    assert asm.band == 11 and asm.n_blocks == n_node
+    parts = [("beam", a)]
+    dense = _dense(groups, parts, 6 * n_node)
+    b = rng.normal(size=(3, 6 * n_node))
+    storage = asm.assemble(parts)
+    kept = storage.copy()
+    fac = asm.factorize(storage)
+    assert fac.kind == "block" and asm.block_fallbacks == 0
+    assert np.array_equal(storage, kept)  # the block recursion leaves the storage as it is
+    for rhs in b:
+        ref = np.linalg.solve(dense, rhs)
+        assert np.abs(fac.solve(rhs) - ref).max() < 1e-10 * np.abs(ref).max()
+
+
+@pytest.mark.skipif(not NUMBA_AVAILABLE, reason="numba not installed: no block recursion")
+def test_a_small_block_pivot_falls_back_to_the_banded_lu_and_a_mechanism_still_fails():
+    """The recursion does not pivot between blocks: with a zero first block (either end
+    of the line may come first in the renumbering: both ends' blocks are zero; the matrix
+    is regular, the couplings to the next nodes carry it) it stops and dgbtrf, which pivots
+    across the band, solves it (counted); a line with a node that nothing holds in one DOF
+    is a mechanism, named by SingularMatrixError."""
+    from floatline.fem.assembly import SingularMatrixError
+
+    rng = np.random.default_rng(12)
+    n_node = 6
+    groups = _line_groups(n_node)
+    a = rng.normal(size=(n_node - 1, 12, 12)) + 8 * np.eye(12)
+    a[0, :6, :6] = 0.0  # the end nodes' own blocks are zero
+    a[-1, 6:, 6:] = 0.0
+    asm = Assembler(6 * n_node, groups, np.zeros(6 * n_node, bool), solver="banded")
+    dense = _dense(groups, [("beam", a)], 6 * n_node)
+    assert np.linalg.cond(dense) < 1e6
+    fac = asm.factorize(asm.assemble([("beam", a)]))
+    assert fac.kind == "banded" and asm.block_fallbacks == 1
+    rhs = rng.normal(size=6 * n_node)
+    ref = np.linalg.solve(dense, rhs)
+    assert np.abs(fac.solve(rhs) - ref).max() < 1e-10 * np.abs(ref).max()
+    a = rng.normal(size=(n_node - 1, 12, 12)) + 8 * np.eye(12)
+    a[-1, 9, :] = a[-1, :, 9] = 0.0  # the last node's DOF 3 is held by nothing
+    with pytest.raises(SingularMatrixError, match="node 5, dof 3"):
+        asm.factorize(asm.assemble([("beam", a)]))
+
+
+def test_block_recursion_only_where_the_pattern_is_block_tridiagonal():
+    """A closed ring (a node coupled with two others beyond its neighbours in any order)
+    and a line with a partly held node keep dgbtrf; an open line takes the blocks."""
+    n_node = 12
+    ring = Assembler(6 * n_node, _ring_groups(n_node), np.zeros(6 * n_node, bool),
+                     solver="banded")
+    assert ring.n_blocks == 0
+    line = _line_groups(n_node)
+    held = np.zeros(6 * n_node, bool)
+    held[6 * 3 + 2] = True
+    assert Assembler(6 * n_node, line, held, solver="banded").n_blocks == 0
+    fixed = np.zeros(6 * n_node, bool)
+    fixed[:6] = True  # a whole node held: the others still form the blocks
+    expected = n_node - 1 if NUMBA_AVAILABLE else 0
+    assert Assembler(6 * n_node, line, fixed, solver="banded").n_blocks == expected

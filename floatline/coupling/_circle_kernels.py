@@ -234,8 +234,7 @@ def loads_and_integrals(
     Z_rel — minus the integrated strip load, plus the radiation forces A(Z_rel) v̈ and
     B(Z_rel) v̇ on the structure's acceleration and velocity (see
     :meth:`floatline.coupling.HydroCoupling._water_plane`). ``tangent=False`` (a residual
-    alone): ``kz_global`` and the drag tangent ``d_local`` are left zero, and ``kz_columns``
-    are not the tangent's (the structure's motion they take is zero): not to be used.
+    alone): ``kz_global``, ``kz_columns`` and the drag tangent ``d_local`` are left zero.
     """
     n_sub = element.size
     n_el = s_local.shape[0]
@@ -419,13 +418,23 @@ def loads_and_integrals(
             if ra < 0:
                 continue
             s_local[e, a] += vec_basis[ir, a] * f4[ra]
-            col = -vec_basis[ir, a] * df4[ra]
-            kz_columns[e, a, 0] += col * lin0
-            kz_columns[e, a, 1] += col * lin1
+            if tangent:
+                col = -vec_basis[ir, a] * df4[ra]
+                kz_columns[e, a, 0] += col * lin0
+                kz_columns[e, a, 1] += col * lin1
         # a circle has no roll terms: added mass and damping live on the (v, w) rows only
         for a in range(d):
             ra = dof_row[a]
             if ra < 1 or ra > 2:
+                continue
+            if not tangent:  # a residual: the matrices alone
+                for b in range(d):
+                    rb = dof_row[b]
+                    if rb < 1 or rb > 2:
+                        continue
+                    p = mat_basis[ir, a, b]
+                    m_local[e, a, b] += m4[ra, rb] * p
+                    c_local[e, a, b] += b4[ra, rb] * p
                 continue
             # the radiation slopes on the structure's acceleration and velocity: on the
             # (v, w) rows, the columns' v and w parts of the turned slopes

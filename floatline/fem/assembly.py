@@ -68,7 +68,12 @@ class Factorization:
         out = np.zeros(self.n_dof)
         if self.kind == "empty":
             return out
-        b = rhs[self.rows]
+        b = rhs[self.rows]  # a copy
+        if self.kind == "block":
+            kernel("floatline.fem._block_lu", "block_tridiagonal_solve")(*cast(
+                tuple[Any, ...], self.data), b)
+            out[self.rows] = b
+            return out
         if self.kind == "banded":
             lu, piv = cast(tuple[FloatArray, IntArray], self.data)
             x, info = lapack.dgbtrs(lu, self.kl, self.ku, b, piv, overwrite_b=1)  # b: a copy
@@ -138,7 +143,31 @@ class Assembler:
         self.kind = solver
         #: compiled scatter when numba is installed (same sums as the bincount path)
         self.use_numba = NUMBA_AVAILABLE
+        #: the number of 6 x 6 blocks where the banded matrix is block tridiagonal in the
+        #: nodes (each free node coupled with its neighbours in the renumbering alone: a
+        #: line of beams), else 0; its LU then goes block by block
+        #: (:mod:`floatline.fem._block_lu`)
+        self.n_blocks = (self._tridiagonal_blocks(node_perm, rows[both], cols[both])
+                         if solver == "banded" and self.use_numba else 0)
+        #: factorisations that took dgbtrf where the block recursion met a small pivot
+        self.block_fallbacks = 0
         self._build_positions()
+
+    def _tridiagonal_blocks(self, node_perm: IntArray, rows: IntArray, cols: IntArray
+                            ) -> int:
+        """The number of nodes with free DOF if each has all 6 free, the band is that of
+        neighbouring 6 x 6 blocks (11) and every stored entry couples a node with itself or
+        a neighbour in the renumbered order; else 0."""
+        n_node = node_perm.size
+        free_count = self.free.reshape(n_node, 6).sum(axis=1)[node_perm]
+        present = free_count > 0
+        if self.band != 11 or not present.any() or np.any(free_count[present] != 6):
+            return 0
+        block_of_node = np.full(n_node, -1, dtype=np.int64)
+        block_of_node[node_perm[present]] = np.arange(int(present.sum()))
+        if np.any(np.abs(block_of_node[rows // 6] - block_of_node[cols // 6]) > 1):
+            return 0
+        return int(present.sum())
 
     def _coo(self) -> tuple[IntArray, IntArray]:
         """Row and column DOF of every stored entry of every group, and the diagonal."""
@@ -269,13 +298,24 @@ class Assembler:
         return w
 
     def factorize(self, storage: FloatArray) -> Factorization:
-        """Factorise an assembled matrix; raises :class:`SingularMatrixError`. The banded
-        storage is factorised in place (it holds the factors afterwards)."""
+        """Factorise an assembled matrix; raises :class:`SingularMatrixError`. A banded
+        storage is factorised in place by dgbtrf (it holds the factors afterwards); the
+        block recursion of a block-tridiagonal one leaves it as it is."""
         n = self.n_rows
         if n == 0:  # everything held
             return Factorization("empty", None, 0, 0, self.rows, self.n_dof)
         if self.kind == "banded":
-            ab = storage.reshape(n, 2 * self.kl + self.ku + 1).T  # column-major (ldab, n)
+            ldab = 2 * self.kl + self.ku + 1
+            if self.n_blocks:
+                factor = kernel("floatline.fem._block_lu", "block_tridiagonal_factor")
+                nb = self.n_blocks
+                parts = (np.empty((nb, 6, 6)), np.empty((nb, 6), dtype=np.int64),
+                         np.empty((nb, 6, 6)), np.empty((nb, 6, 6)))
+                if factor(storage, ldab, self.kl, self.ku, *parts) == 0:
+                    return Factorization("block", parts, self.kl, self.ku, self.rows,
+                                         self.n_dof)
+                self.block_fallbacks += 1  # a small pivot: LAPACK's, which pivots freely
+            ab = storage.reshape(n, ldab).T  # column-major (ldab, n)
             lu, piv, info = lapack.dgbtrf(ab, self.kl, self.ku, overwrite_ab=1)
             if info != 0:
                 dof = int(self.rows[info - 1])

@@ -168,6 +168,9 @@ class FESystem:
         node_mass = np.zeros((n, 6, 6))
         node_mass[:, np.arange(6), np.arange(6)] = structure.point_mass
         self.node_mass = node_mass
+        #: point masses anywhere (else their part, all zero, is neither assembled nor
+        #: multiplied)
+        self.has_point_mass = bool(np.any(structure.point_mass != 0.0))
         springs = np.zeros((n, 6, 6))
         springs[:, np.arange(6), np.arange(6)] = self.supports.springs
         self.spring_matrix = springs
@@ -345,7 +348,7 @@ class FESystem:
             if matrices:
                 if need_mass:
                     ev.mass.append(("bar", self.bar_mass))
-        if need_mass:
+        if need_mass and self.has_point_mass:
             ev.mass.append(("node", self.node_mass))
         # Rayleigh damping C = a0 M + a1 K of the structure: kept as coefficients on the
         # structural parts listed so far (see damping_force, effective_tangent)
@@ -359,11 +362,16 @@ class FESystem:
 
         # gravity and point loads
         if self.gravity is not None:
-            fg = lf * self.gravity_vector(state)
+            fg = self.gravity_vector(state)  # a new array: scaled in place
+            if lf != 1.0:
+                fg *= lf
             f_ext += fg
             ev.load_norm += math.sqrt(float(fg @ fg))
             if tangent and st.beams is not None and self.gravity.consistent_moments:
-                ev.stiffness.append(("beam", lf * self._gravity_moment_stiffness(state)))
+                kg = self._gravity_moment_stiffness(state)
+                if lf != 1.0:
+                    kg *= lf
+                ev.stiffness.append(("beam", kg))
 
         for ld in self.loads:
             fl = lf * ld.vector(n_dof, t)
@@ -461,9 +469,9 @@ class FESystem:
         """Weight of beams (consistent, on the current secant), bars and point masses [N]."""
         assert self.gravity is not None
         st = self.structure
-        gvec = self.gravity.vector
         if self._weight is None:
             # the part that does not depend on the state: nodal weights
+            gvec = self.gravity.vector
             w = np.zeros(self.n_dof)
             if st.beams is not None:
                 b = st.beams
@@ -482,7 +490,8 @@ class FESystem:
             b = st.beams
             if self._gravity_line is None:
                 self._gravity_line = (
-                    np.ascontiguousarray(b.section.mass_per_length[:, None] * gvec),  # N/m
+                    np.ascontiguousarray(b.section.mass_per_length[:, None]
+                                         * self.gravity.vector),  # N/m
                     np.ascontiguousarray(b.length0**2 / 12.0))
             q, l2_12 = self._gravity_line
             kin = (

@@ -160,38 +160,55 @@ def _moment_correction(th: Any, m: Any, out: Any) -> None:  # pragma: no cover -
     out[2, 1] -= 0.5 * m[0]
 
 
+@njit(cache=True, fastmath=_FAST, error_model="numpy", inline="always")
+def _turn_node(rot: Any, i: int, x: float, y: float, z: float, r: Any) -> None:
+    """``R_i <- exp(skew((x, y, z))) R_i`` (Rodrigues; ``r`` 3 x 3 scratch), skipping a
+    zero increment."""
+    a2 = x * x + y * y + z * z
+    if a2 == 0.0:
+        return
+    if a2 < 1e-8:
+        c1 = 1.0 - a2 / 6.0
+        c2 = 0.5 - a2 / 24.0
+    else:
+        a = math.sqrt(a2)
+        c1 = math.sin(a) / a
+        c2 = (1.0 - math.cos(a)) / a2
+    # R = I + c1 S + c2 S^2, S^2 = v v^T - a2 I
+    r[0, 0] = 1.0 + c2 * (x * x - a2)
+    r[1, 1] = 1.0 + c2 * (y * y - a2)
+    r[2, 2] = 1.0 + c2 * (z * z - a2)
+    r[0, 1] = -c1 * z + c2 * x * y
+    r[1, 0] = c1 * z + c2 * x * y
+    r[0, 2] = c1 * y + c2 * x * z
+    r[2, 0] = -c1 * y + c2 * x * z
+    r[1, 2] = -c1 * x + c2 * y * z
+    r[2, 1] = c1 * x + c2 * y * z
+    for j in range(3):
+        c0 = rot[i, 0, j]
+        cc1 = rot[i, 1, j]
+        cc2 = rot[i, 2, j]
+        for k in range(3):
+            rot[i, k, j] = r[k, 0] * c0 + r[k, 1] * cc1 + r[k, 2] * cc2
+
+
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
 def rotate_nodes(rot: Any, dtheta: Any) -> None:  # pragma: no cover - compiled
     """``R_i <- exp(skew(dtheta_i)) R_i`` in place (Rodrigues), skipping zero increments."""
     r = np.empty((3, 3))
     for i in range(rot.shape[0]):
-        x, y, z = dtheta[i, 0], dtheta[i, 1], dtheta[i, 2]
-        a2 = x * x + y * y + z * z
-        if a2 == 0.0:
-            continue
-        if a2 < 1e-8:
-            c1 = 1.0 - a2 / 6.0
-            c2 = 0.5 - a2 / 24.0
-        else:
-            a = math.sqrt(a2)
-            c1 = math.sin(a) / a
-            c2 = (1.0 - math.cos(a)) / a2
-        # R = I + c1 S + c2 S^2, S^2 = v v^T - a2 I
-        r[0, 0] = 1.0 + c2 * (x * x - a2)
-        r[1, 1] = 1.0 + c2 * (y * y - a2)
-        r[2, 2] = 1.0 + c2 * (z * z - a2)
-        r[0, 1] = -c1 * z + c2 * x * y
-        r[1, 0] = c1 * z + c2 * x * y
-        r[0, 2] = c1 * y + c2 * x * z
-        r[2, 0] = -c1 * y + c2 * x * z
-        r[1, 2] = -c1 * x + c2 * y * z
-        r[2, 1] = c1 * x + c2 * y * z
-        for j in range(3):
-            c0 = rot[i, 0, j]
-            cc1 = rot[i, 1, j]
-            cc2 = rot[i, 2, j]
-            for k in range(3):
-                rot[i, k, j] = r[k, 0] * c0 + r[k, 1] * cc1 + r[k, 2] * cc2
+        _turn_node(rot, i, dtheta[i, 0], dtheta[i, 1], dtheta[i, 2], r)
+
+
+@njit(cache=True, fastmath=_FAST, error_model="numpy")
+def move_nodes(pos: Any, rot: Any, du: Any) -> None:  # pragma: no cover - compiled
+    """A state's increment in place: ``x_i += du_t``, ``R_i <- exp(skew(du_r)) R_i``, from
+    the global vector ``du`` (6 DOF a node)."""
+    r = np.empty((3, 3))
+    for i in range(pos.shape[0]):
+        for k in range(3):
+            pos[i, k] += du[6 * i + k]
+        _turn_node(rot, i, du[6 * i + 3], du[6 * i + 4], du[6 * i + 5], r)
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")

@@ -66,7 +66,6 @@ def block_tridiagonal_factor(ab: Any, ldab: int, kl: int, ku: int, s_lu: Any, s_
     row (:data:`SMALL_PIVOT`) or not finite."""
     n_blk = s_lu.shape[0]
     b = BLOCK
-    x = np.empty(b)
     d0 = kl + ku  # A[i, j] = ab[d0 + i − j + j ldab]
     for k in range(n_blk):
         o = b * k
@@ -75,12 +74,12 @@ def block_tridiagonal_factor(ab: Any, ldab: int, kl: int, ku: int, s_lu: Any, s_
         for j in range(max(o - b, 0), min(o + 2 * b, b * n_blk)):
             for i in range(b):
                 scale = max(scale, abs(ab[d0 + (o + i) - j + j * ldab]))
-        for i in range(b):
-            for j in range(b):
+        for j in range(b):  # (column by column: contiguous in the band storage)
+            for i in range(b):
                 s_lu[k, i, j] = ab[d0 + i - j + (o + j) * ldab]
         if k > 0:  # S_k = A_kk − A_k,k−1 W_k−1
-            for i in range(b):
-                for j in range(b):
+            for j in range(b):
+                for i in range(b):
                     a_low[k, i, j] = ab[d0 + i + b - j + (o - b + j) * ldab]
             for i in range(b):
                 for q in range(b):
@@ -107,14 +106,30 @@ def block_tridiagonal_factor(ab: Any, ldab: int, kl: int, ku: int, s_lu: Any, s_
                 s_lu[k, r, c] = f
                 for j in range(c + 1, b):
                     s_lu[k, r, j] -= f * s_lu[k, c, j]
-        # W_k = S_k⁻¹ A_k,k+1, column by column
+        # W_k = S_k⁻¹ A_k,k+1: its rows interchanged, then L and U solved for its six
+        # columns at once
         if k + 1 < n_blk:
             for j in range(b):
                 for i in range(b):
-                    x[i] = ab[d0 + i - b - j + (o + b + j) * ldab]
-                _lu_solve(s_lu, s_piv, k, x)
-                for i in range(b):
-                    w[k, i, j] = x[i]
+                    w[k, i, j] = ab[d0 + i - b - j + (o + b + j) * ldab]
+            for i in range(b):
+                p = s_piv[k, i]
+                if p != i:
+                    for j in range(b):
+                        w[k, i, j], w[k, p, j] = w[k, p, j], w[k, i, j]
+            for i in range(b):
+                for q in range(i):
+                    f = s_lu[k, i, q]
+                    for j in range(b):
+                        w[k, i, j] -= f * w[k, q, j]
+            for i in range(b - 1, -1, -1):
+                for q in range(i + 1, b):
+                    f = s_lu[k, i, q]
+                    for j in range(b):
+                        w[k, i, j] -= f * w[k, q, j]
+                inv = 1.0 / s_lu[k, i, i]
+                for j in range(b):
+                    w[k, i, j] *= inv
     return 0
 
 

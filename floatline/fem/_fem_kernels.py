@@ -3,7 +3,8 @@
 * :func:`scatter_add`: ``out[pos[i]] += w[i] * keep[i] * scale`` (one pass, no temporary);
 * :func:`add_scaled`: ``y += scale * x``, the parts of one group summed contiguously before
   their one scatter;
-* :func:`rotate_to_global`: ``L^T A L`` per element with ``L = blockdiag(T, ..., T)``,
+* :func:`rotate_to_global` (:func:`add_rotated` adds it): ``L^T A L`` per element with
+  ``L = blockdiag(T, ..., T)``,
   done block by block (3x3), two 3x3 products per block instead of two d x d ones
   (hose-200's three stacked hook matrices, 300 of 12 x 12: 94 -> 48 µs with T and each
   block in scalars and zero blocks skipped);
@@ -47,13 +48,9 @@ def add_scaled(y: Any, x: Any, scale: float) -> None:  # pragma: no cover - comp
         y[i] += scale * x[i]
 
 
-@njit(cache=True)
-def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - compiled
-    """out_e = L_e^T a_e L_e, L_e = blockdiag(T_e, ...): per 3x3 block T^T (A_b T), in two
-    3x3 products (54 multiply-adds a block) with T and the block held in scalars; an
-    all-zero block (the rotational rows of added mass, say) stays zero without them.
-    ``a`` may hold several matrices per element, stacked: matrix m has the frame
-    m mod n_frames."""
+@njit(cache=True, inline="always")
+def _turn(a: Any, t: Any, out: Any, add: bool) -> None:  # pragma: no cover - compiled
+    """L_e^T a_e L_e block by block, written to ``out`` or (``add``) added to it."""
     n = a.shape[0]
     n_frames = t.shape[0]  # a may stack several matrices per element: a[k n_frames + e]
     nb = a.shape[1] // 3
@@ -71,9 +68,10 @@ def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - co
                 a20, a21, a22 = a[m, r0 + 2, c0], a[m, r0 + 2, c0 + 1], a[m, r0 + 2, c0 + 2]
                 if (a00 == 0.0 and a01 == 0.0 and a02 == 0.0 and a10 == 0.0 and a11 == 0.0
                         and a12 == 0.0 and a20 == 0.0 and a21 == 0.0 and a22 == 0.0):
-                    for i in range(3):
-                        for j in range(3):
-                            out[m, r0 + i, c0 + j] = 0.0
+                    if not add:
+                        for i in range(3):
+                            for j in range(3):
+                                out[m, r0 + i, c0 + j] = 0.0
                     continue
                 # W = A_b T
                 w00 = a00 * t00 + a01 * t10 + a02 * t20
@@ -86,15 +84,33 @@ def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - co
                 w21 = a20 * t01 + a21 * t11 + a22 * t21
                 w22 = a20 * t02 + a21 * t12 + a22 * t22
                 # T^T W
-                out[m, r0, c0] = t00 * w00 + t10 * w10 + t20 * w20
-                out[m, r0, c0 + 1] = t00 * w01 + t10 * w11 + t20 * w21
-                out[m, r0, c0 + 2] = t00 * w02 + t10 * w12 + t20 * w22
-                out[m, r0 + 1, c0] = t01 * w00 + t11 * w10 + t21 * w20
-                out[m, r0 + 1, c0 + 1] = t01 * w01 + t11 * w11 + t21 * w21
-                out[m, r0 + 1, c0 + 2] = t01 * w02 + t11 * w12 + t21 * w22
-                out[m, r0 + 2, c0] = t02 * w00 + t12 * w10 + t22 * w20
-                out[m, r0 + 2, c0 + 1] = t02 * w01 + t12 * w11 + t22 * w21
-                out[m, r0 + 2, c0 + 2] = t02 * w02 + t12 * w12 + t22 * w22
+                b = (t00 * w00 + t10 * w10 + t20 * w20, t00 * w01 + t10 * w11 + t20 * w21,
+                     t00 * w02 + t10 * w12 + t20 * w22, t01 * w00 + t11 * w10 + t21 * w20,
+                     t01 * w01 + t11 * w11 + t21 * w21, t01 * w02 + t11 * w12 + t21 * w22,
+                     t02 * w00 + t12 * w10 + t22 * w20, t02 * w01 + t12 * w11 + t22 * w21,
+                     t02 * w02 + t12 * w12 + t22 * w22)
+                for i in range(3):
+                    for j in range(3):
+                        if add:
+                            out[m, r0 + i, c0 + j] += b[3 * i + j]
+                        else:
+                            out[m, r0 + i, c0 + j] = b[3 * i + j]
+
+
+@njit(cache=True)
+def rotate_to_global(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - compiled
+    """out_e = L_e^T a_e L_e, L_e = blockdiag(T_e, ...): per 3x3 block T^T (A_b T), in two
+    3x3 products (54 multiply-adds a block) with T and the block held in scalars; an
+    all-zero block (the rotational rows of added mass, say) stays zero without them.
+    ``a`` may hold several matrices per element, stacked: matrix m has the frame
+    m mod n_frames."""
+    _turn(a, t, out, False)
+
+
+@njit(cache=True)
+def add_rotated(a: Any, t: Any, out: Any) -> None:  # pragma: no cover - compiled
+    """out_e += L_e^T a_e L_e, as :func:`rotate_to_global` (``out`` (n, d, d))."""
+    _turn(a, t, out, True)
 
 
 @njit(cache=True)

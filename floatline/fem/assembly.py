@@ -254,27 +254,32 @@ class Assembler:
                     continue
                 scale = 1.0 if scales is None else float(scales[i])
                 if isinstance(mats, FramedMatrices):
-                    self._flat(name, mats.local)  # checked as the others
+                    local = mats.local  # contiguous (n, d, d): its size checked alone
+                    if local.size != self._pos_size(name):
+                        self._flat(name, local)  # raises
                     key = (name, id(mats.frame))
                     entry = framed.get(key)
-                    if entry is None:
-                        framed[key] = entry = (np.zeros(mats.local.shape), mats.frame)
-                    add_scaled(entry[0].reshape(-1), mats.local.reshape(-1), scale)
+                    if entry is None:  # the first part: scaled into a new sum
+                        framed[key] = (np.multiply(local, scale), mats.frame)
+                    else:
+                        add_scaled(entry[0].reshape(-1), local.reshape(-1), scale)
                     continue
                 w = self._flat(name, mats)
                 acc = sums.get(name)
                 if acc is None:
-                    sums[name] = acc = np.zeros(w.size)
-                add_scaled(acc, w, scale)
-            if framed:
-                rotate = kernel("floatline.fem._fem_kernels", "rotate_to_global")
-                for (name, _), (local, frame) in framed.items():
+                    sums[name] = np.multiply(w, scale)
+                else:
+                    add_scaled(acc, w, scale)
+            for (name, _), (local, frame) in framed.items():
+                acc = sums.get(name)
+                if acc is None:
                     turned = np.empty_like(local)
-                    rotate(local, frame, turned)
-                    acc = sums.get(name)
-                    if acc is None:
-                        sums[name] = acc = np.zeros(turned.size)
-                    add_scaled(acc, turned.reshape(-1), 1.0)
+                    kernel("floatline.fem._fem_kernels", "rotate_to_global")(local, frame,
+                                                                            turned)
+                    sums[name] = turned.reshape(-1)
+                else:  # turned and added to the group's sum in global axes
+                    kernel("floatline.fem._fem_kernels", "add_rotated")(
+                        local, frame, acc.reshape(local.shape))
             for name, acc in sums.items():
                 scatter_add(self._pos[name], acc, self._keep[name], 1.0, out)
         else:
@@ -286,6 +291,11 @@ class Assembler:
                 out += np.bincount(self._pos[name], weights=w * (self._keep[name] * scale),
                                    minlength=self.size + 1)
         return out[: self.size]
+
+    def _pos_size(self, name: str) -> int:
+        """The number of entries of group ``name``'s batched matrices (-1: no such group)."""
+        pos = self._pos.get(name)
+        return -1 if pos is None else int(pos.size)
 
     def _flat(self, name: str, mats: ElementArray) -> FloatArray:
         """The batched matrices of group ``name`` as one flat array, checked against it."""

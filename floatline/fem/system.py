@@ -185,12 +185,12 @@ class FESystem:
         #: the beams' weight per length q (n, 3) and l0²/12 (n,), contiguous: constant
         self._gravity_line: tuple[FloatArray, FloatArray] | None = None
         self._gravity_c_sq: FloatArray | None = None
-        self._rotate_nodes = None
+        self._move_nodes = None
 
         if NUMBA_AVAILABLE:
-            from floatline.fem._beam_kernel import rotate_nodes
+            from floatline.fem._beam_kernel import move_nodes
 
-            self._rotate_nodes = rotate_nodes
+            self._move_nodes = move_nodes
         span = np.asarray(structure.nodes.max(axis=0) - structure.nodes.min(axis=0), dtype=float)
         self.length_scale = max(float(np.linalg.norm(span)), 1e-3)
         #: L / (mean beam length): the scale of the rotation convergence test
@@ -208,12 +208,13 @@ class FESystem:
     def apply_increment(self, state: State, du: FloatArray) -> None:
         """``x += du_t``, ``R <- exp(skew(du_r)) R`` for every node (in place)."""
         state.balance = None  # it belonged to the state before the move
+        if self._move_nodes is not None:
+            self._move_nodes(state.position, state.rotation,
+                             np.ascontiguousarray(du, dtype=float).reshape(-1))
+            return
         d = du.reshape(-1, 6)
         state.position += d[:, :3]
         rot = d[:, 3:]
-        if self._rotate_nodes is not None:
-            self._rotate_nodes(state.rotation, np.ascontiguousarray(rot))
-            return
         moving = np.any(rot != 0.0, axis=1)
         if np.any(moving):
             state.rotation[moving] = exp_so3(rot[moving]) @ state.rotation[moving]

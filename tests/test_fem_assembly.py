@@ -247,6 +247,43 @@ def test_block_tridiagonal_lu_solves_a_line_as_a_dense_solve(pivoting):
 
 
 @pytest.mark.skipif(not NUMBA_AVAILABLE, reason="numba not installed: no block recursion")
+def test_block_lu_row_interchanges_in_any_order_and_lines_numbered_out_of_order():
+    """Blocks whose largest entries sit on a random row permutation (each node's half of
+    each element matrix 8 P + 0.3 N(0, 1)): the interchanges inside every block, applied in
+    their order in the factors, the W_k and the solves, against a dense solve (1e-10
+    relative). Also a line with a wholly held node in the middle and its nodes numbered in
+    a shuffled order (the renumbering puts them back along the line)."""
+    rng = np.random.default_rng(13)
+    n_node = 20
+    for held_middle, shuffled in ((False, False), (True, True)):
+        order = rng.permutation(n_node) if shuffled else np.arange(n_node)
+        conn = np.stack([order[:-1], order[1:]], 1)
+        groups = {"beam": np.concatenate([6 * conn[:, :1] + np.arange(6),
+                                          6 * conn[:, 1:] + np.arange(6)], 1),
+                  "node": 6 * np.arange(n_node)[:, None] + np.arange(6)}
+        a = 0.3 * rng.normal(size=(n_node - 1, 12, 12))
+        for e in range(n_node - 1):
+            for half in (0, 6):
+                perm = rng.permutation(6)
+                a[e, half + np.arange(6), half + perm] += 8.0
+        cons = np.zeros(6 * n_node, bool)
+        if held_middle:
+            cons[6 * order[n_node // 2]: 6 * order[n_node // 2] + 6] = True
+        asm = Assembler(6 * n_node, groups, cons, solver="banded")
+        assert asm.n_blocks == n_node - held_middle
+        fac = asm.factorize(asm.assemble([("beam", a)]))
+        assert fac.kind == "block"
+        dense = _dense(groups, [("beam", a)], 6 * n_node)
+        free = ~cons
+        rhs = rng.normal(size=6 * n_node) * free
+        ref = np.zeros(6 * n_node)
+        ref[free] = np.linalg.solve(dense[np.ix_(free, free)], rhs[free])
+        x = fac.solve(rhs)
+        assert np.abs(x - ref).max() < 1e-10 * np.abs(ref).max()
+        assert np.all(x[cons] == 0.0)
+
+
+@pytest.mark.skipif(not NUMBA_AVAILABLE, reason="numba not installed: no block recursion")
 def test_a_small_block_pivot_falls_back_to_the_banded_lu_and_a_mechanism_still_fails():
     """The recursion does not pivot between blocks: with a zero first block (either end
     of the line may come first in the renumbering: both ends' blocks are zero; the matrix
@@ -269,6 +306,16 @@ def test_a_small_block_pivot_falls_back_to_the_banded_lu_and_a_mechanism_still_f
     rhs = rng.normal(size=6 * n_node)
     ref = np.linalg.solve(dense, rhs)
     assert np.abs(fac.solve(rhs) - ref).max() < 1e-10 * np.abs(ref).max()
+    # a small pivot that is not zero: the end blocks 1e-8 of their couplings (the recursion
+    # would lose about 1e-8 of accuracy there; dgbtrf solves it to round-off)
+    small = rng.normal(size=(n_node - 1, 12, 12)) + 8 * np.eye(12)
+    small[0, :6, :6] *= 1e-8
+    small[-1, 6:, 6:] *= 1e-8
+    fac = asm.factorize(asm.assemble([("beam", small)]))
+    assert fac.kind == "banded" and asm.block_fallbacks == 2
+    dense = _dense(groups, [("beam", small)], 6 * n_node)
+    ref = np.linalg.solve(dense, rhs)
+    assert np.abs(fac.solve(rhs) - ref).max() < 1e-12 * np.abs(ref).max()
     a = rng.normal(size=(n_node - 1, 12, 12)) + 8 * np.eye(12)
     a[-1, 9, :] = a[-1, :, 9] = 0.0  # the last node's DOF 3 is held by nothing
     with pytest.raises(SingularMatrixError, match="node 5, dof 3"):
@@ -290,3 +337,31 @@ def test_block_recursion_only_where_the_pattern_is_block_tridiagonal():
     fixed[:6] = True  # a whole node held: the others still form the blocks
     expected = n_node - 1 if NUMBA_AVAILABLE else 0
     assert Assembler(6 * n_node, line, fixed, solver="banded").n_blocks == expected
+
+
+@pytest.mark.skipif(not NUMBA_AVAILABLE, reason="numba not installed: no block recursion")
+def test_a_line_system_solves_through_the_blocks_as_through_dgbtrf():
+    """A dry line of beams on springs at both ends, falling from rest under its weight (10
+    s of HHT-α): its effective tangents factorised block by block give the same motion as
+    dgbtrf's to 1e-9 m (the Newton iterations stop at their tolerance either way; the two
+    LUs round differently)."""
+    from floatline.analysis.dynamic import TimeScheme, solve_dynamic
+    from floatline.fem.loads import Gravity
+
+    def run(blocks: bool):
+        n = 30
+        x = line_nodes([0, 0, 0], [60.0, 0, 0], n)
+        st = Structure.build(x, chain(n + 1), BeamSection.from_stiffness(50.0, 5e6, 2e4,
+                                                                         gj=1e4, inertia_x=3.0))
+        k = [2e3, 2e3, 2e3, 1e3, 1e3, 1e3]
+        sysm = FESystem(st, Supports(n + 1).spring(0, k).spring(n, k), Gravity(9.81))
+        assert sysm.assembler.n_blocks == n + 1
+        if not blocks:
+            sysm.assembler.n_blocks = 0
+        h = solve_dynamic(sysm, 10.0, 0.1, scheme=TimeScheme.hht(-0.05))
+        return h.position, sysm.assembler
+    pos_b, asm_b = run(True)
+    pos_d, _ = run(False)
+    assert asm_b.block_fallbacks == 0
+    assert np.abs(pos_b - pos_d).max() < 1e-9
+    assert np.abs(pos_b[-1] - pos_b[0]).max() > 0.1  # it moved

@@ -71,6 +71,21 @@ def test_elevation_engines_agree_with_kinematics(depth) -> None:
     np.testing.assert_allclose(ref.elevation(x, y, 3.0), direct, atol=1e-12)
     pts = np.column_stack([x, y, np.full_like(x, -1.0)])
     np.testing.assert_allclose(fast.kinematics(pts, 3.0).elevation, direct, atol=1e-12)
+    # the slopes ∂η/∂X = r Σ a k_x sin θ, ∂η/∂Y alike, written out the same way (a slope of
+    # up to ~0.5: the same rounding bound)
+    kx = [kk * math.cos(b) for kk, b in zip(k, COMPS.direction, strict=True)]
+    ky = [kk * math.sin(b) for kk, b in zip(k, COMPS.direction, strict=True)]
+    theta = [w * 3.0 - kk * (x * math.cos(b) + y * math.sin(b)) + ph
+             for w, kk, b, ph in zip(COMPS.omega, k, COMPS.direction, COMPS.phase, strict=True)]
+    sx = r * sum(a * kxj * np.sin(th) for a, kxj, th in zip(COMPS.amplitude, kx, theta,
+                                                              strict=True))
+    sy = r * sum(a * kyj * np.sin(th) for a, kyj, th in zip(COMPS.amplitude, ky, theta,
+                                                              strict=True))
+    for sea in (fast, ref):
+        e, gx, gy = sea.elevation_slope(x, y, 3.0)
+        np.testing.assert_allclose(e, direct, atol=1e-12)
+        np.testing.assert_allclose(gx, sx, atol=1e-12)
+        np.testing.assert_allclose(gy, sy, atol=1e-12)
 
 
 def _elevation_sum(args) -> float:
@@ -296,3 +311,51 @@ def test_near_surface_sums_in_one_pass_equal_the_sums_in_extended_precision() ->
                                     0, 0.7, *scratch)
         assert one[0] == three[0]
         assert max(abs(x - y) for x, y in zip(one[1:], three[1:], strict=True)) <= 1e-15 * size
+
+
+def test_the_one_pass_sums_are_taken_near_the_surface_in_deep_water_alone() -> None:
+    """point_kinematics and point_pressure take the one-pass sums (their scratch arrays of
+    the depth functions left as they were: NaN here) in deep water where every
+    |k_j Z_e| <= ln 2 / 2 and there is no extrapolation above the mean level (dz = 0), and
+    the stored depth functions otherwise: finite depth, deeper points, and a point between
+    the mean level and the crest with the extrapolated wave zone (dz > 0, where the
+    factor 1 + k dz must be applied). Each result against the numpy engine at that point."""
+    from floatline.waves import _wave_numba as wn
+    from floatline.waves._kernel import EXTRAPOLATED, WHEELER
+
+    comps = WaveComponents(amplitude=np.array([0.4, 0.3, 0.1]), omega=np.array([0.6, 0.9, 1.4]),
+                           direction=np.array([0.0, 0.5, -0.3]), phase=np.array([0.2, 1.0, 2.0]))
+    x, y = 3.0, -2.0
+    crest = Sea(comps, engine="numpy")  # a time near a crest there: η > 0.3 m
+    t = next(float(tt) for tt in np.arange(0.0, 60.0, 0.05)
+             if crest.elevation(np.array([x]), np.array([y]), float(tt))[0] > 0.3)
+    for depth, zone, z, one_pass in ((math.inf, "wheeler", -0.1, True),
+                                     (math.inf, "wheeler", -5.0, False),
+                                     (40.0, "wheeler", -0.1, False),
+                                     (math.inf, "extrapolated", None, False)):
+        sea = Sea(comps, depth=depth, wave_zone=zone, engine="numba")
+        ref = Sea(comps, depth=depth, wave_zone=zone, engine="numpy")
+        eta = float(sea.elevation(np.array([x]), np.array([y]), t)[0])
+        if z is None:  # between the mean level and the crest: dz = z > 0
+            assert eta > 0.3
+            z = 0.5 * eta
+        sums = sea.compiled_sums(t)
+        theta = sums.base - sums.kx * x - sums.ky * y
+        s, c = np.sin(theta), np.cos(theta)
+        ch, sh = np.full(3, np.nan), np.full(3, np.nan)
+        bits = np.zeros(3, dtype=np.int64)
+        mode = EXTRAPOLATED if zone == "extrapolated" else WHEELER
+        got = wn.point_kinematics(s, c, z, sums.k, float(sums.k.max()), sums.a, sums.q,
+                                  sums.weights, sums.depth, sums.deep, mode, 1.0, ch, sh, bits)
+        assert np.all(np.isnan(ch)) == one_pass and np.all(np.isnan(sh)) == (
+            one_pass or sums.deep)
+        ch[:] = np.nan
+        pressure = wn.point_pressure(c, z, sums.k, float(sums.k.max()), sums.a, sums.q,
+                                     sums.weights, sums.depth, sums.deep, mode, 1.0, ch, sh,
+                                     bits)
+        assert np.all(np.isnan(ch)) == one_pass
+        kin = ref.kinematics(np.array([[x, y, z]]), t)
+        np.testing.assert_allclose(got[1:4], kin.velocity[0], rtol=0, atol=1e-13)
+        np.testing.assert_allclose(got[4:7], kin.acceleration[0], rtol=0, atol=1e-13)
+        np.testing.assert_allclose([got[7], pressure[1]], kin.dynamic_pressure[0], rtol=0,
+                                   atol=1e-9)

@@ -193,14 +193,6 @@ def _turn_node(rot: Any, i: int, x: float, y: float, z: float, r: Any) -> None:
 
 
 @njit(cache=True, fastmath=_FAST, error_model="numpy")
-def rotate_nodes(rot: Any, dtheta: Any) -> None:  # pragma: no cover - compiled
-    """``R_i <- exp(skew(dtheta_i)) R_i`` in place (Rodrigues), skipping zero increments."""
-    r = np.empty((3, 3))
-    for i in range(rot.shape[0]):
-        _turn_node(rot, i, dtheta[i, 0], dtheta[i, 1], dtheta[i, 2], r)
-
-
-@njit(cache=True, fastmath=_FAST, error_model="numpy")
 def move_nodes(pos: Any, rot: Any, du: Any) -> None:  # pragma: no cover - compiled
     """A state's increment in place: ``x_i += du_t``, ``R_i <- exp(skew(du_r)) R_i``, from
     the global vector ``du`` (6 DOF a node)."""

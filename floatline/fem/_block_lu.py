@@ -12,7 +12,7 @@ on such a band:
 that is A = L̃ Ũ with L̃ block lower bidiagonal (diagonal S_k, below it A_k+1,k) and Ũ
 unit upper block bidiagonal (above the diagonal W_k). Each S_k is factorised with partial
 pivoting within its block; there is no pivoting between blocks, so the recursion stops
-(and the caller takes dgbtrf instead) where a pivot is small against its block row of A.
+(and the caller takes dgbtrf instead) where a pivot is small against its row of A.
 
 This module imports numba; :mod:`floatline.fem.assembly` imports it only when numba is
 installed.
@@ -32,9 +32,10 @@ refresh_kernel_caches()  # entries built from changed kernel sources are dropped
 #: The block size: the 6 DOF of a node.
 BLOCK = 6
 
-#: A pivot below this fraction of the largest entry of its block row of A stops the block
-#: recursion: without pivoting between blocks its growth would be unchecked there.
-SMALL_PIVOT = 1e-10
+#: A pivot below this fraction of the largest entry of its own row of A stops the block
+#: recursion: without pivoting between blocks, a small pivot amplifies the rounding by
+#: about its inverse (a pivot at this bound would cost some 1e-10 of relative accuracy).
+SMALL_PIVOT = 1e-6
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -62,18 +63,18 @@ def block_tridiagonal_factor(ab: Any, ldab: int, kl: int, ku: int, s_lu: Any, s_
     """Factorise the block-tridiagonal matrix of order 6 n_blk in the band storage ``ab``
     (flat, column-major: A[i, j] at kl + ku + i − j + j ldab; not changed). Fills the
     pivoted LU of each S_k (``s_lu``, ``s_piv``), W_k (``w``) and A_k,k−1 (``a_low``).
-    Returns 0, or the row + 1 of the first pivot that is zero, small against its block
-    row (:data:`SMALL_PIVOT`) or not finite."""
+    Returns 0, or the row + 1 of the first pivot that is zero, small against its row of A
+    (:data:`SMALL_PIVOT`) or not finite."""
     n_blk = s_lu.shape[0]
     b = BLOCK
     d0 = kl + ku  # A[i, j] = ab[d0 + i − j + j ldab]
+    scale = np.zeros(b)  # each row's largest entry in A, for the pivot test
     for k in range(n_blk):
         o = b * k
-        # the block row's largest entry, for the pivot test; S_k starts as A_kk
-        scale = 0.0
+        scale[:] = 0.0
         for j in range(max(o - b, 0), min(o + 2 * b, b * n_blk)):
             for i in range(b):
-                scale = max(scale, abs(ab[d0 + (o + i) - j + j * ldab]))
+                scale[i] = max(scale[i], abs(ab[d0 + (o + i) - j + j * ldab]))
         for j in range(b):  # (column by column: contiguous in the band storage)
             for i in range(b):
                 s_lu[k, i, j] = ab[d0 + i - j + (o + j) * ldab]
@@ -86,7 +87,7 @@ def block_tridiagonal_factor(ab: Any, ldab: int, kl: int, ku: int, s_lu: Any, s_
                     f = a_low[k, i, q]
                     for j in range(b):
                         s_lu[k, i, j] -= f * w[k - 1, q, j]
-        # P S = L U, partial pivoting within the block
+        # P S = L U, partial pivoting within the block (``scale`` follows the rows)
         for c in range(b):
             p = c
             big = abs(s_lu[k, c, c])
@@ -95,9 +96,10 @@ def block_tridiagonal_factor(ab: Any, ldab: int, kl: int, ku: int, s_lu: Any, s_
                     big = abs(s_lu[k, r, c])
                     p = r
             s_piv[k, c] = p
-            if not big > SMALL_PIVOT * scale:  # zero, small or NaN
+            if not big > SMALL_PIVOT * scale[p]:  # zero, small or NaN
                 return o + c + 1
             if p != c:
+                scale[c], scale[p] = scale[p], scale[c]
                 for j in range(b):
                     s_lu[k, c, j], s_lu[k, p, j] = s_lu[k, p, j], s_lu[k, c, j]
             inv = 1.0 / s_lu[k, c, c]

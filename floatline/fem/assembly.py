@@ -324,7 +324,8 @@ class Assembler:
                 if factor(storage, ldab, self.kl, self.ku, *parts) == 0:
                     return Factorization("block", parts, self.kl, self.ku, self.rows,
                                          self.n_dof)
-                self.block_fallbacks += 1  # a small pivot: LAPACK's, which pivots freely
+                # a small pivot (or a NaN): LAPACK's, which pivots across the band
+                self.block_fallbacks += 1
             ab = storage.reshape(n, ldab).T  # column-major (ldab, n)
             lu, piv, info = lapack.dgbtrf(ab, self.kl, self.ku, overwrite_ab=1)
             if info != 0:

@@ -209,8 +209,10 @@ class FESystem:
         """``x += du_t``, ``R <- exp(skew(du_r)) R`` for every node (in place)."""
         state.balance = None  # it belonged to the state before the move
         if self._move_nodes is not None:
-            self._move_nodes(state.position, state.rotation,
-                             np.ascontiguousarray(du, dtype=float).reshape(-1))
+            flat = np.ascontiguousarray(du, dtype=float).reshape(-1)
+            if flat.size != self.n_dof:
+                raise ValueError(f"increment of {flat.size} values: expected {self.n_dof}")
+            self._move_nodes(state.position, state.rotation, flat)
             return
         d = du.reshape(-1, 6)
         state.position += d[:, :3]

@@ -427,17 +427,9 @@ def loads_and_integrals(
             ra = dof_row[a]
             if ra < 1 or ra > 2:
                 continue
-            if not tangent:  # a residual: the matrices alone
-                for b in range(d):
-                    rb = dof_row[b]
-                    if rb < 1 or rb > 2:
-                        continue
-                    p = mat_basis[ir, a, b]
-                    m_local[e, a, b] += m4[ra, rb] * p
-                    c_local[e, a, b] += b4[ra, rb] * p
-                continue
             # the radiation slopes on the structure's acceleration and velocity: on the
-            # (v, w) rows, the columns' v and w parts of the turned slopes
+            # (v, w) rows, the columns' v and w parts of the turned slopes (a residual
+            # alone: the matrices without them)
             dm_v, dm_w = (dm_vv, dm_vw) if ra == 1 else (dm_vw, dm_ww)
             db_v, db_w = (db_vv, db_vw) if ra == 1 else (db_vw, db_ww)
             col = 0.0
@@ -448,12 +440,15 @@ def loads_and_integrals(
                 p = mat_basis[ir, a, b]
                 m_local[e, a, b] += m4[ra, rb] * p
                 c_local[e, a, b] += b4[ra, rb] * p
+                if not tangent:
+                    continue
                 if rb == 1:
                     col += p * (dm_v * acc_local[e, b] + db_v * vel_local[e, b])
                 else:
                     col += p * (dm_w * acc_local[e, b] + db_w * vel_local[e, b])
-            kz_columns[e, a, 0] += col * lin0
-            kz_columns[e, a, 1] += col * lin1
+            if tangent:
+                kz_columns[e, a, 0] += col * lin0
+                kz_columns[e, a, 1] += col * lin1
         if not tangent:
             continue
         # the drag tangent: the load Σ ∫ N^T f^D dx on the secant velocity

@@ -136,8 +136,8 @@ class CircleLinePlan:
         ms = np.where(dof_row >= 0, ms, 0.0)
         mat_basis = np.einsum("sga,sgb->sab", ms, ms)
         # sub-elements of equal length at the same place in equal elements share their
-        # rules: each distinct rule kept once (the rules of hose-200's 400 sub-elements are
-        # 4, and the compiled call then reads 5 KB of them instead of 460 KB)
+        # rules: each distinct rule kept once (hose-200's 400 sub-elements have 36, whose
+        # lengths differ in their last bits: 41 KB read a call instead of 460 KB)
         n_sub_, d_ = vec_basis.shape
         rules, rule = np.unique(np.concatenate([vec_basis, mat_basis.reshape(n_sub_, -1)], 1),
                                 axis=0, return_inverse=True)

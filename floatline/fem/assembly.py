@@ -255,7 +255,8 @@ class Assembler:
                 scale = 1.0 if scales is None else float(scales[i])
                 if isinstance(mats, FramedMatrices):
                     local = mats.local  # contiguous (n, d, d): its size checked alone
-                    if local.size != self._pos_size(name):
+                    pos = self._pos.get(name)
+                    if pos is None or local.size != pos.size:
                         self._flat(name, local)  # raises
                     key = (name, id(mats.frame))
                     entry = framed.get(key)
@@ -291,11 +292,6 @@ class Assembler:
                 out += np.bincount(self._pos[name], weights=w * (self._keep[name] * scale),
                                    minlength=self.size + 1)
         return out[: self.size]
-
-    def _pos_size(self, name: str) -> int:
-        """The number of entries of group ``name``'s batched matrices (-1: no such group)."""
-        pos = self._pos.get(name)
-        return -1 if pos is None else int(pos.size)
 
     def _flat(self, name: str, mats: ElementArray) -> FloatArray:
         """The batched matrices of group ``name`` as one flat array, checked against it."""
